@@ -1,0 +1,1 @@
+//! Mesh file formats. Kept apart from the math modules: nothing in the geometry depends on them.

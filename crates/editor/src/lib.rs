@@ -1,0 +1,1 @@
+//! The cagefree editor and command line.
