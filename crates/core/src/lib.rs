@@ -4,7 +4,23 @@
 //! control points, two nested convex partitions of their hull, generalized barycentric
 //! coordinates per mesh vertex (eq. 6) and the deformation `p' = Σ q'_i α_i(p)` (eq. 2).
 
+pub mod bvh;
+pub mod coordinates;
+pub mod deformer;
+pub mod error;
+pub mod handles;
+pub mod hull;
 pub mod io;
 pub mod mesh;
+pub mod mvc;
+pub mod normals;
+pub mod partition;
+pub mod predicates;
+pub mod ray;
+pub mod tetrahedron;
 
+pub use coordinates::Coordinates;
+pub use deformer::{Change, ChangedVertices, Deformer, PointKind, Timings};
+pub use error::CageError;
+pub use handles::HandleMode;
 pub use mesh::Mesh;

@@ -1,0 +1,283 @@
+//! The generalized barycentric coordinates of every mesh vertex (eq. 4-6), stored sparsely.
+//!
+//! `α(p) = ½ mvc_hull(p) + ½ bary_cell(p)`: a dense row of hull weights (one per hull vertex)
+//! plus four weights in the partition-1 cell containing `p`. Where partition 1 is the hull itself
+//! (no interior point) both halves are the hull's mean value coordinates.
+//!
+//! Vertices outside the hull have no cell: their coordinates are the hull's mean value
+//! coordinates alone. That extension is continuous, because on a hull triangle both halves of
+//! eq. 6 equal that triangle's barycentric coordinates, and it keeps partition of unity and
+//! linear precision (the weights can be negative out there).
+
+use crate::mvc::{HullMvc, HullSide, MvcScratch};
+use crate::partition::Partition;
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Marks a vertex whose coordinates come from the hull alone.
+pub const NO_CELL: u32 = u32::MAX;
+
+/// Vertices per parallel work item: large enough to amortise scheduling, small enough to balance.
+const CHUNK: usize = 2048;
+
+/// Coordinates of all mesh vertices w.r.t. all control points.
+#[derive(Clone, Debug, Default)]
+pub struct Coordinates {
+    point_count: usize,
+    /// Control-point index of each hull weight column.
+    hull_columns: Vec<u32>,
+    /// Vertex-major, `hull_columns.len()` mean value coordinates per vertex.
+    hull_weights: Vec<f64>,
+    /// Partition-1 cell of each vertex, or [`NO_CELL`].
+    cells: Vec<u32>,
+    /// The cell's corners (control-point indices) and barycentric weights.
+    cell_points: Vec<[u32; 4]>,
+    cell_weights: Vec<[f64; 4]>,
+    outside: Vec<bool>,
+}
+
+/// One vertex's cell part.
+#[derive(Clone, Copy)]
+struct CellPart {
+    cell: u32,
+    points: [u32; 4],
+    weights: [f64; 4],
+}
+
+const NO_CELL_PART: CellPart = CellPart {
+    cell: NO_CELL,
+    points: [0; 4],
+    weights: [0.0; 4],
+};
+
+impl Coordinates {
+    /// Computes the coordinates of `vertices` from scratch, in parallel.
+    pub fn compute(
+        vertices: &[DVec3],
+        points: &[DVec3],
+        hull: &HullMvc,
+        partition: &Partition,
+    ) -> Self {
+        let h = hull.columns().len();
+        let mut coordinates = Self {
+            point_count: points.len(),
+            hull_columns: hull.columns().to_vec(),
+            hull_weights: vec![0.0; vertices.len() * h],
+            cells: vec![NO_CELL; vertices.len()],
+            cell_points: vec![[0; 4]; vertices.len()],
+            cell_weights: vec![[0.0; 4]; vertices.len()],
+            outside: vec![false; vertices.len()],
+        };
+        coordinates
+            .hull_weights
+            .par_chunks_mut(CHUNK * h.max(1))
+            .zip(coordinates.outside.par_chunks_mut(CHUNK))
+            .zip(vertices.par_chunks(CHUNK))
+            .for_each_init(MvcScratch::default, |scratch, ((weights, outside), xs)| {
+                for ((w, out), &x) in weights.chunks_mut(h).zip(outside).zip(xs) {
+                    *out = hull.weights(x, scratch, w) == HullSide::Outside;
+                }
+            });
+        coordinates.relocate(vertices, partition, |_| true);
+        coordinates
+    }
+
+    /// Recomputes the cell part of the vertices for which `stale(cell)` holds (given their
+    /// current cell, or [`NO_CELL`]), after partition 1 changed. The hull part is kept.
+    pub fn relocate(
+        &mut self,
+        vertices: &[DVec3],
+        partition: &Partition,
+        stale: impl Fn(u32) -> bool + Sync,
+    ) {
+        let start = partition.any_cell();
+        self.cells
+            .par_chunks_mut(CHUNK)
+            .zip(self.cell_points.par_chunks_mut(CHUNK))
+            .zip(self.cell_weights.par_chunks_mut(CHUNK))
+            .zip(self.outside.par_chunks(CHUNK))
+            .zip(vertices.par_chunks(CHUNK))
+            .for_each(|((((cells, corners), weights), outside), xs)| {
+                let mut previous = start;
+                for i in 0..xs.len() {
+                    if !stale(cells[i]) {
+                        continue;
+                    }
+                    let part = match previous {
+                        Some(from) if !outside[i] => {
+                            let found = partition.locate(xs[i], from);
+                            previous = Some(found.cell);
+                            CellPart {
+                                cell: found.cell,
+                                points: partition.cell(found.cell).unwrap_or([0; 4]),
+                                weights: found.weights,
+                            }
+                        }
+                        _ => NO_CELL_PART,
+                    };
+                    cells[i] = part.cell;
+                    corners[i] = part.points;
+                    weights[i] = part.weights;
+                }
+            });
+    }
+
+    /// Renumbers control points after point `removed` was deleted (it must not be referenced).
+    pub fn forget_point(&mut self, removed: u32) {
+        let shift = |i: &mut u32| {
+            if *i > removed {
+                *i -= 1;
+            }
+        };
+        self.hull_columns.iter_mut().for_each(shift);
+        self.cell_points
+            .par_iter_mut()
+            .for_each(|c| c.iter_mut().for_each(shift));
+        self.point_count -= 1;
+    }
+
+    /// Notes that a control point was appended (it has no weight until vertices are relocated).
+    pub fn add_point(&mut self) {
+        self.point_count += 1;
+    }
+
+    pub fn vertex_count(&self) -> usize {
+        self.cells.len()
+    }
+
+    pub fn point_count(&self) -> usize {
+        self.point_count
+    }
+
+    /// Number of mesh vertices outside the hull of the control points.
+    pub fn outside_count(&self) -> usize {
+        self.outside.par_iter().filter(|&&o| o).count()
+    }
+
+    pub fn is_outside(&self, vertex: usize) -> bool {
+        self.outside[vertex]
+    }
+
+    /// Partition-1 cell of each vertex ([`NO_CELL`] where the hull alone gives the coordinates).
+    pub fn cells(&self) -> &[u32] {
+        &self.cells
+    }
+
+    fn hull_scale(&self, vertex: usize) -> f64 {
+        if self.cells[vertex] == NO_CELL {
+            1.0
+        } else {
+            0.5
+        }
+    }
+
+    /// The full row of vertex `vertex`: one weight per control point, in control-point order.
+    pub fn row(&self, vertex: usize, row: &mut [f64]) {
+        row.fill(0.0);
+        let h = self.hull_columns.len();
+        let scale = self.hull_scale(vertex);
+        for (&column, &w) in self
+            .hull_columns
+            .iter()
+            .zip(&self.hull_weights[vertex * h..(vertex + 1) * h])
+        {
+            row[column as usize] += scale * w;
+        }
+        if self.cells[vertex] != NO_CELL {
+            for (&point, &w) in self.cell_points[vertex]
+                .iter()
+                .zip(&self.cell_weights[vertex])
+            {
+                row[point as usize] += 0.5 * w;
+            }
+        }
+    }
+
+    /// The dense N x M matrix, row-major (rows = vertices, columns = control points).
+    pub fn to_dense(&self) -> Vec<f64> {
+        let m = self.point_count;
+        let mut dense = vec![0.0; self.vertex_count() * m];
+        dense
+            .par_chunks_mut(m.max(1))
+            .enumerate()
+            .for_each(|(v, row)| self.row(v, row));
+        dense
+    }
+
+    /// The coordinate of every vertex w.r.t. control point `point` (a heatmap).
+    pub fn column(&self, point: usize) -> Vec<f64> {
+        let hull_column = self.hull_columns.iter().position(|&c| c as usize == point);
+        let h = self.hull_columns.len();
+        (0..self.vertex_count())
+            .into_par_iter()
+            .map(|v| {
+                let hull =
+                    hull_column.map_or(0.0, |k| self.hull_scale(v) * self.hull_weights[v * h + k]);
+                let cell: f64 = if self.cells[v] == NO_CELL {
+                    0.0
+                } else {
+                    self.cell_points[v]
+                        .iter()
+                        .zip(&self.cell_weights[v])
+                        .filter(|(p, _)| **p as usize == point)
+                        .map(|(_, w)| 0.5 * w)
+                        .sum()
+                };
+                hull + cell
+            })
+            .collect()
+    }
+
+    /// Eq. 2: `p' = Σ q'_i α_i(p)` for every vertex, in parallel.
+    pub fn deform_into<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]) {
+        let h = self.hull_columns.len();
+        let hull_points: Vec<DVec3> = self
+            .hull_columns
+            .iter()
+            .map(|&c| deformed_points[c as usize])
+            .collect();
+        out.par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(chunk, out)| {
+                let first = chunk * CHUNK;
+                for (i, o) in out.iter_mut().enumerate() {
+                    let v = first + i;
+                    let weights = &self.hull_weights[v * h..(v + 1) * h];
+                    let hull: DVec3 = hull_points.iter().zip(weights).map(|(&q, &w)| q * w).sum();
+                    let cell: DVec3 = self.cell_points[v]
+                        .iter()
+                        .zip(&self.cell_weights[v])
+                        .map(|(&c, &w)| deformed_points[c as usize] * w)
+                        .sum();
+                    *o = P::from_dvec3(hull * self.hull_scale(v) + cell * 0.5);
+                }
+            });
+    }
+
+    /// Heap bytes held by the coordinates.
+    pub fn memory_bytes(&self) -> usize {
+        self.hull_columns.capacity() * 4
+            + self.hull_weights.capacity() * 8
+            + self.cells.capacity() * 4
+            + self.cell_points.capacity() * 16
+            + self.cell_weights.capacity() * 32
+            + self.outside.capacity()
+    }
+}
+
+/// Output precision of a deformation: `f64` for files and analysis, `f32` for the GPU.
+pub trait FromDVec3: Send {
+    fn from_dvec3(p: DVec3) -> Self;
+}
+
+impl FromDVec3 for DVec3 {
+    fn from_dvec3(p: DVec3) -> Self {
+        p
+    }
+}
+
+impl FromDVec3 for glam::Vec3 {
+    fn from_dvec3(p: DVec3) -> Self {
+        p.as_vec3()
+    }
+}

@@ -1,0 +1,380 @@
+//! The whole pipeline of the paper for one mesh and one set of control points, with incremental
+//! edits: hull (partition 0), partition 1, coordinates, and eq. 2.
+
+use crate::coordinates::{Coordinates, FromDVec3, NO_CELL};
+use crate::error::CageError;
+use crate::handles::HandleMode;
+use crate::hull::{ConvexHull, validate_points};
+use crate::mvc::{HullMvc, MvcScratch};
+use crate::partition::{CellChange, Partition};
+use glam::DVec3;
+use std::time::Instant;
+
+/// Kind of a control point, which decides what it influences.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PointKind {
+    /// A vertex of the hull (a corner, or a point on its boundary).
+    Hull,
+    /// Strictly inside the hull: a vertex of partition 1 only.
+    Interior,
+}
+
+/// Which mesh vertices an edit changed the coordinates of.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ChangedVertices {
+    All,
+    /// Indices, ascending.
+    Some(Vec<u32>),
+}
+
+/// What an edit changed, so callers recompute (and re-upload) only that.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Change {
+    /// The hull changed: every cell and every vertex changed, and the partition was rebuilt.
+    pub hull_changed: bool,
+    /// Partition-1 cells removed and added (for a rebuild: all old cells, all new cells).
+    pub cells: CellChange,
+    pub vertices: ChangedVertices,
+}
+
+/// Wall-clock cost of the last build or edit, the paper's Table 1 columns.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Hull and partitions.
+    pub connectivity_ms: f64,
+    /// Coordinates of the mesh vertices.
+    pub gbc_ms: f64,
+}
+
+/// Control points, their nested partitions and the coordinates of a mesh.
+#[derive(Clone, Debug)]
+pub struct Deformer {
+    rest_vertices: Vec<DVec3>,
+    points: Vec<DVec3>,
+    hull: ConvexHull,
+    hull_mvc: HullMvc,
+    partition: Partition,
+    coordinates: Coordinates,
+    /// Hull weights of each interior point's rest position, for interpolating handles:
+    /// `(point, weights per hull column)`.
+    interior_hull_weights: Vec<(u32, Vec<f64>)>,
+    timings: Timings,
+}
+
+fn elapsed_ms(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64() * 1e3
+}
+
+impl Deformer {
+    /// Builds everything for `rest_vertices` (mesh vertices in file order) and `points`
+    /// (control points in insertion order).
+    pub fn new(rest_vertices: &[DVec3], points: &[DVec3]) -> Result<Self, CageError> {
+        if let Some(index) = rest_vertices.iter().position(|p| !p.is_finite()) {
+            return Err(CageError::NonFiniteVertex { index });
+        }
+        let start = Instant::now();
+        let hull = ConvexHull::new(points)?;
+        Ok(Self::assemble(
+            rest_vertices.to_vec(),
+            points.to_vec(),
+            hull,
+            start,
+        ))
+    }
+
+    /// Everything after the hull, which is the only step that can fail.
+    fn assemble(
+        rest_vertices: Vec<DVec3>,
+        points: Vec<DVec3>,
+        hull: ConvexHull,
+        start: Instant,
+    ) -> Self {
+        let interior: Vec<u32> = (0..points.len() as u32)
+            .filter(|&i| !hull.is_vertex[i as usize])
+            .collect();
+        let partition = Partition::build(&points, &hull, &interior);
+        let hull_mvc = HullMvc::new(&hull, &points);
+        let connectivity_ms = elapsed_ms(start);
+        let start = Instant::now();
+        let coordinates = Coordinates::compute(&rest_vertices, &points, &hull_mvc, &partition);
+        let gbc_ms = elapsed_ms(start);
+        let mut deformer = Self {
+            rest_vertices,
+            points,
+            hull,
+            hull_mvc,
+            partition,
+            coordinates,
+            interior_hull_weights: Vec::new(),
+            timings: Timings {
+                connectivity_ms,
+                gbc_ms,
+            },
+        };
+        deformer.refresh_interior_hull_weights();
+        deformer
+    }
+
+    fn refresh_interior_hull_weights(&mut self) {
+        let mut scratch = MvcScratch::default();
+        let h = self.hull_mvc.columns().len();
+        self.interior_hull_weights = (0..self.points.len() as u32)
+            .filter(|&i| self.point_kind(i as usize) == PointKind::Interior)
+            .map(|i| {
+                let mut w = vec![0.0; h];
+                self.hull_mvc
+                    .weights(self.points[i as usize], &mut scratch, &mut w);
+                (i, w)
+            })
+            .collect();
+    }
+
+    /// Rebuilds everything for new `points`; invalid points leave `self` as it was.
+    fn rebuild(&mut self, points: Vec<DVec3>) -> Result<Change, CageError> {
+        let start = Instant::now();
+        let hull = ConvexHull::new(&points)?;
+        let removed = self.partition.cells().map(|(id, _)| id).collect();
+        let rest_vertices = std::mem::take(&mut self.rest_vertices);
+        *self = Self::assemble(rest_vertices, points, hull, start);
+        Ok(Change {
+            hull_changed: true,
+            cells: CellChange {
+                removed,
+                added: self.partition.cells().map(|(id, _)| id).collect(),
+            },
+            vertices: ChangedVertices::All,
+        })
+    }
+
+    /// Moves control point `index` to a new rest position (a numeric edit): rebuilds all.
+    pub fn move_point(&mut self, index: usize, rest: DVec3) -> Result<Change, CageError> {
+        let count = self.points.len();
+        if index >= count {
+            return Err(CageError::NoSuchPoint { index, count });
+        }
+        let mut points = self.points.clone();
+        points[index] = rest;
+        self.rebuild(points)
+    }
+
+    /// Appends a control point. Strictly inside the hull, only the cells containing it are
+    /// split and only their vertices recomputed; elsewhere the hull changes and all is rebuilt.
+    pub fn insert_point(&mut self, p: DVec3) -> Result<Change, CageError> {
+        let mut points = self.points.clone();
+        points.push(p);
+        validate_points(&points)?;
+        if !self.hull.strictly_contains(&self.points, p) {
+            return self.rebuild(points);
+        }
+        let start = Instant::now();
+        let index = self.points.len() as u32;
+        self.points = points;
+        self.hull.is_vertex.push(false);
+        let was_hull = self.partition.is_hull();
+        let cells = self.partition.insert(&self.points, &self.hull, index);
+        let connectivity_ms = elapsed_ms(start);
+        let start = Instant::now();
+        // A vertex is stale if its cell was split; when partition 1 was the hull itself, every
+        // vertex inside the hull is (it had no cell).
+        let mut split = vec![false; self.partition.slot_count()];
+        for &id in &cells.removed {
+            split[id as usize] = true;
+        }
+        let stale = |cell: u32| {
+            if cell == NO_CELL {
+                was_hull
+            } else {
+                split[cell as usize]
+            }
+        };
+        let vertices: Vec<u32> = (0..self.rest_vertices.len())
+            .filter(|&v| !self.coordinates.is_outside(v) && stale(self.coordinates.cells()[v]))
+            .map(|v| v as u32)
+            .collect();
+        self.coordinates.add_point();
+        self.coordinates
+            .relocate(&self.rest_vertices, &self.partition, stale);
+        self.refresh_interior_hull_weights();
+        self.timings = Timings {
+            connectivity_ms,
+            gbc_ms: elapsed_ms(start),
+        };
+        Ok(Change {
+            hull_changed: false,
+            cells,
+            vertices: ChangedVertices::Some(vertices),
+        })
+    }
+
+    /// Deletes control point `index`; later points shift down by one. Deleting an interior
+    /// point rebuilds partition 1 (later insertions depended on it) but keeps the hull weights;
+    /// deleting a hull point rebuilds everything.
+    pub fn remove_point(&mut self, index: usize) -> Result<Change, CageError> {
+        let count = self.points.len();
+        if index >= count {
+            return Err(CageError::NoSuchPoint { index, count });
+        }
+        let mut points = self.points.clone();
+        points.remove(index);
+        if self.point_kind(index) == PointKind::Hull {
+            return self.rebuild(points);
+        }
+        validate_points(&points)?;
+        let start = Instant::now();
+        let removed = index as u32;
+        let renumber = |v: u32| if v > removed { v - 1 } else { v };
+        self.points = points;
+        self.hull.is_vertex.remove(index);
+        for t in &mut self.hull.triangles {
+            *t = t.map(renumber);
+        }
+        self.hull_mvc = HullMvc::new(&self.hull, &self.points);
+        let interior: Vec<u32> = (0..self.points.len() as u32)
+            .filter(|&i| !self.hull.is_vertex[i as usize])
+            .collect();
+        let old_cells: Vec<u32> = self.partition.cells().map(|(id, _)| id).collect();
+        self.partition = Partition::build(&self.points, &self.hull, &interior);
+        let connectivity_ms = elapsed_ms(start);
+        let start = Instant::now();
+        self.coordinates.forget_point(removed);
+        self.coordinates
+            .relocate(&self.rest_vertices, &self.partition, |_| true);
+        self.refresh_interior_hull_weights();
+        self.timings = Timings {
+            connectivity_ms,
+            gbc_ms: elapsed_ms(start),
+        };
+        Ok(Change {
+            hull_changed: false,
+            cells: CellChange {
+                removed: old_cells,
+                added: self.partition.cells().map(|(id, _)| id).collect(),
+            },
+            vertices: ChangedVertices::All,
+        })
+    }
+
+    pub fn points(&self) -> &[DVec3] {
+        &self.points
+    }
+
+    pub fn rest_vertices(&self) -> &[DVec3] {
+        &self.rest_vertices
+    }
+
+    pub fn point_kind(&self, index: usize) -> PointKind {
+        if self.hull.is_vertex[index] {
+            PointKind::Hull
+        } else {
+            PointKind::Interior
+        }
+    }
+
+    pub fn interior_count(&self) -> usize {
+        self.hull.is_vertex.iter().filter(|&&v| !v).count()
+    }
+
+    pub fn hull(&self) -> &ConvexHull {
+        &self.hull
+    }
+
+    /// Hull triangles as control-point indices, counter-clockwise from outside.
+    pub fn hull_triangles(&self) -> &[[u32; 3]] {
+        &self.hull.triangles
+    }
+
+    pub fn partition(&self) -> &Partition {
+        &self.partition
+    }
+
+    /// Edges of partition 1's cells (the hull's edges when it has none), for drawing.
+    pub fn partition_edges(&self) -> Vec<[u32; 2]> {
+        if self.partition.is_hull() {
+            let mut edges: Vec<[u32; 2]> = self
+                .hull
+                .triangles
+                .iter()
+                .flat_map(|t| {
+                    (0..3).map(move |e| [t[e].min(t[(e + 1) % 3]), t[e].max(t[(e + 1) % 3])])
+                })
+                .collect();
+            edges.sort_unstable();
+            edges.dedup();
+            edges
+        } else {
+            self.partition.edges()
+        }
+    }
+
+    /// Convexes in both partitions (Table 1's column): the hull plus partition 1's cells.
+    pub fn convex_count(&self) -> usize {
+        1 + self.partition.convex_count()
+    }
+
+    pub fn coordinates(&self) -> &Coordinates {
+        &self.coordinates
+    }
+
+    /// The coordinates of an arbitrary point `x` (one per control point), as a mesh vertex at
+    /// `x` would get them.
+    pub fn coordinates_at(&self, x: DVec3) -> Vec<f64> {
+        let single = Coordinates::compute(&[x], &self.points, &self.hull_mvc, &self.partition);
+        let mut row = vec![0.0; self.points.len()];
+        single.row(0, &mut row);
+        row
+    }
+
+    pub fn outside_count(&self) -> usize {
+        self.coordinates.outside_count()
+    }
+
+    pub fn timings(&self) -> Timings {
+        self.timings
+    }
+
+    /// The control-point positions eq. 2 uses for dragged `targets` under `mode`.
+    pub fn effective_points(
+        &self,
+        targets: &[DVec3],
+        mode: HandleMode,
+    ) -> Result<Vec<DVec3>, CageError> {
+        if targets.len() != self.points.len() {
+            return Err(CageError::WrongPointCount {
+                expected: self.points.len(),
+                actual: targets.len(),
+            });
+        }
+        let mut effective = targets.to_vec();
+        if mode == HandleMode::Interpolating {
+            let columns = self.hull_mvc.columns();
+            for (point, weights) in &self.interior_hull_weights {
+                let hull_image: DVec3 = columns
+                    .iter()
+                    .zip(weights)
+                    .map(|(&c, &w)| targets[c as usize] * w)
+                    .sum();
+                effective[*point as usize] = 2.0 * targets[*point as usize] - hull_image;
+            }
+        }
+        Ok(effective)
+    }
+
+    /// Eq. 2 for every mesh vertex, with the control points dragged to `targets`.
+    pub fn deform_into<P: FromDVec3>(
+        &self,
+        targets: &[DVec3],
+        mode: HandleMode,
+        out: &mut [P],
+    ) -> Result<(), CageError> {
+        let effective = self.effective_points(targets, mode)?;
+        self.coordinates.deform_into(&effective, out);
+        Ok(())
+    }
+
+    /// Eq. 2, allocating the result.
+    pub fn deform(&self, targets: &[DVec3], mode: HandleMode) -> Result<Vec<DVec3>, CageError> {
+        let mut out = vec![DVec3::ZERO; self.rest_vertices.len()];
+        self.deform_into(targets, mode, &mut out)?;
+        Ok(out)
+    }
+}

@@ -1,0 +1,29 @@
+//! Seeded random scenes shared by the core's property tests.
+
+use glam::DVec3;
+
+/// Eight hull points around the unit cube, jittered into general position, then `interior`
+/// points strictly inside.
+pub fn random_points(rng: &mut fastrand::Rng, interior: usize) -> Vec<DVec3> {
+    let mut points: Vec<DVec3> = (0..8)
+        .map(|i| {
+            let corner = DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64);
+            (corner - 0.5) * 2.0 + jitter(rng, 0.1)
+        })
+        .collect();
+    points.extend((0..interior).map(|_| jitter(rng, 0.7)));
+    points
+}
+
+/// A point with coordinates uniform in `[-r, r]`.
+pub fn jitter(rng: &mut fastrand::Rng, r: f64) -> DVec3 {
+    DVec3::new(rng.f64(), rng.f64(), rng.f64()) * 2.0 * r - r
+}
+
+/// Mesh vertices: most inside the hull, a few on hull corners and outside it.
+pub fn random_vertices(rng: &mut fastrand::Rng, points: &[DVec3], count: usize) -> Vec<DVec3> {
+    let mut vertices: Vec<DVec3> = (0..count).map(|_| jitter(rng, 0.85)).collect();
+    vertices.extend(points.iter().take(3));
+    vertices.push(DVec3::new(3.0, 0.2, -0.1));
+    vertices
+}
