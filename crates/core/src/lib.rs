@@ -5,6 +5,7 @@
 //! coordinates per mesh vertex (eq. 6) and the deformation `p' = Σ q'_i α_i(p)` (eq. 2).
 
 pub mod bvh;
+mod atomic_file;
 pub mod coordinates;
 pub mod deformer;
 pub mod error;

@@ -12,6 +12,7 @@ mod gltf;
 mod obj;
 mod off;
 mod ply;
+pub mod scene;
 mod stl;
 mod validate;
 
