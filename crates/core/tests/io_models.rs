@@ -14,7 +14,7 @@ fn model(name: &str) -> PathBuf {
 }
 
 fn assert_counts(name: &str, vertices: usize, triangles: usize) {
-    let mesh = read_mesh(&model(name)).unwrap();
+    let mesh = read_mesh(&model(name)).unwrap_or_else(|error| panic!("{error}"));
     assert_eq!(
         (mesh.vertex_count(), mesh.triangles.len()),
         (vertices, triangles),

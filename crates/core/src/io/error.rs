@@ -50,7 +50,7 @@ pub enum MeshIoError {
     },
 
     #[error(
-        "{file}: triangle {triangle} refers to vertex {index}, but there are only {vertex_count} vertices; fix the face indices"
+        "{file}: triangle {triangle} refers to vertex {index} (counting from 0), but there are only {vertex_count} vertices; fix the face indices"
     )]
     IndexOutOfRange {
         file: String,

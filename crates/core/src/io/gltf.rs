@@ -43,7 +43,7 @@ pub(super) fn read(
         detail,
     };
     check_glb_header(bytes, format, file)?;
-    let gltf = Gltf::from_slice(bytes).map_err(|error| match error {
+    let gltf = Gltf::from_slice_without_validation(bytes).map_err(|error| match error {
         ::gltf::Error::Binary(
             ::gltf::binary::Error::Length { .. } | ::gltf::binary::Error::ChunkLength { .. },
         ) => MeshIoError::Truncated {
@@ -53,6 +53,7 @@ pub(super) fn read(
         },
         other => malformed(other.to_string()),
     })?;
+    validate_document(&gltf, format, file)?;
     let buffers = load_buffers(&gltf, format, file, folder)?;
     let scene = gltf
         .default_scene()
@@ -84,6 +85,48 @@ pub(super) fn read(
         pending[first_child..].reverse();
     }
     Ok(mesh)
+}
+
+/// The gltf crate's validation (every index in range, every enum known), which makes its
+/// document accessors safe to call, minus one rule: POSITION accessors without `min`/`max`
+/// bounds are accepted, as those are only a hint that some exporters leave out.
+fn validate_document(gltf: &Gltf, format: MeshFormat, file: &str) -> Result<(), MeshIoError> {
+    use json::validation::{Error, Validate};
+
+    let root = gltf.document.as_json();
+    let mut problems = Vec::new();
+    root.validate(root, json::Path::new, &mut |path, error| {
+        let path = path();
+        let missing_bounds = error == Error::Missing
+            && (path.as_str().ends_with(".min") || path.as_str().ends_with(".max"));
+        if !missing_bounds {
+            problems.push((path, error));
+        }
+    });
+    if problems
+        .iter()
+        .any(|(_, error)| *error == Error::Unsupported)
+    {
+        return Err(MeshIoError::Unsupported {
+            file: file.to_owned(),
+            feature: format!("the glTF extensions {:?}", root.extensions_required),
+            fix: "export it again without compression extensions (such as Draco or meshopt)"
+                .to_owned(),
+        });
+    }
+    if problems.is_empty() {
+        return Ok(());
+    }
+    let listed: Vec<String> = problems
+        .iter()
+        .take(5)
+        .map(|(path, error)| format!("{path}: {error}"))
+        .collect();
+    Err(MeshIoError::Malformed {
+        file: file.to_owned(),
+        format,
+        detail: format!("{} problems, first {}", problems.len(), listed.join("; ")),
+    })
 }
 
 /// The gltf crate subtracts the 12-byte header from the header's length field unchecked.
@@ -286,8 +329,8 @@ fn append_primitive(
             .chunks_exact(3)
             .map(|t| [t[0], t[1], t[2]])
             .collect(),
-        // Every other strip triangle is stored clockwise; swapping its first two corners
-        // restores a consistent winding.
+        // The spec's strip order: triangle i is (v_i, v_i+1, v_i+2) for even i and
+        // (v_i, v_i+2, v_i+1) for odd i, which keeps the winding consistent.
         Mode::TriangleStrip => corners
             .windows(3)
             .enumerate()
@@ -295,7 +338,7 @@ fn append_primitive(
                 if i % 2 == 0 {
                     [t[0], t[1], t[2]]
                 } else {
-                    [t[1], t[0], t[2]]
+                    [t[0], t[2], t[1]]
                 }
             })
             .collect(),

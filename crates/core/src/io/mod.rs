@@ -16,13 +16,14 @@ pub mod scene;
 mod stl;
 mod validate;
 
-use std::io::{self, BufWriter, Write};
+use std::io::{self, Write};
 use std::path::Path;
 
 pub use error::MeshIoError;
 pub use format::MeshFormat;
 
 use crate::Mesh;
+use crate::atomic_file::write_atomically;
 use validate::validate_mesh;
 
 /// Reads a mesh file, choosing the format by the (case-insensitive) extension. A `.gltf` file's
@@ -86,38 +87,39 @@ pub fn write_mesh(
     }
     validate_mesh(mesh, &file)?;
     match format {
-        MeshFormat::Obj => write_atomically(path, &file, |out| obj::write(out, mesh, &file)),
-        MeshFormat::Ply => write_atomically(path, &file, |out| {
+        MeshFormat::Obj => write_file(path, &file, |out| obj::write(out, mesh, &file)),
+        MeshFormat::Ply => write_file(path, &file, |out| {
             ply::write(out, mesh, vertex_colors, &file)
         }),
-        MeshFormat::Glb => write_atomically(path, &file, |out| {
+        MeshFormat::Glb => write_file(path, &file, |out| {
             gltf::write_glb(out, mesh, vertex_colors, &file)
         }),
-        MeshFormat::Stl => write_atomically(path, &file, |out| stl::write(out, mesh, &file)),
+        MeshFormat::Stl => write_file(path, &file, |out| stl::write(out, mesh, &file)),
         MeshFormat::Gltf | MeshFormat::Off => Err(MeshIoError::WriteUnsupported { file, format }),
     }
 }
 
-fn write_atomically(
+/// Runs a format writer inside [`write_atomically`], whose own failures (temporary file, sync,
+/// rename) are I/O errors while the writer's are already [`MeshIoError`]s.
+fn write_file(
     path: &Path,
     file: &str,
     write: impl FnOnce(&mut dyn Write) -> Result<(), MeshIoError>,
 ) -> Result<(), MeshIoError> {
-    let folder = match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent,
-        _ => Path::new("."),
-    };
-    let temporary = tempfile::NamedTempFile::new_in(folder).map_err(write_failed(file))?;
-    let mut out = BufWriter::new(temporary);
-    write(&mut out)?;
-    let temporary = out
-        .into_inner()
-        .map_err(|error| write_failed(file)(error.into_error()))?;
-    temporary.as_file().sync_all().map_err(write_failed(file))?;
-    temporary
-        .persist(path)
-        .map_err(|error| write_failed(file)(error.error))?;
-    Ok(())
+    enum Failure {
+        Io(io::Error),
+        Mesh(MeshIoError),
+    }
+    impl From<io::Error> for Failure {
+        fn from(error: io::Error) -> Self {
+            Self::Io(error)
+        }
+    }
+    write_atomically(path, |out| write(out).map_err(Failure::Mesh)).map_err(|failure| match failure
+    {
+        Failure::Io(error) => write_failed(file)(error),
+        Failure::Mesh(error) => error,
+    })
 }
 
 /// Wraps an I/O error of writing `file`.
