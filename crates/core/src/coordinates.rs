@@ -9,7 +9,8 @@
 //! eq. 6 equal that triangle's barycentric coordinates, and it keeps partition of unity and
 //! linear precision (the weights can be negative out there).
 
-use crate::mvc::{HullMvc, HullSide, MvcScratch};
+use crate::mvc::HullMvc;
+use crate::mvc_batch::BatchScratch;
 use crate::partition::Partition;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -73,11 +74,12 @@ impl Coordinates {
             .par_chunks_mut(CHUNK * h.max(1))
             .zip(coordinates.outside.par_chunks_mut(CHUNK))
             .zip(vertices.par_chunks(CHUNK))
-            .for_each_init(MvcScratch::default, |scratch, ((weights, outside), xs)| {
-                for ((w, out), &x) in weights.chunks_mut(h).zip(outside).zip(xs) {
-                    *out = hull.weights(x, scratch, w) == HullSide::Outside;
-                }
-            });
+            .for_each_init(
+                BatchScratch::default,
+                |scratch, ((weights, outside), xs)| {
+                    hull.weights_batch(xs, scratch, weights, outside);
+                },
+            );
         coordinates.relocate(vertices, partition, |_| true);
         coordinates
     }

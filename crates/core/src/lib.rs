@@ -4,16 +4,19 @@
 //! control points, two nested convex partitions of their hull, generalized barycentric
 //! coordinates per mesh vertex (eq. 6) and the deformation `p' = Σ q'_i α_i(p)` (eq. 2).
 
+pub mod atomic_file;
 pub mod bvh;
-mod atomic_file;
 pub mod coordinates;
 pub mod deformer;
 pub mod error;
+mod fast_atan;
 pub mod handles;
 pub mod hull;
 pub mod io;
+pub mod layout;
 pub mod mesh;
 pub mod mvc;
+mod mvc_batch;
 pub mod normals;
 pub mod partition;
 pub mod predicates;

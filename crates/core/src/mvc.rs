@@ -40,16 +40,16 @@ pub struct MvcScratch {
 pub struct HullMvc {
     /// Control-point index of each weight column.
     columns: Vec<u32>,
-    corners: Vec<DVec3>,
+    pub(crate) corners: Vec<DVec3>,
     /// Undirected edges as local corner indices, smaller first.
-    edges: Vec<[usize; 2]>,
+    pub(crate) edges: Vec<[usize; 2]>,
     /// Triangles as local corner indices, counter-clockwise from outside.
-    triangles: Vec<[usize; 3]>,
+    pub(crate) triangles: Vec<[usize; 3]>,
     /// For corner `i` of each triangle: the edge `(i+1, i+2)` opposite it, and `1.0` when the
     /// triangle runs along it from its smaller to its larger corner, `-1.0` otherwise.
-    opposite_edges: Vec<[(usize, f64); 3]>,
+    pub(crate) opposite_edges: Vec<[(usize, f64); 3]>,
     /// Outward unit normal and plane offset (`n · x = offset`) of each triangle.
-    planes: Vec<(DVec3, f64)>,
+    pub(crate) planes: Vec<(DVec3, f64)>,
     tolerance: f64,
 }
 

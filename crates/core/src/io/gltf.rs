@@ -94,6 +94,26 @@ fn validate_document(gltf: &Gltf, format: MeshFormat, file: &str) -> Result<(), 
     use json::validation::{Error, Validate};
 
     let root = gltf.document.as_json();
+    // gltf-json 1.4.1 looks up each primitive's POSITION accessor before checking that the
+    // index exists, and panics on a dangling one: check those indices first.
+    for (mesh, primitive) in root.meshes.iter().enumerate().flat_map(|(mesh, json)| {
+        json.primitives
+            .iter()
+            .map(move |primitive| (mesh, primitive))
+    }) {
+        let positions = primitive.attributes.get(&Valid(Semantic::Positions));
+        if let Some(index) = positions.filter(|index| index.value() >= root.accessors.len()) {
+            return Err(MeshIoError::Malformed {
+                file: file.to_owned(),
+                format,
+                detail: format!(
+                    "mesh {mesh} takes its positions from accessor {}, but there are only {} accessors",
+                    index.value(),
+                    root.accessors.len()
+                ),
+            });
+        }
+    }
     let mut problems = Vec::new();
     root.validate(root, json::Path::new, &mut |path, error| {
         let path = path();

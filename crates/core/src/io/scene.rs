@@ -101,7 +101,12 @@ impl Scene {
             file: file.clone(),
             line: error.line(),
             column: error.column(),
-            problem: error.to_string().split(" at line").next().unwrap_or_default().to_owned(),
+            problem: error
+                .to_string()
+                .split(" at line")
+                .next()
+                .unwrap_or_default()
+                .to_owned(),
         })?;
         if raw.version != SCENE_VERSION {
             return Err(SceneError::Version {
@@ -195,16 +200,30 @@ mod tests {
     #[test]
     fn errors_name_the_field_and_position() {
         let path = Path::new("bad.json");
-        let missing = Scene::parse(r#"{"version": 1}"#, path).unwrap_err().to_string();
+        let missing = Scene::parse(r#"{"version": 1}"#, path)
+            .unwrap_err()
+            .to_string();
         assert!(missing.contains("missing field `mesh`"), "{missing}");
-        let typo = Scene::parse(r#"{"version": 1, "mesh": "a.obj", "handle": "paper"}"#, path)
-            .unwrap_err()
-            .to_string();
-        assert!(typo.contains("unknown field `handle`") && typo.contains("line 1"), "{typo}");
-        let mode = Scene::parse(r#"{"version": 1, "mesh": "a.obj", "handles": "cage"}"#, path)
-            .unwrap_err()
-            .to_string();
-        assert!(mode.contains("paper") && mode.contains("interpolating"), "{mode}");
+        let typo = Scene::parse(
+            r#"{"version": 1, "mesh": "a.obj", "handle": "paper"}"#,
+            path,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            typo.contains("unknown field `handle`") && typo.contains("line 1"),
+            "{typo}"
+        );
+        let mode = Scene::parse(
+            r#"{"version": 1, "mesh": "a.obj", "handles": "cage"}"#,
+            path,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            mode.contains("paper") && mode.contains("interpolating"),
+            "{mode}"
+        );
         let version = Scene::parse(r#"{"version": 2, "mesh": "a.obj"}"#, path).unwrap_err();
         assert!(matches!(version, SceneError::Version { found: 2, .. }));
         let short = Scene::parse(
