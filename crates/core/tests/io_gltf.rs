@@ -215,3 +215,32 @@ fn node_cycles_are_rejected() {
     let error = read_mesh_bytes(json.as_bytes(), MeshFormat::Gltf, "scene.gltf").unwrap_err();
     assert!(error.to_string().contains("tree"), "{error}");
 }
+
+#[test]
+fn required_extensions_we_cannot_decode() {
+    let (json, _) = document("data:application/octet-stream;base64,{base64}");
+    let json = json.replacen(
+        r#""asset""#,
+        r#""extensionsUsed": ["KHR_draco_mesh_compression"],
+  "extensionsRequired": ["KHR_draco_mesh_compression"],
+  "asset""#,
+        1,
+    );
+    let error = read_mesh_bytes(json.as_bytes(), MeshFormat::Gltf, "scene.gltf").unwrap_err();
+    assert!(matches!(error, MeshIoError::Unsupported { .. }), "{error}");
+    assert!(
+        error.to_string().contains("KHR_draco_mesh_compression"),
+        "{error}"
+    );
+}
+
+#[test]
+fn missing_position_bounds_are_accepted_but_not_other_problems() {
+    // The test document has no min/max on any POSITION accessor and reads (see above); an
+    // out-of-range material index is still an error.
+    let (json, _) = document("data:application/octet-stream;base64,{base64}");
+    let json = json.replacen(r#""mode": 5"#, r#""mode": 5, "material": 3"#, 1);
+    let error = read_mesh_bytes(json.as_bytes(), MeshFormat::Gltf, "scene.gltf").unwrap_err();
+    assert!(matches!(error, MeshIoError::Malformed { .. }), "{error}");
+    assert!(error.to_string().contains("material"), "{error}");
+}

@@ -50,17 +50,18 @@ pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
                         .map_err(|detail| malformed(line_number, detail))?;
                     corners.push(corner);
                 }
-                let [first, rest @ ..] = corners.as_slice() else {
-                    return Err(malformed(line_number, "a face without corners".to_owned()));
-                };
-                if rest.len() < 2 {
+                if corners.len() < 3 {
                     return Err(malformed(
                         line_number,
                         format!("a face needs at least 3 corners, found {}", corners.len()),
                     ));
                 }
-                mesh.triangles
-                    .extend(rest.windows(2).map(|pair| [*first, pair[0], pair[1]]));
+                let first = corners[0];
+                mesh.triangles.extend(
+                    corners[1..]
+                        .windows(2)
+                        .map(|pair| [first, pair[0], pair[1]]),
+                );
             }
             _ => {}
         }
@@ -103,8 +104,9 @@ pub(super) fn write(out: &mut dyn Write, mesh: &Mesh, file: &str) -> Result<(), 
         for p in &mesh.positions {
             writeln!(out, "v {} {} {}", p.x, p.y, p.z)?;
         }
-        for [a, b, c] in &mesh.triangles {
-            writeln!(out, "f {} {} {}", a + 1, b + 1, c + 1)?;
+        for triangle in &mesh.triangles {
+            let [a, b, c] = triangle.map(|corner| u64::from(corner) + 1);
+            writeln!(out, "f {a} {b} {c}")?;
         }
         Ok(())
     };
