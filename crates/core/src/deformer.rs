@@ -72,14 +72,10 @@ impl Deformer {
         if let Some(index) = rest_vertices.iter().position(|p| !p.is_finite()) {
             return Err(CageError::NonFiniteVertex { index });
         }
+        let rest_vertices = rest_vertices.to_vec();
         let start = Instant::now();
         let hull = ConvexHull::new(points)?;
-        Ok(Self::assemble(
-            rest_vertices.to_vec(),
-            points.to_vec(),
-            hull,
-            start,
-        ))
+        Ok(Self::assemble(rest_vertices, points.to_vec(), hull, start))
     }
 
     /// Everything after the hull, which is the only step that can fail.

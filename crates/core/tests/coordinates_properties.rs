@@ -233,7 +233,7 @@ fn deformation_is_affine_invariant() {
     let points = random_points(&mut rng, 5);
     let vertices = random_vertices(&mut rng, &points, 300);
     let deformer = Deformer::new(&vertices, &points).unwrap();
-    let a = glam::DMat3::from_cols(
+    let a = DMat3::from_cols(
         DVec3::new(1.2, 0.3, -0.1),
         DVec3::new(-0.2, 0.9, 0.4),
         DVec3::new(0.1, -0.3, 1.5),
