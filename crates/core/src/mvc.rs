@@ -121,13 +121,13 @@ impl HullMvc {
         let mut outside = false;
         for (f, &(normal, offset)) in self.planes.iter().enumerate() {
             let distance = normal.dot(x) - offset;
-            if distance.abs() <= self.tolerance {
-                if let Some(bary) = self.projected_barycentric(f, x - normal * distance) {
-                    for (&corner, w) in self.triangles[f].iter().zip(bary) {
-                        weights[corner] = w;
-                    }
-                    return HullSide::OnBoundary;
+            if distance.abs() <= self.tolerance
+                && let Some(bary) = self.projected_barycentric(f, x - normal * distance)
+            {
+                for (&corner, w) in self.triangles[f].iter().zip(bary) {
+                    weights[corner] = w;
                 }
+                return HullSide::OnBoundary;
             }
             outside |= distance > self.tolerance;
         }
