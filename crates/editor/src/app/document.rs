@@ -1,0 +1,101 @@
+//! What the user edits: a rest mesh, control points in insertion order, the handle mode. Plain
+//! data, cloned whole into the undo history (the mesh is shared, so a snapshot costs only the
+//! control points).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use cagefree_core::io::scene::ControlPoint;
+use cagefree_core::layout::surrounding_points;
+use cagefree_core::{HandleMode, Mesh};
+use glam::DVec3;
+
+/// Where the rest mesh came from, which decides how a saved scene refers to it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MeshOrigin {
+    /// Exactly the mesh in this file.
+    File(PathBuf),
+    /// Built into the program (the default teapot), or a file's mesh after a bake: a scene saved
+    /// from it writes the rest mesh next to itself.
+    Unsaved { name: String },
+}
+
+impl MeshOrigin {
+    pub fn name(&self) -> String {
+        match self {
+            Self::File(path) => path
+                .file_name()
+                .map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned()),
+            Self::Unsaved { name } => name.clone(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Document {
+    /// The rest shape eq. 2 deforms.
+    pub mesh: Arc<Mesh>,
+    pub mesh_origin: MeshOrigin,
+    /// In insertion order, which is the order partition 1 is built in.
+    pub points: Vec<ControlPoint>,
+    pub mode: HandleMode,
+}
+
+impl Document {
+    /// `mesh` with the 8 points around its bounding box, so it can be deformed at once.
+    pub fn with_surrounding_points(mesh: Arc<Mesh>, mesh_origin: MeshOrigin) -> Self {
+        let points = surrounding(&mesh);
+        Self {
+            mesh,
+            mesh_origin,
+            points,
+            mode: HandleMode::default(),
+        }
+    }
+
+    pub fn rest_points(&self) -> Vec<DVec3> {
+        self.points.iter().map(|p| p.rest).collect()
+    }
+
+    pub fn deformed_points(&self) -> Vec<DVec3> {
+        self.points.iter().map(|p| p.deformed).collect()
+    }
+
+    /// Whether any point has been dragged away from its rest position.
+    pub fn is_deformed(&self) -> bool {
+        self.points.iter().any(|p| p.rest != p.deformed)
+    }
+
+    /// Makes the current pose the rest pose: the mesh becomes `deformed_vertices` (eq. 2 of the
+    /// current pose) and every point rests where it was dragged. Structural edits (insert,
+    /// delete, reorder) bake first, so they never make the shape jump: with rest and deformed
+    /// points equal, eq. 2 reproduces the rest mesh (linear precision) whatever the partition.
+    pub fn bake(&mut self, deformed_vertices: Vec<DVec3>) {
+        if !self.is_deformed() {
+            return;
+        }
+        self.mesh = Arc::new(Mesh {
+            positions: deformed_vertices,
+            triangles: self.mesh.triangles.clone(),
+        });
+        self.mesh_origin = MeshOrigin::Unsaved {
+            name: format!("{} (posed)", self.mesh_origin.name().trim_end_matches(" (posed)")),
+        };
+        for point in &mut self.points {
+            point.rest = point.deformed;
+        }
+    }
+
+    /// The 8 points around the rest mesh's bounding box, which bring every vertex inside the hull.
+    pub fn surrounding_points(&self) -> Vec<ControlPoint> {
+        surrounding(&self.mesh)
+    }
+}
+
+fn surrounding(mesh: &Mesh) -> Vec<ControlPoint> {
+    let (lo, hi) = mesh.bounds().unwrap_or((DVec3::ZERO, DVec3::ONE));
+    surrounding_points(lo, hi)
+        .into_iter()
+        .map(ControlPoint::at_rest)
+        .collect()
+}

@@ -1,0 +1,460 @@
+//! The editor without a window: the document, its history, the deformer that follows it, the
+//! selection, files being opened, and the one place errors end up. The UI and the tests drive
+//! the same methods.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::Context as _;
+use cagefree_core::hull::ConvexHull;
+use cagefree_core::io::scene::{ControlPoint, Scene};
+use cagefree_core::io::read_mesh;
+use cagefree_core::{HandleMode, Mesh};
+use glam::DVec3;
+
+use super::background::{Poll, Task, Waker};
+use super::document::{Document, MeshOrigin};
+use super::history::{History, StateId};
+use super::solver::{Solved, Solver, SyncStatus};
+
+/// A document read and solved off the UI thread.
+#[derive(Debug)]
+struct Loaded {
+    document: Document,
+    solved: Solved,
+    scene_path: Option<PathBuf>,
+}
+
+#[derive(Debug)]
+struct Loading {
+    task: Task<anyhow::Result<Loaded>>,
+    /// Only the newest open request is applied.
+    generation: u64,
+}
+
+/// An edit spread over many frames (a drag, typing a number): one undo step for all of it.
+#[derive(Debug)]
+struct Gesture {
+    label: String,
+    before: Document,
+}
+
+#[derive(Debug)]
+pub struct Editor {
+    document: Document,
+    history: History,
+    solver: Solver,
+    selection: Option<usize>,
+    gesture: Option<Gesture>,
+    loading: Option<Loading>,
+    load_generation: u64,
+    saved_state: StateId,
+    scene_path: Option<PathBuf>,
+    error: Option<String>,
+    waker: Waker,
+    /// Block on workers instead of polling (tests, scripted use): every call leaves the editor
+    /// settled.
+    blocking: bool,
+}
+
+impl Editor {
+    /// The embedded teapot with 8 surrounding points and one interior point.
+    pub fn with_default_scene(waker: Waker, blocking: bool) -> anyhow::Result<Self> {
+        let mesh = Arc::new(crate::default_model::teapot());
+        let mut document = Document::with_surrounding_points(
+            Arc::clone(&mesh),
+            MeshOrigin::Unsaved {
+                name: crate::default_model::TEAPOT_NAME.to_owned(),
+            },
+        );
+        let (lo, hi) = mesh.bounds().context("the embedded teapot has no vertices")?;
+        // Inside the spout's end of the body, so that it has a visible influence.
+        let interior = lo + (hi - lo) * DVec3::new(0.62, 0.55, 0.5);
+        document.points.push(ControlPoint::at_rest(interior));
+        let solved = Solved::build(mesh, document.rest_points())?;
+        let mut solver = Solver::default();
+        solver.install(solved);
+        let mut editor = Self {
+            document,
+            history: History::default(),
+            solver,
+            selection: None,
+            gesture: None,
+            loading: None,
+            load_generation: 0,
+            saved_state: 0,
+            scene_path: None,
+            error: None,
+            waker,
+            blocking,
+        };
+        editor.saved_state = editor.history.current_id();
+        editor.poll();
+        Ok(editor)
+    }
+
+    pub fn document(&self) -> &Document {
+        &self.document
+    }
+
+    pub fn solver(&self) -> &Solver {
+        &self.solver
+    }
+
+    pub fn selection(&self) -> Option<usize> {
+        self.selection
+    }
+
+    pub fn select(&mut self, selection: Option<usize>) {
+        self.selection = selection.filter(|&i| i < self.document.points.len());
+    }
+
+    pub fn history(&self) -> &History {
+        &self.history
+    }
+
+    pub fn scene_path(&self) -> Option<&Path> {
+        self.scene_path.as_deref()
+    }
+
+    /// Whether closing now would lose edits.
+    pub fn has_unsaved_changes(&self) -> bool {
+        self.history.current_id() != self.saved_state
+    }
+
+    /// The last error, shown until dismissed.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    pub fn dismiss_error(&mut self) {
+        self.error = None;
+    }
+
+    /// Reports a failure; the state stays what it was before the failed action.
+    pub fn fail(&mut self, message: impl Into<String>) {
+        self.error = Some(message.into());
+    }
+
+    /// What runs in the background, if anything, and for how long.
+    pub fn progress(&self) -> Option<(String, std::time::Duration)> {
+        if let Some(loading) = &self.loading {
+            return Some((loading.task.label.clone(), loading.task.elapsed()));
+        }
+        self.solver
+            .busy_label()
+            .map(|(label, elapsed)| (label.to_owned(), elapsed))
+    }
+
+    /// Once per frame: applies finished background work and brings the shape up to date.
+    pub fn poll(&mut self) {
+        self.poll_loading();
+        if let SyncStatus::Failed(message) =
+            self.solver.sync(&self.document, &self.waker, self.blocking)
+        {
+            // The document's rest state cannot carry a deformation: drop the edit that made it.
+            let label = self.history.revert(&mut self.document);
+            self.clamp_selection();
+            self.fail(match label {
+                Some(label) => format!("{label} was undone: {message}"),
+                None => message,
+            });
+            self.solver.sync(&self.document, &self.waker, self.blocking);
+        }
+    }
+
+    fn poll_loading(&mut self) {
+        let Some(loading) = &self.loading else {
+            return;
+        };
+        let result = match if self.blocking {
+            loading.task.wait()
+        } else {
+            loading.task.poll()
+        } {
+            Poll::Pending => return,
+            Poll::Done(result) => result,
+            Poll::Lost => Err(anyhow::anyhow!(
+                "reading the file crashed (a bug: please report it with the file)"
+            )),
+        };
+        let label = loading.task.label.clone();
+        let generation = loading.generation;
+        self.loading = None;
+        if generation != self.load_generation {
+            return;
+        }
+        match result {
+            Ok(loaded) => {
+                self.end_gesture();
+                let name = loaded.document.mesh_origin.name();
+                let before = std::mem::replace(&mut self.document, loaded.document);
+                // Reopening what is already open changes nothing worth an undo step.
+                if before != self.document {
+                    self.history.record(format!("Open {name}"), before);
+                }
+                self.solver.install(loaded.solved);
+                self.scene_path = loaded.scene_path;
+                self.saved_state = self.history.current_id();
+                self.selection = None;
+            }
+            Err(error) => self.fail(format!("{label} failed: {error:#}")),
+        }
+    }
+
+    /// Opens a mesh (with the 8 surrounding points) or a scene in the background. Unsaved work
+    /// is the caller's to ask about; the current document stays until the new one is ready, and
+    /// opening is undoable.
+    pub fn open(&mut self, path: PathBuf) {
+        self.load_generation += 1;
+        let label = format!("Opening {}", path.display());
+        let task = Task::spawn(label, &self.waker, move || load(&path));
+        self.loading = Some(Loading {
+            task,
+            generation: self.load_generation,
+        });
+        self.poll();
+    }
+
+    pub fn is_loading(&self) -> bool {
+        self.loading.is_some()
+    }
+
+    /// Commits `next` as one undoable edit.
+    fn commit(&mut self, label: String, next: Document) {
+        self.end_gesture();
+        if next == self.document {
+            return;
+        }
+        let before = std::mem::replace(&mut self.document, next);
+        self.history.record(label, before);
+        self.clamp_selection();
+        self.poll();
+    }
+
+    /// The document with its current pose made the rest pose, ready for a structural edit.
+    fn baked(&mut self) -> Option<Document> {
+        self.end_gesture();
+        let mut document = self.document.clone();
+        if document.is_deformed() {
+            let Some(vertices) = self.solver.deformed_vertices(&self.document) else {
+                self.fail("the coordinates are still being computed: try again in a moment");
+                return None;
+            };
+            document.bake(vertices);
+        }
+        Some(document)
+    }
+
+    /// Checks that `document`'s points can carry a deformation before committing it, so a bad
+    /// edit is refused at once instead of undone later.
+    fn check_points(&mut self, document: &Document) -> bool {
+        match ConvexHull::new(&document.rest_points()) {
+            Ok(_) => true,
+            Err(error) => {
+                self.fail(error.to_string());
+                false
+            }
+        }
+    }
+
+    /// Appends a control point at `position` (on the current shape); it becomes the last in
+    /// the partition order. If the mesh is deformed, the current shape becomes the rest shape.
+    pub fn insert_point(&mut self, position: DVec3) {
+        let Some(mut next) = self.baked() else {
+            return;
+        };
+        next.points.push(ControlPoint::at_rest(position));
+        if self.check_points(&next) {
+            let index = next.points.len() - 1;
+            self.commit(format!("Insert point {index}"), next);
+            self.selection = Some(index);
+        }
+    }
+
+    /// Deletes control point `index`; later points move down by one. Bakes like an insertion.
+    pub fn delete_point(&mut self, index: usize) {
+        if index >= self.document.points.len() {
+            return;
+        }
+        let Some(mut next) = self.baked() else {
+            return;
+        };
+        next.points.remove(index);
+        if self.check_points(&next) {
+            self.commit(format!("Delete point {index}"), next);
+            self.selection = None;
+        }
+    }
+
+    /// Moves control point `from` to position `to` of the insertion order (which rebuilds
+    /// partition 1 in the new order). Bakes like an insertion.
+    pub fn reorder_point(&mut self, from: usize, to: usize) {
+        let count = self.document.points.len();
+        if from >= count || to >= count || from == to {
+            return;
+        }
+        let Some(mut next) = self.baked() else {
+            return;
+        };
+        let point = next.points.remove(from);
+        next.points.insert(to, point);
+        self.commit(format!("Move point {from} to place {to}"), next);
+        self.selection = Some(to);
+    }
+
+    /// Drags point `index` to `deformed`. Successive calls form one undo step, closed by
+    /// [`Self::end_gesture`]; the shape follows at the next [`Self::poll`].
+    pub fn set_deformed(&mut self, index: usize, deformed: DVec3) {
+        if index >= self.document.points.len() || !deformed.is_finite() {
+            return;
+        }
+        if self.gesture.is_none() {
+            self.gesture = Some(Gesture {
+                label: format!("Move point {index}"),
+                before: self.document.clone(),
+            });
+        }
+        self.document.points[index].deformed = deformed;
+    }
+
+    /// Closes a drag or numeric edit as one undo step (nothing if nothing changed).
+    pub fn end_gesture(&mut self) {
+        if let Some(gesture) = self.gesture.take()
+            && gesture.before != self.document
+        {
+            self.history.record(gesture.label, gesture.before);
+        }
+    }
+
+    pub fn is_in_gesture(&self) -> bool {
+        self.gesture.is_some()
+    }
+
+    /// Puts point `index` back at its rest position.
+    pub fn reset_point(&mut self, index: usize) {
+        let mut next = self.document.clone();
+        if let Some(point) = next.points.get_mut(index) {
+            point.deformed = point.rest;
+            self.commit(format!("Reset point {index}"), next);
+        }
+    }
+
+    /// Puts every point back at its rest position: the rest mesh again.
+    pub fn reset_all(&mut self) {
+        let mut next = self.document.clone();
+        for point in &mut next.points {
+            point.deformed = point.rest;
+        }
+        self.commit("Reset all points".to_owned(), next);
+    }
+
+    pub fn set_mode(&mut self, mode: HandleMode) {
+        let mut next = self.document.clone();
+        next.mode = mode;
+        self.commit(format!("Handles: {}", mode.name()), next);
+    }
+
+    /// The one-click fix for vertices outside the hull: adds the 8 points around the (current)
+    /// mesh's bounding box, which enclose every vertex.
+    pub fn add_surrounding_points(&mut self) {
+        let Some(mut next) = self.baked() else {
+            return;
+        };
+        let surrounding = next.surrounding_points();
+        next.points.extend(surrounding);
+        if self.check_points(&next) {
+            self.commit("Add 8 surrounding points".to_owned(), next);
+        }
+    }
+
+    pub fn undo(&mut self) {
+        self.end_gesture();
+        if self.history.undo(&mut self.document).is_some() {
+            self.clamp_selection();
+            self.poll();
+        }
+    }
+
+    pub fn redo(&mut self) {
+        self.end_gesture();
+        if self.history.redo(&mut self.document).is_some() {
+            self.clamp_selection();
+            self.poll();
+        }
+    }
+
+    fn clamp_selection(&mut self) {
+        self.selection = self.selection.filter(|&i| i < self.document.points.len());
+    }
+
+    /// Every hit of `ray` with the shape on screen, nearest first.
+    pub fn hits(&mut self, ray: &cagefree_core::ray::Ray) -> Vec<cagefree_core::ray::Hit> {
+        self.solver.hits(&self.document, ray)
+    }
+
+    /// The shape on screen in full precision (eq. 2 of the current pose), e.g. for export.
+    pub fn deformed_mesh(&self) -> Option<Mesh> {
+        Some(Mesh {
+            positions: self.solver.deformed_vertices(&self.document)?,
+            triangles: self.document.mesh.triangles.clone(),
+        })
+    }
+
+    /// Saves the scene to `path` (atomically). A rest mesh that is not exactly a file on disk
+    /// (the embedded teapot, a baked shape) is written next to it as `<scene>.rest.ply`.
+    pub fn save_scene(&mut self, path: &Path) -> anyhow::Result<()> {
+        self.end_gesture();
+        let mesh_path = match &self.document.mesh_origin {
+            MeshOrigin::File(mesh_path) => mesh_path.clone(),
+            MeshOrigin::Unsaved { .. } => {
+                let mesh_path = path.with_extension("rest.ply");
+                cagefree_core::io::write_mesh(&mesh_path, &self.document.mesh, None)?;
+                mesh_path
+            }
+        };
+        let scene = Scene {
+            mesh_path: mesh_path.clone(),
+            handles: self.document.mode,
+            control_points: self.document.points.clone(),
+        };
+        scene.save(path)?;
+        // The rest mesh is now that file; not an edit, so no undo step.
+        self.document.mesh_origin = MeshOrigin::File(mesh_path);
+        self.scene_path = Some(path.to_owned());
+        self.saved_state = self.history.current_id();
+        Ok(())
+    }
+}
+
+/// Reads a mesh (given the 8 surrounding points) or a scene and solves it: everything an open
+/// needs, off the UI thread.
+fn load(path: &Path) -> anyhow::Result<Loaded> {
+    let (document, scene_path) = if is_scene(path) {
+        let scene = Scene::load(path)?;
+        let mesh = Arc::new(read_mesh(&scene.mesh_path)?);
+        let document = Document {
+            mesh,
+            mesh_origin: MeshOrigin::File(scene.mesh_path),
+            points: scene.control_points,
+            mode: scene.handles,
+        };
+        (document, Some(path.to_owned()))
+    } else {
+        let mesh = Arc::new(read_mesh(path)?);
+        let origin = MeshOrigin::File(path.to_owned());
+        (Document::with_surrounding_points(mesh, origin), None)
+    };
+    let solved = Solved::build(Arc::clone(&document.mesh), document.rest_points())?;
+    Ok(Loaded {
+        document,
+        solved,
+        scene_path,
+    })
+}
+
+/// Scenes are JSON; everything else is taken for a mesh.
+pub fn is_scene(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+}

@@ -1,0 +1,207 @@
+//! The side panel: handle mode, the paper's Table 1 columns live, warnings, the control points in
+//! insertion order with numeric editing, and numeric insertion.
+
+use cagefree_core::{HandleMode, PointKind};
+use egui::{DragValue, RichText};
+use glam::DVec3;
+
+use super::editor::Editor;
+
+/// Timings of the last frame, shown so a user can see what dragging costs.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FrameTimes {
+    /// Whole UI frame on the CPU, smoothed.
+    pub frame_ms: f64,
+    /// Eq. 2 and normals of the last pose change.
+    pub pose_ms: f64,
+    /// Vertex upload to the GPU.
+    pub upload_ms: f64,
+}
+
+/// State of the panel's own fields.
+#[derive(Debug, Default)]
+pub struct SidePanel {
+    /// The position typed for a numeric insertion.
+    new_point: [f64; 3],
+}
+
+pub fn side_panel_ui(ui: &mut egui::Ui, editor: &mut Editor, panel: &mut SidePanel, times: FrameTimes) {
+    egui::ScrollArea::vertical().show(ui, |ui| {
+        document_ui(ui, editor);
+        ui.separator();
+        statistics_ui(ui, editor, times);
+        ui.separator();
+        points_ui(ui, editor);
+        ui.separator();
+        insert_ui(ui, editor, panel);
+    });
+}
+
+fn document_ui(ui: &mut egui::Ui, editor: &mut Editor) {
+    let title = editor.document().mesh_origin.name();
+    let unsaved = if editor.has_unsaved_changes() { " •" } else { "" };
+    ui.heading(format!("{title}{unsaved}"));
+    if let Some(path) = editor.scene_path() {
+        ui.weak(format!("scene: {}", path.display()));
+    }
+    if let Some((label, elapsed)) = editor.progress() {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label(format!("{label}… {:.1} s", elapsed.as_secs_f64()));
+        });
+    }
+    ui.horizontal(|ui| {
+        ui.label("Handles:");
+        let current = editor.document().mode;
+        for mode in HandleMode::ALL {
+            if ui.selectable_label(current == mode, mode.name()).clicked() && current != mode {
+                editor.set_mode(mode);
+            }
+        }
+    })
+    .response
+    .on_hover_text(
+        "paper: eq. 2 as written (the mesh near an interior point moves about half as far as \
+         the point). interpolating: the mesh at an interior point follows it exactly.",
+    );
+}
+
+fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {
+    let vertex_count = editor.document().mesh.vertex_count();
+    let point_count = editor.document().points.len();
+    let Some(deformer) = editor.solver().current(editor.document()) else {
+        ui.label(format!("{vertex_count} model points, {point_count} control points"));
+        ui.weak("Coordinates are being computed…");
+        return;
+    };
+    let timings = deformer.timings();
+    let interior = deformer.interior_count();
+    let convexes = deformer.convex_count();
+    let outside = deformer.outside_count();
+    let memory_mib = deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0);
+    egui::Grid::new("table 1").num_columns(2).striped(true).show(ui, |ui| {
+        let mut row = |name: &str, value: String| {
+            ui.label(name);
+            ui.monospace(value);
+            ui.end_row();
+        };
+        row("Model points", vertex_count.to_string());
+        row("|Q|", point_count.to_string());
+        row("Interior Q", interior.to_string());
+        row("Convexes", convexes.to_string());
+        row("Connectivity (ms)", format!("{:.3}", timings.connectivity_ms));
+        row("GBC (ms)", format!("{:.1}", timings.gbc_ms));
+        row("Coordinates (MiB)", format!("{memory_mib:.1}"));
+        row("Frame (ms)", format!("{:.1}", times.frame_ms));
+        row("Eq. 2 + normals (ms)", format!("{:.1}", times.pose_ms));
+        row("Upload (ms)", format!("{:.1}", times.upload_ms));
+    });
+    if outside > 0 {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            format!(
+                "Warning: {outside} vertices lie outside the hull of the control points: they follow \
+                 a continuous extension, not the paper's coordinates."
+            ),
+        );
+        if ui
+            .button("Add 8 surrounding points")
+            .on_hover_text("Adds the corners of the mesh's bounding box, grown by a margin")
+            .clicked()
+        {
+            editor.add_surrounding_points();
+        }
+    }
+}
+
+fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
+    ui.horizontal(|ui| {
+        ui.strong("Control points");
+        ui.weak("(insertion order = partition order)");
+    });
+    let kinds: Vec<Option<PointKind>> = {
+        let deformer = editor.solver().current(editor.document());
+        (0..editor.document().points.len())
+            .map(|i| deformer.map(|d| d.point_kind(i)))
+            .collect()
+    };
+    let count = kinds.len();
+    for (index, kind) in kinds.into_iter().enumerate() {
+        let point = editor.document().points[index];
+        let moved = point.deformed != point.rest;
+        ui.horizontal(|ui| {
+            let kind_name = match kind {
+                Some(PointKind::Hull) => "hull",
+                Some(PointKind::Interior) => "interior",
+                None => "…",
+            };
+            let text = format!("{index:>2}  {kind_name}{}", if moved { "  moved" } else { "" });
+            let selected = editor.selection() == Some(index);
+            if ui.selectable_label(selected, RichText::new(text).monospace()).clicked() {
+                editor.select(if selected { None } else { Some(index) });
+            }
+            if ui.add_enabled(index > 0, egui::Button::new("Up").small()).on_hover_text("Earlier in the partition order").clicked() {
+                editor.reorder_point(index, index - 1);
+            }
+            if ui.add_enabled(index + 1 < count, egui::Button::new("Down").small()).on_hover_text("Later in the partition order").clicked() {
+                editor.reorder_point(index, index + 1);
+            }
+            if ui.add_enabled(moved, egui::Button::new("Reset").small()).clicked() {
+                editor.reset_point(index);
+            }
+            if ui.small_button("Delete").clicked() {
+                editor.delete_point(index);
+            }
+        });
+        if editor.selection() == Some(index) {
+            selected_point_ui(ui, editor, index);
+        }
+    }
+    ui.horizontal(|ui| {
+        if ui.button("Reset all").clicked() {
+            editor.reset_all();
+        }
+    });
+}
+
+/// Numeric editing of the selected point's position (one undo step per edit).
+fn selected_point_ui(ui: &mut egui::Ui, editor: &mut Editor, index: usize) {
+    let point = editor.document().points[index];
+    let speed = editor
+        .document()
+        .mesh
+        .bounds()
+        .map_or(0.01, |(lo, hi)| 0.002 * lo.distance(hi));
+    ui.indent("selected point", |ui| {
+        let mut deformed = point.deformed.to_array();
+        let mut changed = false;
+        ui.horizontal(|ui| {
+            ui.label("position");
+            for (axis, value) in ["x", "y", "z"].iter().zip(&mut deformed) {
+                changed |= ui
+                    .add(DragValue::new(value).speed(speed).prefix(format!("{axis} ")))
+                    .changed();
+            }
+        });
+        if changed {
+            editor.set_deformed(index, DVec3::from_array(deformed));
+        }
+        ui.weak(format!(
+            "rest ({:.4}, {:.4}, {:.4})",
+            point.rest.x, point.rest.y, point.rest.z
+        ));
+    });
+}
+
+fn insert_ui(ui: &mut egui::Ui, editor: &mut Editor, panel: &mut SidePanel) {
+    ui.strong("Insert a point at");
+    ui.horizontal(|ui| {
+        for (axis, value) in ["x", "y", "z"].iter().zip(&mut panel.new_point) {
+            ui.add(DragValue::new(value).speed(0.01).prefix(format!("{axis} ")));
+        }
+        if ui.button("Insert").clicked() {
+            editor.insert_point(DVec3::from_array(panel.new_point));
+        }
+    });
+    ui.weak("Or click the mesh (Shift: inside it).");
+}

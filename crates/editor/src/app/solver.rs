@@ -1,0 +1,386 @@
+//! Keeps a [`Deformer`] in step with the document and turns the document's pose into the shape
+//! on screen.
+//!
+//! The document is the truth; the deformer is derived from its rest state (mesh and rest
+//! points). After an edit, [`Solver::sync`] brings the deformer up to date: an interior point
+//! inserted at rest is done in place (the core only splits the cells around it, well within a
+//! frame); anything else (a hull change, a deletion, a bake, an undo) goes to a worker thread.
+//! A result is used only while it still matches the document; one that arrives for a state
+//! that has changed meanwhile is never shown, only reused as the starting point of the next job.
+
+use std::sync::Arc;
+
+use cagefree_core::bvh::Bvh;
+use cagefree_core::normals::VertexNormals;
+use cagefree_core::ray::Ray;
+use cagefree_core::{CageError, Deformer, Mesh};
+use glam::{DVec3, Vec3};
+
+use super::background::{Poll, Task, Waker};
+use super::document::Document;
+
+/// A deformer for one rest state, with the ray-casting hierarchy over its mesh.
+#[derive(Debug)]
+pub struct Solved {
+    pub mesh: Arc<Mesh>,
+    pub rest: Vec<DVec3>,
+    pub deformer: Deformer,
+    pub bvh: Bvh,
+}
+
+impl Solved {
+    pub fn matches(&self, document: &Document) -> bool {
+        Arc::ptr_eq(&self.mesh, &document.mesh)
+            && self.rest.len() == document.points.len()
+            && self.rest.iter().zip(&document.points).all(|(a, b)| *a == b.rest)
+    }
+
+    /// Builds everything from scratch.
+    pub fn build(mesh: Arc<Mesh>, rest: Vec<DVec3>) -> Result<Self, CageError> {
+        let deformer = Deformer::new(&mesh.positions, &rest)?;
+        let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+        Ok(Self {
+            mesh,
+            rest,
+            deformer,
+            bvh,
+        })
+    }
+}
+
+/// A failed solve hands its starting point back, so the state before the edit stays usable.
+pub type SolveFailure = (CageError, Option<Solved>);
+
+/// Brings `base` (solved for some other state, or nothing) to the rest state `mesh` + `rest`,
+/// incrementally where the difference is one appended or one removed point.
+fn solve(base: Option<Solved>, mesh: Arc<Mesh>, rest: Vec<DVec3>) -> Result<Solved, SolveFailure> {
+    let Some(mut base) = base else {
+        return Solved::build(mesh, rest).map_err(|e| (e, None));
+    };
+    if !Arc::ptr_eq(&base.mesh, &mesh) {
+        if base.mesh.triangles != mesh.triangles {
+            return Solved::build(mesh, rest).map_err(|e| (e, Some(base)));
+        }
+        // A bake: same triangles, new rest positions. The hierarchy only needs new boxes.
+        return match Deformer::new(&mesh.positions, &rest) {
+            Ok(deformer) => {
+                base.bvh.refit(&mesh.positions, &mesh.triangles);
+                Ok(Solved {
+                    mesh,
+                    rest,
+                    deformer,
+                    bvh: base.bvh,
+                })
+            }
+            Err(e) => Err((e, Some(base))),
+        };
+    }
+    let edit = if rest.len() == base.rest.len() + 1 && rest[..base.rest.len()] == base.rest[..] {
+        base.deformer.insert_point(rest[base.rest.len()])
+    } else if let Some(index) = removed_index(&base.rest, &rest) {
+        base.deformer.remove_point(index)
+    } else {
+        Deformer::new(&mesh.positions, &rest).map(|deformer| {
+            base.deformer = deformer;
+            cagefree_core::Change {
+                hull_changed: true,
+                cells: Default::default(),
+                vertices: cagefree_core::ChangedVertices::All,
+            }
+        })
+    };
+    match edit {
+        Ok(_) => {
+            base.rest = rest;
+            Ok(base)
+        }
+        Err(e) => Err((e, Some(base))),
+    }
+}
+
+/// The index whose removal turns `before` into `after`, if that is all that changed.
+fn removed_index(before: &[DVec3], after: &[DVec3]) -> Option<usize> {
+    if before.len() != after.len() + 1 {
+        return None;
+    }
+    let index = before
+        .iter()
+        .zip(after)
+        .position(|(a, b)| a != b)
+        .unwrap_or(after.len());
+    (before[index + 1..] == after[index..]).then_some(index)
+}
+
+/// What the shape on screen was computed from, to skip eq. 2 when nothing moved.
+#[derive(Clone, Debug, PartialEq)]
+struct PoseKey {
+    solve_serial: u64,
+    deformed: Vec<DVec3>,
+    mode: cagefree_core::HandleMode,
+}
+
+/// The deformed mesh as drawn: f32 positions and normals, with counters the viewport compares
+/// to know what to upload.
+#[derive(Debug, Default)]
+pub struct Shape {
+    pub positions: Vec<Vec3>,
+    pub normals: Vec<Vec3>,
+    pub triangles: Arc<Vec<[u32; 3]>>,
+    /// Bumped when the triangles (and so the vertex count) change: upload the whole mesh.
+    pub topology_revision: u64,
+    /// Bumped whenever positions change: upload the vertices.
+    pub vertices_revision: u64,
+    vertex_normals: VertexNormals,
+}
+
+#[derive(Debug)]
+struct Job {
+    task: Task<Result<Solved, SolveFailure>>,
+    mesh: Arc<Mesh>,
+    rest: Vec<DVec3>,
+}
+
+/// What [`Solver::sync`] found.
+#[derive(Debug)]
+pub enum SyncStatus {
+    /// The shape on screen is the document's.
+    Ready,
+    /// Waiting for a worker.
+    Busy,
+    /// The document's rest state cannot be solved; the caller should go back to the last good
+    /// state. Says why.
+    Failed(String),
+}
+
+#[derive(Debug, Default)]
+pub struct Solver {
+    solved: Option<Solved>,
+    /// Counts installed solves, so the pose key notices a new deformer.
+    solve_serial: u64,
+    job: Option<Job>,
+    shape: Shape,
+    shown: Option<PoseKey>,
+    /// Positions the hierarchy was last refitted to, and the vertices revision they came from.
+    picking_positions: Vec<DVec3>,
+    picking_revision: Option<u64>,
+    /// The rest state a worker last failed to solve, so it is not retried every frame.
+    failed: Option<(Arc<Mesh>, Vec<DVec3>)>,
+    /// Milliseconds of CPU work in the last shape update (eq. 2 and normals).
+    pub last_pose_ms: f64,
+}
+
+impl Solver {
+    /// The deformer, if it is the one for `document`.
+    pub fn current(&self, document: &Document) -> Option<&Deformer> {
+        self.solved
+            .as_ref()
+            .filter(|s| s.matches(document))
+            .map(|s| &s.deformer)
+    }
+
+    /// Changes whenever a different deformer is installed, e.g. to refresh a heatmap.
+    pub fn solve_serial(&self) -> u64 {
+        self.solve_serial
+    }
+
+    pub fn shape(&self) -> &Shape {
+        &self.shape
+    }
+
+    pub fn busy_label(&self) -> Option<(&str, std::time::Duration)> {
+        self.job
+            .as_ref()
+            .map(|job| (job.task.label.as_str(), job.task.elapsed()))
+    }
+
+    /// Replaces everything with a solve made elsewhere (a freshly opened file).
+    pub fn install(&mut self, solved: Solved) {
+        self.solved = Some(solved);
+        self.solve_serial += 1;
+    }
+
+    /// Brings the deformer and the shape up to date with `document`, starting a worker if
+    /// needed; `wait` blocks until any worker is done (tests, scripts).
+    pub fn sync(&mut self, document: &Document, waker: &Waker, wait: bool) -> SyncStatus {
+        loop {
+            if let Some(failure) = self.collect(document, wait) {
+                return SyncStatus::Failed(failure);
+            }
+            if self.current(document).is_some() {
+                self.update_shape(document);
+                return SyncStatus::Ready;
+            }
+            if self.job.is_some() {
+                return SyncStatus::Busy;
+            }
+            if self.failed.as_ref().is_some_and(|(mesh, rest)| {
+                Arc::ptr_eq(mesh, &document.mesh) && *rest == document.rest_points()
+            }) {
+                return SyncStatus::Busy;
+            }
+            if let Some(failure) = self.start(document, waker) {
+                return SyncStatus::Failed(failure);
+            }
+            if !wait && self.job.is_some() {
+                return SyncStatus::Busy;
+            }
+        }
+    }
+
+    /// Takes a finished worker's result. Returns its error if it was for the current state.
+    fn collect(&mut self, document: &Document, wait: bool) -> Option<String> {
+        let job = self.job.as_ref()?;
+        let result = match if wait { job.task.wait() } else { job.task.poll() } {
+            Poll::Pending => return None,
+            Poll::Done(result) => result.map_err(|(error, base)| (error.to_string(), base)),
+            Poll::Lost => Err((
+                "the coordinate computation crashed (a bug: please report it with the scene)"
+                    .to_owned(),
+                None,
+            )),
+        };
+        let job = self.job.take()?;
+        let for_current_state =
+            Arc::ptr_eq(&job.mesh, &document.mesh) && job.rest == document.rest_points();
+        if result.is_err() {
+            self.failed = Some((Arc::clone(&job.mesh), job.rest.clone()));
+        }
+        let (solved, error) = match result {
+            Ok(solved) => (Some(solved), None),
+            Err((error, base)) => (base, Some(error)),
+        };
+        // A stale result never replaces a deformer that is already right for the document.
+        if let Some(solved) = solved
+            && self.current(document).is_none()
+        {
+            self.install(solved);
+        }
+        error.filter(|_| for_current_state)
+    }
+
+    /// Solves in place when that is quick, otherwise starts a worker. Returns an error only for
+    /// an in-place solve.
+    fn start(&mut self, document: &Document, waker: &Waker) -> Option<String> {
+        let rest = document.rest_points();
+        if let Some(solved) = &mut self.solved
+            && Arc::ptr_eq(&solved.mesh, &document.mesh)
+            && rest.len() == solved.rest.len() + 1
+            && rest[..solved.rest.len()] == solved.rest[..]
+            && solved
+                .deformer
+                .hull()
+                .strictly_contains(solved.deformer.points(), rest[solved.rest.len()])
+        {
+            return match solved.deformer.insert_point(rest[solved.rest.len()]) {
+                Ok(_) => {
+                    solved.rest = rest;
+                    self.solve_serial += 1;
+                    None
+                }
+                Err(error) => Some(error.to_string()),
+            };
+        }
+        let base = self.solved.take();
+        let mesh = Arc::clone(&document.mesh);
+        let label = if base.as_ref().is_some_and(|b| Arc::ptr_eq(&b.mesh, &mesh)) {
+            "Updating coordinates".to_owned()
+        } else {
+            format!("Coordinates of {} vertices", mesh.vertex_count())
+        };
+        let job_mesh = Arc::clone(&mesh);
+        let job_rest = rest.clone();
+        self.job = Some(Job {
+            task: Task::spawn(label, waker, move || solve(base, job_mesh, job_rest)),
+            mesh,
+            rest,
+        });
+        None
+    }
+
+    /// Eq. 2 and normals for the document's pose, skipped when nothing moved.
+    fn update_shape(&mut self, document: &Document) {
+        let key = PoseKey {
+            solve_serial: self.solve_serial,
+            deformed: document.deformed_points(),
+            mode: document.mode,
+        };
+        if self.shown.as_ref() == Some(&key) {
+            return;
+        }
+        let Some(solved) = self.solved.as_ref() else {
+            return;
+        };
+        let start = std::time::Instant::now();
+        let shape = &mut self.shape;
+        let vertex_count = solved.mesh.vertex_count();
+        if shape.triangles.as_slice() != solved.mesh.triangles.as_slice()
+            || shape.positions.len() != vertex_count
+        {
+            shape.triangles = Arc::new(solved.mesh.triangles.clone());
+            shape.vertex_normals = VertexNormals::new(&solved.mesh.triangles, vertex_count);
+            shape.positions = vec![Vec3::ZERO; vertex_count];
+            shape.normals = vec![Vec3::Z; vertex_count];
+            shape.topology_revision += 1;
+        }
+        // The points match the deformer (checked by `current`), so this cannot fail.
+        if solved
+            .deformer
+            .deform_into(&key.deformed, key.mode, &mut shape.positions)
+            .is_ok()
+        {
+            shape
+                .vertex_normals
+                .compute(&shape.positions, &mut shape.normals);
+            shape.vertices_revision += 1;
+            self.shown = Some(key);
+        }
+        self.last_pose_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// Eq. 2 in full precision for the document's pose: the mesh a bake or an export gets.
+    pub fn deformed_vertices(&self, document: &Document) -> Option<Vec<DVec3>> {
+        self.current(document)?
+            .deform(&document.deformed_points(), document.mode)
+            .ok()
+    }
+
+    /// Every hit of `ray` with the shape on screen, nearest first. Refits the hierarchy to the
+    /// current shape first if it moved since the last pick.
+    pub fn hits(&mut self, document: &Document, ray: &Ray) -> Vec<cagefree_core::ray::Hit> {
+        let Some(solved) = self.solved.as_mut().filter(|s| s.matches(document)) else {
+            return Vec::new();
+        };
+        if self.picking_revision != Some(self.shape.vertices_revision) {
+            self.picking_positions.clear();
+            self.picking_positions
+                .extend(self.shape.positions.iter().map(|p| p.as_dvec3()));
+            solved
+                .bvh
+                .refit(&self.picking_positions, &solved.mesh.triangles);
+            self.picking_revision = Some(self.shape.vertices_revision);
+        }
+        solved
+            .bvh
+            .hits(&self.picking_positions, &solved.mesh.triangles, ray)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn removed_index_finds_the_one_missing_point() {
+        let points: Vec<DVec3> = (0..5).map(|i| DVec3::splat(i as f64)).collect();
+        for index in 0..5 {
+            let mut after = points.clone();
+            after.remove(index);
+            assert_eq!(removed_index(&points, &after), Some(index));
+        }
+        let mut moved = points.clone();
+        moved.remove(1);
+        moved[2] = DVec3::splat(9.0);
+        assert_eq!(removed_index(&points, &moved), None);
+        assert_eq!(removed_index(&points, &points), None);
+    }
+}

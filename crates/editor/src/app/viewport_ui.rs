@@ -1,0 +1,481 @@
+//! The 3D view: camera navigation, hovering, inserting points on the surface, dragging them,
+//! the context menu, and handing the shape to the renderer.
+
+use cagefree_core::PointKind;
+use egui::{PointerButton, Rect, Sense};
+use glam::{DVec3, Vec2, Vec3};
+
+use super::camera_control::{orbit, pan, scroll_zoom_factor, world_per_pt, zoom};
+use super::editor::Editor;
+use super::picking::{insertion_point, marker_under, ray_through};
+use super::view_settings::ViewSettings;
+use crate::render::{
+    BoundingSphere, Heatmap, Marker, MarkerKind, OrbitCamera, RenderOptions, SceneGeometry,
+    ViewportCallback, ViewportRenderer,
+};
+
+/// A control point being dragged.
+#[derive(Clone, Copy, Debug)]
+struct PointDrag {
+    index: usize,
+    /// From the cursor's ray hit on the drag plane to the point, so it does not jump to the
+    /// cursor when grabbed off-centre.
+    grab_offset: Vec3,
+}
+
+/// What the renderer last received, to upload only what changed.
+#[derive(Debug, Default, PartialEq)]
+struct Uploaded {
+    topology_revision: Option<u64>,
+    vertices_revision: Option<u64>,
+    heatmap: Option<HeatmapKey>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+struct HeatmapKey {
+    point: usize,
+    solve_serial: u64,
+}
+
+/// Per-vertex values of the heatmap on screen.
+#[derive(Debug)]
+struct HeatmapValues {
+    key: HeatmapKey,
+    values: Vec<f32>,
+    value_range: [f32; 2],
+    label: String,
+}
+
+/// The view's own state: camera, what is hovered or dragged, what was uploaded.
+#[derive(Debug)]
+pub struct Viewport {
+    pub camera: OrbitCamera,
+    /// Frame everything at the next frame (start, a newly opened mesh, F/Home).
+    pub frame_requested: bool,
+    hovered: Option<usize>,
+    drag: Option<PointDrag>,
+    /// The point the open context menu is about (`None`: the menu is about the view).
+    context_point: Option<usize>,
+    uploaded: Uploaded,
+    heatmap: Option<HeatmapValues>,
+    framed_topology: Option<u64>,
+    /// Where the view was on screen at the last frame, in points.
+    rect: Rect,
+    /// Size of the view in points at the last frame, for framing from the keyboard.
+    pub size_pt: Vec2,
+    /// Milliseconds spent uploading to the GPU in the last frame.
+    pub last_upload_ms: f64,
+}
+
+impl Default for Viewport {
+    fn default() -> Self {
+        Self {
+            camera: OrbitCamera::default(),
+            frame_requested: true,
+            hovered: None,
+            drag: None,
+            context_point: None,
+            uploaded: Uploaded::default(),
+            heatmap: None,
+            framed_topology: None,
+            rect: Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
+            size_pt: Vec2::new(800.0, 600.0),
+            last_upload_ms: 0.0,
+        }
+    }
+}
+
+impl Viewport {
+    pub fn hovered(&self) -> Option<usize> {
+        self.hovered
+    }
+
+    pub fn rect(&self) -> Rect {
+        self.rect
+    }
+
+    /// Where `point` appears on screen, in points; `None` behind the eye.
+    pub fn screen_position(&self, point: Vec3) -> Option<egui::Pos2> {
+        let at = self.camera.pixel_from_world(point, self.size_pt)?;
+        Some(self.rect.min + egui::vec2(at.x, at.y))
+    }
+
+    /// Fits the camera around the shape and the control points.
+    pub fn frame_all(&mut self, editor: &Editor) {
+        let points: Vec<Vec3> = editor
+            .document()
+            .points
+            .iter()
+            .map(|p| p.deformed.as_vec3())
+            .collect();
+        let sphere = match (
+            BoundingSphere::around(&editor.solver().shape().positions),
+            BoundingSphere::around(&points),
+        ) {
+            (Some(mesh), Some(points)) => mesh.union(points),
+            (mesh, points) => match mesh.or(points) {
+                Some(sphere) => sphere,
+                None => return,
+            },
+        };
+        self.camera.frame(sphere, self.size_pt.x / self.size_pt.y.max(1.0));
+    }
+
+    /// The heatmap of `point`'s coordinate, recomputed when the point or the deformer changes.
+    fn refresh_heatmap(&mut self, editor: &Editor, point: Option<usize>) {
+        let key = point.map(|point| HeatmapKey {
+            point,
+            solve_serial: editor.solver().solve_serial(),
+        });
+        if self.heatmap.as_ref().map(|h| &h.key) == key.as_ref() {
+            return;
+        }
+        self.heatmap = key.and_then(|key| {
+            let deformer = editor.solver().current(editor.document())?;
+            if key.point >= deformer.points().len() {
+                return None;
+            }
+            let values: Vec<f32> = deformer
+                .coordinates()
+                .column(key.point)
+                .into_iter()
+                .map(|alpha| alpha as f32)
+                .collect();
+            let max = values.iter().copied().fold(0.0_f32, f32::max);
+            Some(HeatmapValues {
+                label: format!("coordinate of point {}", key.point),
+                key,
+                values,
+                value_range: [0.0, if max > 0.0 { max } else { 1.0 }],
+            })
+        });
+    }
+
+    /// The heatmap values of the point shown, for export.
+    pub fn heatmap_values(&self) -> Option<(&[f32], [f32; 2], usize)> {
+        self.heatmap
+            .as_ref()
+            .map(|h| (h.values.as_slice(), h.value_range, h.key.point))
+    }
+}
+
+/// Markers for the document's points: kind from the deformer, selection and hover on top.
+fn markers(editor: &Editor, hovered: Option<usize>) -> Vec<Marker> {
+    let deformer = editor.solver().current(editor.document());
+    editor
+        .document()
+        .points
+        .iter()
+        .enumerate()
+        .map(|(index, point)| Marker {
+            position: point.deformed.as_vec3(),
+            kind: if editor.selection() == Some(index) {
+                MarkerKind::Selected
+            } else if hovered == Some(index) {
+                MarkerKind::Hovered
+            } else {
+                match deformer.map(|d| d.point_kind(index)) {
+                    Some(PointKind::Interior) => MarkerKind::Interior,
+                    _ => MarkerKind::Hull,
+                }
+            },
+            label: index as u32,
+        })
+        .collect()
+}
+
+/// Shows the 3D view in the remaining space of `ui` and handles its input.
+pub fn viewport_ui(
+    ui: &mut egui::Ui,
+    editor: &mut Editor,
+    viewport: &mut Viewport,
+    settings: &ViewSettings,
+    render_state: Option<&egui_wgpu::RenderState>,
+) {
+    let rect = ui.available_rect_before_wrap();
+    let response = ui.allocate_rect(rect, Sense::click_and_drag());
+    viewport.rect = rect;
+    viewport.size_pt = Vec2::new(rect.width(), rect.height());
+    let topology = editor.solver().shape().topology_revision;
+    if viewport.framed_topology != Some(topology) && !editor.solver().shape().positions.is_empty()
+    {
+        viewport.framed_topology = Some(topology);
+        viewport.frame_requested = true;
+    }
+    if std::mem::take(&mut viewport.frame_requested) {
+        viewport.frame_all(editor);
+    }
+    handle_input(ui, &response, rect, editor, viewport);
+    // A drag moved a point: eq. 2 runs now, so the mesh follows in this very frame.
+    editor.poll();
+
+    let heatmap_point = settings
+        .heatmap
+        .then(|| editor.selection().or(viewport.hovered))
+        .flatten();
+    viewport.refresh_heatmap(editor, heatmap_point);
+    let markers = markers(editor, viewport.hovered);
+    let deformer = editor.solver().current(editor.document());
+    let (hull_triangles, partition_edges) = match deformer {
+        Some(d) if settings.partitions => (d.hull_triangles().to_vec(), d.partition_edges()),
+        _ => (Vec::new(), Vec::new()),
+    };
+    let shape = editor.solver().shape();
+    let geometry = SceneGeometry {
+        positions: &shape.positions,
+        normals: &shape.normals,
+        triangles: &shape.triangles,
+        control_points: &markers,
+        hull_triangles: &hull_triangles,
+        partition_edges: &partition_edges,
+        heatmap: viewport.heatmap.as_ref().map(|h| Heatmap {
+            values: &h.values,
+            value_range: h.value_range,
+            label: &h.label,
+        }),
+    };
+    let mut options = RenderOptions::new([1, 1], viewport.camera);
+    options.wireframe = settings.wireframe;
+    options.partitions = settings.partitions;
+    options.marker_labels = settings.labels;
+    options.antialiasing = crate::render::Antialiasing::Msaa4x;
+    let painter = ui.painter_at(rect);
+    let mut render_error = None;
+    match render_state {
+        Some(render_state) => {
+            let start = std::time::Instant::now();
+            let heatmap_key = viewport.heatmap.as_ref().map(|h| h.key.clone());
+            let uploaded = &mut viewport.uploaded;
+            if let Some(Err(error)) = ViewportRenderer::update(render_state, |renderer, device, queue| {
+                upload(renderer, device, queue, &geometry, uploaded, shape, heatmap_key)
+            }) {
+                render_error = Some(format!("The 3D view cannot show this scene: {error}"));
+            }
+            viewport.last_upload_ms = start.elapsed().as_secs_f64() * 1e3;
+            painter.add(ViewportCallback::paint_callback(
+                rect,
+                ui.ctx().pixels_per_point(),
+                options,
+            ));
+            if let Some(error) = ViewportRenderer::take_error(render_state) {
+                render_error = Some(format!("The 3D view failed: {error}"));
+            }
+        }
+        None => {
+            painter.text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "No GPU renderer: the 3D view is off (editing still works)",
+                egui::FontId::proportional(14.0),
+                ui.visuals().weak_text_color(),
+            );
+        }
+    }
+    crate::render::overlay::paint_overlay(&painter, rect, &geometry, &options);
+    if let Some(message) = render_error {
+        editor.fail(message);
+    }
+}
+
+/// Sends the renderer what changed since the last frame.
+fn upload(
+    renderer: &mut crate::render::SceneRenderer,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    geometry: &SceneGeometry<'_>,
+    uploaded: &mut Uploaded,
+    shape: &super::solver::Shape,
+    heatmap_key: Option<HeatmapKey>,
+) -> Result<(), crate::render::RenderError> {
+    if uploaded.topology_revision != Some(shape.topology_revision) {
+        renderer.set_mesh(device, queue, geometry.positions, geometry.normals, geometry.triangles)?;
+        uploaded.topology_revision = Some(shape.topology_revision);
+        uploaded.vertices_revision = Some(shape.vertices_revision);
+        uploaded.heatmap = None;
+    } else if uploaded.vertices_revision != Some(shape.vertices_revision) {
+        renderer.update_vertices(device, queue, geometry.positions, geometry.normals)?;
+        uploaded.vertices_revision = Some(shape.vertices_revision);
+    }
+    if uploaded.heatmap != heatmap_key {
+        renderer.set_heatmap(device, queue, geometry.heatmap.as_ref())?;
+        uploaded.heatmap = heatmap_key;
+    }
+    renderer.set_control_points(
+        device,
+        queue,
+        geometry.control_points,
+        geometry.hull_triangles,
+        geometry.partition_edges,
+    )
+}
+
+fn handle_input(
+    ui: &egui::Ui,
+    response: &egui::Response,
+    rect: Rect,
+    editor: &mut Editor,
+    viewport: &mut Viewport,
+) {
+    let size_pt = viewport.size_pt;
+    let to_view = |pos: egui::Pos2| Vec2::new(pos.x - rect.min.x, pos.y - rect.min.y);
+    let (modifiers, pointer_delta, scroll, pinch) = ui.input(|i| {
+        (
+            i.modifiers,
+            i.pointer.delta(),
+            i.smooth_scroll_delta,
+            i.zoom_delta(),
+        )
+    });
+    let pointer = response.hover_pos().map(to_view);
+
+    if viewport.drag.is_none() && !response.dragged() {
+        viewport.hovered = pointer.and_then(|pointer| {
+            let positions = editor.document().points.iter().map(|p| p.deformed.as_vec3());
+            marker_under(&viewport.camera, size_pt, pointer, positions)
+        });
+    }
+
+    if response.hovered() {
+        if scroll.y != 0.0 {
+            zoom(&mut viewport.camera, scroll_zoom_factor(scroll.y));
+        }
+        if pinch != 1.0 {
+            zoom(&mut viewport.camera, pinch);
+        }
+    }
+
+    let delta = Vec2::new(pointer_delta.x, pointer_delta.y);
+    if response.drag_started_by(PointerButton::Primary)
+        && let Some(index) = viewport.hovered
+    {
+        let origin = ui
+            .input(|i| i.pointer.press_origin())
+            .map_or(pointer.unwrap_or_default(), to_view);
+        let position = editor.document().points[index].deformed.as_vec3();
+        let on_plane = drag_plane_hit(&viewport.camera, size_pt, origin, position);
+        viewport.drag = Some(PointDrag {
+            index,
+            grab_offset: on_plane.map_or(Vec3::ZERO, |hit| position - hit),
+        });
+        editor.select(Some(index));
+    }
+    if let Some(drag) = viewport.drag {
+        if response.dragged_by(PointerButton::Primary) {
+            if let Some(pointer) = ui.input(|i| i.pointer.latest_pos()).map(to_view) {
+                drag_point(editor, viewport, drag, pointer, delta, modifiers.shift);
+            }
+        } else {
+            viewport.drag = None;
+            editor.end_gesture();
+        }
+    } else if response.dragged_by(PointerButton::Primary)
+        || (response.dragged_by(PointerButton::Middle) && !modifiers.shift)
+    {
+        orbit(&mut viewport.camera, delta);
+    } else if response.dragged_by(PointerButton::Secondary)
+        || (response.dragged_by(PointerButton::Middle) && modifiers.shift)
+    {
+        pan(&mut viewport.camera, delta, size_pt.y);
+    }
+
+    if response.clicked_by(PointerButton::Primary)
+        && let Some(pointer) = pointer
+    {
+        click(editor, viewport, pointer, modifiers.shift);
+    }
+    if response.secondary_clicked() {
+        viewport.context_point = viewport.hovered.or(editor.selection());
+    }
+    response.context_menu(|ui| context_menu_ui(ui, editor, viewport));
+}
+
+/// A click selects the point under the cursor, or inserts one on the surface (with Shift, in
+/// the middle of the model's thickness), or clears the selection on empty space.
+fn click(editor: &mut Editor, viewport: &mut Viewport, pointer: Vec2, through_thickness: bool) {
+    if let Some(index) = viewport.hovered {
+        editor.select(Some(index));
+        return;
+    }
+    let ray = ray_through(&viewport.camera, viewport.size_pt, pointer);
+    let hits = editor.hits(&ray);
+    let tolerance = editor
+        .document()
+        .mesh
+        .bounds()
+        .map_or(1e-9, |(lo, hi)| 1e-7 * lo.distance(hi));
+    match insertion_point(&hits, &ray, through_thickness, tolerance) {
+        Some(position) => editor.insert_point(position),
+        None => editor.select(None),
+    }
+}
+
+/// Where the ray through `pointer` meets the plane through `point` facing the camera.
+fn drag_plane_hit(camera: &OrbitCamera, size_pt: Vec2, pointer: Vec2, point: Vec3) -> Option<Vec3> {
+    let ray = camera.ray_through_pixel(pointer, size_pt);
+    let normal = camera.rotation() * Vec3::NEG_Z;
+    let denominator = ray.direction.dot(normal);
+    if denominator.abs() < 1e-6 {
+        return None;
+    }
+    let t = (point - ray.origin).dot(normal) / denominator;
+    (t > 0.0).then(|| ray.origin + t * ray.direction)
+}
+
+/// Moves the dragged point: in the view plane under the cursor, or with `along_view` towards
+/// (drag down) or away from (drag up) the eye.
+fn drag_point(
+    editor: &mut Editor,
+    viewport: &Viewport,
+    drag: PointDrag,
+    pointer: Vec2,
+    delta: Vec2,
+    along_view: bool,
+) {
+    let Some(current) = editor.document().points.get(drag.index).map(|p| p.deformed) else {
+        return;
+    };
+    let camera = &viewport.camera;
+    let current_f32 = current.as_vec3();
+    let next: DVec3 = if along_view {
+        let forward = camera.rotation() * Vec3::NEG_Z;
+        let depth = (current_f32 - camera.eye()).dot(forward).max(camera.distance * 0.01);
+        let scale = world_per_pt(camera, viewport.size_pt.y, depth);
+        current + (forward * (-delta.y * scale)).as_dvec3()
+    } else {
+        match drag_plane_hit(camera, viewport.size_pt, pointer, current_f32) {
+            Some(hit) => (hit + drag.grab_offset).as_dvec3(),
+            None => return,
+        }
+    };
+    editor.set_deformed(drag.index, next);
+}
+
+fn context_menu_ui(ui: &mut egui::Ui, editor: &mut Editor, viewport: &mut Viewport) {
+    if let Some(index) = viewport
+        .context_point
+        .filter(|&i| i < editor.document().points.len())
+    {
+        ui.label(format!("Point {index}"));
+        if ui.button("Select").clicked() {
+            editor.select(Some(index));
+            ui.close();
+        }
+        if ui.button("Reset to rest position").clicked() {
+            editor.reset_point(index);
+            ui.close();
+        }
+        if ui.button("Delete").clicked() {
+            editor.delete_point(index);
+            ui.close();
+        }
+        ui.separator();
+    }
+    if ui.button("Frame all (F)").clicked() {
+        viewport.frame_requested = true;
+        ui.close();
+    }
+    if ui.button("Reset all points").clicked() {
+        editor.reset_all();
+        ui.close();
+    }
+}
