@@ -102,7 +102,8 @@ impl Bvh {
         });
         let extent = centroid_max - centroid_min;
         // All centroids in one spot (or non-finite) cannot be split; keep them in one leaf.
-        if triangles.len() <= MAX_LEAF_TRIANGLES || !(extent.max_element() > 0.0) {
+        let splittable = extent.max_element() > 0.0;
+        if triangles.len() <= MAX_LEAF_TRIANGLES || !splittable {
             return index;
         }
         let axis = extent.max_position();

@@ -86,7 +86,10 @@ mod tests {
         let before = camera.pixel_from_world(anchor, size).unwrap();
         pan(&mut camera, Vec2::new(25.0, -10.0), size.y);
         let after = camera.pixel_from_world(anchor, size).unwrap();
-        assert!((after - before - Vec2::new(25.0, -10.0)).length() < 1e-2, "{before} {after}");
+        assert!(
+            (after - before - Vec2::new(25.0, -10.0)).length() < 1e-2,
+            "{before} {after}"
+        );
     }
 
     #[test]

@@ -23,9 +23,10 @@ pub enum MeshOrigin {
 impl MeshOrigin {
     pub fn name(&self) -> String {
         match self {
-            Self::File(path) => path
-                .file_name()
-                .map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned()),
+            Self::File(path) => path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            ),
             Self::Unsaved { name } => name.clone(),
         }
     }
@@ -79,7 +80,10 @@ impl Document {
             triangles: self.mesh.triangles.clone(),
         });
         self.mesh_origin = MeshOrigin::Unsaved {
-            name: format!("{} (posed)", self.mesh_origin.name().trim_end_matches(" (posed)")),
+            name: format!(
+                "{} (posed)",
+                self.mesh_origin.name().trim_end_matches(" (posed)")
+            ),
         };
         for point in &mut self.points {
             point.rest = point.deformed;

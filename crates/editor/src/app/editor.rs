@@ -7,8 +7,8 @@ use std::sync::Arc;
 
 use anyhow::Context as _;
 use cagefree_core::hull::ConvexHull;
-use cagefree_core::io::scene::{ControlPoint, Scene};
 use cagefree_core::io::read_mesh;
+use cagefree_core::io::scene::{ControlPoint, Scene};
 use cagefree_core::{HandleMode, Mesh};
 use glam::DVec3;
 
@@ -67,7 +67,9 @@ impl Editor {
                 name: crate::default_model::TEAPOT_NAME.to_owned(),
             },
         );
-        let (lo, hi) = mesh.bounds().context("the embedded teapot has no vertices")?;
+        let (lo, hi) = mesh
+            .bounds()
+            .context("the embedded teapot has no vertices")?;
         // Inside the spout's end of the body, so that it has a visible influence.
         let interior = lo + (hi - lo) * DVec3::new(0.62, 0.55, 0.5);
         document.points.push(ControlPoint::at_rest(interior));

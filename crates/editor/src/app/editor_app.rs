@@ -47,6 +47,9 @@ impl AppOptions {
     }
 }
 
+/// Where a screenshot was written, or why it was not.
+type ScreenshotResult = Result<PathBuf, String>;
+
 /// An action that would drop unsaved work, waiting for the user's answer.
 #[derive(Clone, Debug)]
 enum Discarding {
@@ -68,10 +71,7 @@ pub struct EditorApp {
     times: FrameTimes,
     /// Confirmation of the last file written.
     notice: Option<String>,
-    screenshot_results: (
-        mpsc::Sender<Result<PathBuf, String>>,
-        mpsc::Receiver<Result<PathBuf, String>>,
-    ),
+    screenshot_results: (mpsc::Sender<ScreenshotResult>, mpsc::Receiver<ScreenshotResult>),
     /// The user agreed to quit with unsaved changes.
     quitting: bool,
 }
@@ -239,12 +239,12 @@ impl EditorApp {
             FileAction::Screenshot => {
                 let sender = self.screenshot_results.0.clone();
                 let waker = ctx.clone();
-                ctx.send_viewport_cmd(ViewportCommand::Screenshot(
-                    egui::ScreenshotCallback::new(move |image| {
+                ctx.send_viewport_cmd(ViewportCommand::Screenshot(egui::ScreenshotCallback::new(
+                    move |image| {
                         let _ = sender.send(save_png(&path, &image).map(|()| path));
                         waker.request_repaint();
-                    }),
-                ));
+                    },
+                )));
                 return;
             }
         };
@@ -342,13 +342,21 @@ impl EditorApp {
                 let can_undo = self.editor.history().undo_label().is_some();
                 let can_redo = self.editor.history().redo_label().is_some();
                 if ui
-                    .add_enabled(can_undo, egui::Button::new(undo_text).shortcut_text(shortcut_text(&ctx, Command::Undo)))
+                    .add_enabled(
+                        can_undo,
+                        egui::Button::new(undo_text)
+                            .shortcut_text(shortcut_text(&ctx, Command::Undo)),
+                    )
                     .clicked()
                 {
                     run = Some(Command::Undo);
                 }
                 if ui
-                    .add_enabled(can_redo, egui::Button::new(redo_text).shortcut_text(shortcut_text(&ctx, Command::Redo)))
+                    .add_enabled(
+                        can_redo,
+                        egui::Button::new(redo_text)
+                            .shortcut_text(shortcut_text(&ctx, Command::Redo)),
+                    )
                     .clicked()
                 {
                     run = Some(Command::Redo);
@@ -364,7 +372,10 @@ impl EditorApp {
             ui.menu_button("View", |ui| {
                 ui.checkbox(&mut self.settings.wireframe, "Wireframe (W)");
                 ui.checkbox(&mut self.settings.partitions, "Partitions (P)");
-                ui.checkbox(&mut self.settings.heatmap, "Heatmap of the selected point (H)");
+                ui.checkbox(
+                    &mut self.settings.heatmap,
+                    "Heatmap of the selected point (H)",
+                );
                 ui.checkbox(&mut self.settings.labels, "Point numbers (L)");
                 ui.separator();
                 item(ui, Command::FrameAll, &mut run);

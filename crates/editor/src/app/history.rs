@@ -54,11 +54,21 @@ impl History {
 
     /// Steps back: swaps `current` with the state before the last edit.
     pub fn undo(&mut self, current: &mut Document) -> Option<String> {
-        Self::step(&mut self.undo, &mut self.redo, &mut self.current_id, current)
+        Self::step(
+            &mut self.undo,
+            &mut self.redo,
+            &mut self.current_id,
+            current,
+        )
     }
 
     pub fn redo(&mut self, current: &mut Document) -> Option<String> {
-        Self::step(&mut self.redo, &mut self.undo, &mut self.current_id, current)
+        Self::step(
+            &mut self.redo,
+            &mut self.undo,
+            &mut self.current_id,
+            current,
+        )
     }
 
     /// Drops the last edit for good (it turned out invalid): back to the state before it, with

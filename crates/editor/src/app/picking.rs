@@ -73,8 +73,14 @@ mod tests {
         let ray = Ray::new(DVec3::ZERO, DVec3::Z);
         let hits = [hit(1.0, 0), hit(1.0 + 1e-12, 1), hit(3.0, 2), hit(5.0, 3)];
         assert_eq!(insertion_point(&hits, &ray, false, 1e-6), Some(DVec3::Z));
-        assert_eq!(insertion_point(&hits, &ray, true, 1e-6), Some(DVec3::Z * 2.0));
-        assert_eq!(insertion_point(&hits[..1], &ray, true, 1e-6), Some(DVec3::Z));
+        assert_eq!(
+            insertion_point(&hits, &ray, true, 1e-6),
+            Some(DVec3::Z * 2.0)
+        );
+        assert_eq!(
+            insertion_point(&hits[..1], &ray, true, 1e-6),
+            Some(DVec3::Z)
+        );
         assert_eq!(insertion_point(&[], &ray, true, 1e-6), None);
     }
 
@@ -88,12 +94,22 @@ mod tests {
             fov_y_deg: 40.0,
         };
         let size = Vec2::new(400.0, 300.0);
-        let points = [Vec3::new(1.0, 0.0, 0.0), Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0)];
+        let points = [
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::ZERO,
+            Vec3::new(0.0, 0.0, 1.0),
+        ];
         let centre = size / 2.0;
         // Points 1 and 2 both project to the centre; 2 is nearer the eye (which is on +Z).
         assert_eq!(marker_under(&camera, size, centre, points), Some(2));
         let right = camera.pixel_from_world(points[0], size).unwrap();
-        assert_eq!(marker_under(&camera, size, right + Vec2::new(3.0, 0.0), points), Some(0));
-        assert_eq!(marker_under(&camera, size, right + Vec2::new(0.0, 40.0), points), None);
+        assert_eq!(
+            marker_under(&camera, size, right + Vec2::new(3.0, 0.0), points),
+            Some(0)
+        );
+        assert_eq!(
+            marker_under(&camera, size, right + Vec2::new(0.0, 40.0), points),
+            None
+        );
     }
 }

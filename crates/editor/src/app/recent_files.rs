@@ -50,7 +50,12 @@ impl RecentFiles {
             let json = serde_json::to_string_pretty(&self.paths).map_err(std::io::Error::other)?;
             std::fs::write(store, json)
         };
-        write().map_err(|e| format!("could not remember recent files in {}: {e}", store.display()))
+        write().map_err(|e| {
+            format!(
+                "could not remember recent files in {}: {e}",
+                store.display()
+            )
+        })
     }
 }
 
@@ -66,7 +71,11 @@ mod tests {
         for name in ["a.ply", "b.ply", "a.ply"] {
             recent.add(Path::new(name)).unwrap();
         }
-        let names: Vec<_> = recent.paths().iter().map(|p| p.file_name().unwrap().to_owned()).collect();
+        let names: Vec<_> = recent
+            .paths()
+            .iter()
+            .map(|p| p.file_name().unwrap().to_owned())
+            .collect();
         assert_eq!(names, ["a.ply", "b.ply"]);
         assert_eq!(RecentFiles::load(Some(store)).paths(), recent.paths());
         std::fs::remove_dir_all(folder).unwrap();

@@ -115,7 +115,10 @@ pub const GESTURES: &[(&str, &str)] = &[
         "Insert a point in the middle of the model's thickness under the cursor",
     ),
     ("Click on a point", "Select it"),
-    ("Drag a point", "Move it in the view plane; the mesh follows"),
+    (
+        "Drag a point",
+        "Move it in the view plane; the mesh follows",
+    ),
     ("Shift + drag a point", "Move it along the view direction"),
     ("Left or middle drag", "Orbit"),
     ("Right drag, or Shift + middle drag", "Pan"),

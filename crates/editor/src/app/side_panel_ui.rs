@@ -25,7 +25,12 @@ pub struct SidePanel {
     new_point: [f64; 3],
 }
 
-pub fn side_panel_ui(ui: &mut egui::Ui, editor: &mut Editor, panel: &mut SidePanel, times: FrameTimes) {
+pub fn side_panel_ui(
+    ui: &mut egui::Ui,
+    editor: &mut Editor,
+    panel: &mut SidePanel,
+    times: FrameTimes,
+) {
     egui::ScrollArea::vertical().show(ui, |ui| {
         document_ui(ui, editor);
         ui.separator();
@@ -39,7 +44,11 @@ pub fn side_panel_ui(ui: &mut egui::Ui, editor: &mut Editor, panel: &mut SidePan
 
 fn document_ui(ui: &mut egui::Ui, editor: &mut Editor) {
     let title = editor.document().mesh_origin.name();
-    let unsaved = if editor.has_unsaved_changes() { " •" } else { "" };
+    let unsaved = if editor.has_unsaved_changes() {
+        " •"
+    } else {
+        ""
+    };
     ui.heading(format!("{title}{unsaved}"));
     if let Some(path) = editor.scene_path() {
         ui.weak(format!("scene: {}", path.display()));
@@ -70,7 +79,9 @@ fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {
     let vertex_count = editor.document().mesh.vertex_count();
     let point_count = editor.document().points.len();
     let Some(deformer) = editor.solver().current(editor.document()) else {
-        ui.label(format!("{vertex_count} model points, {point_count} control points"));
+        ui.label(format!(
+            "{vertex_count} model points, {point_count} control points"
+        ));
         ui.weak("Coordinates are being computed…");
         return;
     };
@@ -79,23 +90,29 @@ fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {
     let convexes = deformer.convex_count();
     let outside = deformer.outside_count();
     let memory_mib = deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0);
-    egui::Grid::new("table 1").num_columns(2).striped(true).show(ui, |ui| {
-        let mut row = |name: &str, value: String| {
-            ui.label(name);
-            ui.monospace(value);
-            ui.end_row();
-        };
-        row("Model points", vertex_count.to_string());
-        row("|Q|", point_count.to_string());
-        row("Interior Q", interior.to_string());
-        row("Convexes", convexes.to_string());
-        row("Connectivity (ms)", format!("{:.3}", timings.connectivity_ms));
-        row("GBC (ms)", format!("{:.1}", timings.gbc_ms));
-        row("Coordinates (MiB)", format!("{memory_mib:.1}"));
-        row("Frame (ms)", format!("{:.1}", times.frame_ms));
-        row("Eq. 2 + normals (ms)", format!("{:.1}", times.pose_ms));
-        row("Upload (ms)", format!("{:.1}", times.upload_ms));
-    });
+    egui::Grid::new("table 1")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            let mut row = |name: &str, value: String| {
+                ui.label(name);
+                ui.monospace(value);
+                ui.end_row();
+            };
+            row("Model points", vertex_count.to_string());
+            row("|Q|", point_count.to_string());
+            row("Interior Q", interior.to_string());
+            row("Convexes", convexes.to_string());
+            row(
+                "Connectivity (ms)",
+                format!("{:.3}", timings.connectivity_ms),
+            );
+            row("GBC (ms)", format!("{:.1}", timings.gbc_ms));
+            row("Coordinates (MiB)", format!("{memory_mib:.1}"));
+            row("Frame (ms)", format!("{:.1}", times.frame_ms));
+            row("Eq. 2 + normals (ms)", format!("{:.1}", times.pose_ms));
+            row("Upload (ms)", format!("{:.1}", times.upload_ms));
+        });
     if outside > 0 {
         ui.colored_label(
             ui.visuals().warn_fg_color,
@@ -135,18 +152,35 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
                 Some(PointKind::Interior) => "interior",
                 None => "…",
             };
-            let text = format!("{index:>2}  {kind_name}{}", if moved { "  moved" } else { "" });
+            let text = format!(
+                "{index:>2}  {kind_name}{}",
+                if moved { "  moved" } else { "" }
+            );
             let selected = editor.selection() == Some(index);
-            if ui.selectable_label(selected, RichText::new(text).monospace()).clicked() {
+            if ui
+                .selectable_label(selected, RichText::new(text).monospace())
+                .clicked()
+            {
                 editor.select(if selected { None } else { Some(index) });
             }
-            if ui.add_enabled(index > 0, egui::Button::new("Up").small()).on_hover_text("Earlier in the partition order").clicked() {
+            if ui
+                .add_enabled(index > 0, egui::Button::new("Up").small())
+                .on_hover_text("Earlier in the partition order")
+                .clicked()
+            {
                 editor.reorder_point(index, index - 1);
             }
-            if ui.add_enabled(index + 1 < count, egui::Button::new("Down").small()).on_hover_text("Later in the partition order").clicked() {
+            if ui
+                .add_enabled(index + 1 < count, egui::Button::new("Down").small())
+                .on_hover_text("Later in the partition order")
+                .clicked()
+            {
                 editor.reorder_point(index, index + 1);
             }
-            if ui.add_enabled(moved, egui::Button::new("Reset").small()).clicked() {
+            if ui
+                .add_enabled(moved, egui::Button::new("Reset").small())
+                .clicked()
+            {
                 editor.reset_point(index);
             }
             if ui.small_button("Delete").clicked() {
@@ -179,7 +213,11 @@ fn selected_point_ui(ui: &mut egui::Ui, editor: &mut Editor, index: usize) {
             ui.label("position");
             for (axis, value) in ["x", "y", "z"].iter().zip(&mut deformed) {
                 changed |= ui
-                    .add(DragValue::new(value).speed(speed).prefix(format!("{axis} ")))
+                    .add(
+                        DragValue::new(value)
+                            .speed(speed)
+                            .prefix(format!("{axis} ")),
+                    )
                     .changed();
             }
         });

@@ -32,7 +32,11 @@ impl Solved {
     pub fn matches(&self, document: &Document) -> bool {
         Arc::ptr_eq(&self.mesh, &document.mesh)
             && self.rest.len() == document.points.len()
-            && self.rest.iter().zip(&document.points).all(|(a, b)| *a == b.rest)
+            && self
+                .rest
+                .iter()
+                .zip(&document.points)
+                .all(|(a, b)| *a == b.rest)
     }
 
     /// Builds everything from scratch.
@@ -49,7 +53,7 @@ impl Solved {
 }
 
 /// A failed solve hands its starting point back, so the state before the edit stays usable.
-pub type SolveFailure = (CageError, Option<Solved>);
+pub type SolveFailure = (CageError, Option<Box<Solved>>);
 
 /// Brings `base` (solved for some other state, or nothing) to the rest state `mesh` + `rest`,
 /// incrementally where the difference is one appended or one removed point.
@@ -59,7 +63,7 @@ fn solve(base: Option<Solved>, mesh: Arc<Mesh>, rest: Vec<DVec3>) -> Result<Solv
     };
     if !Arc::ptr_eq(&base.mesh, &mesh) {
         if base.mesh.triangles != mesh.triangles {
-            return Solved::build(mesh, rest).map_err(|e| (e, Some(base)));
+            return Solved::build(mesh, rest).map_err(|e| (e, Some(Box::new(base))));
         }
         // A bake: same triangles, new rest positions. The hierarchy only needs new boxes.
         return match Deformer::new(&mesh.positions, &rest) {
@@ -72,7 +76,7 @@ fn solve(base: Option<Solved>, mesh: Arc<Mesh>, rest: Vec<DVec3>) -> Result<Solv
                     bvh: base.bvh,
                 })
             }
-            Err(e) => Err((e, Some(base))),
+            Err(e) => Err((e, Some(Box::new(base)))),
         };
     }
     let edit = if rest.len() == base.rest.len() + 1 && rest[..base.rest.len()] == base.rest[..] {
@@ -94,7 +98,7 @@ fn solve(base: Option<Solved>, mesh: Arc<Mesh>, rest: Vec<DVec3>) -> Result<Solv
             base.rest = rest;
             Ok(base)
         }
-        Err(e) => Err((e, Some(base))),
+        Err(e) => Err((e, Some(Box::new(base)))),
     }
 }
 
@@ -230,7 +234,11 @@ impl Solver {
     /// Takes a finished worker's result. Returns its error if it was for the current state.
     fn collect(&mut self, document: &Document, wait: bool) -> Option<String> {
         let job = self.job.as_ref()?;
-        let result = match if wait { job.task.wait() } else { job.task.poll() } {
+        let result = match if wait {
+            job.task.wait()
+        } else {
+            job.task.poll()
+        } {
             Poll::Pending => return None,
             Poll::Done(result) => result.map_err(|(error, base)| (error.to_string(), base)),
             Poll::Lost => Err((
@@ -247,7 +255,7 @@ impl Solver {
         }
         let (solved, error) = match result {
             Ok(solved) => (Some(solved), None),
-            Err((error, base)) => (base, Some(error)),
+            Err((error, base)) => (base.map(|b| *b), Some(error)),
         };
         // A stale result never replaces a deformer that is already right for the document.
         if let Some(solved) = solved

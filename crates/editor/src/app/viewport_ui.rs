@@ -118,7 +118,8 @@ impl Viewport {
                 None => return,
             },
         };
-        self.camera.frame(sphere, self.size_pt.x / self.size_pt.y.max(1.0));
+        self.camera
+            .frame(sphere, self.size_pt.x / self.size_pt.y.max(1.0));
     }
 
     /// The heatmap of `point`'s coordinate, recomputed when the point or the deformer changes.
@@ -197,8 +198,7 @@ pub fn viewport_ui(
     viewport.rect = rect;
     viewport.size_pt = Vec2::new(rect.width(), rect.height());
     let topology = editor.solver().shape().topology_revision;
-    if viewport.framed_topology != Some(topology) && !editor.solver().shape().positions.is_empty()
-    {
+    if viewport.framed_topology != Some(topology) && !editor.solver().shape().positions.is_empty() {
         viewport.framed_topology = Some(topology);
         viewport.frame_requested = true;
     }
@@ -246,9 +246,19 @@ pub fn viewport_ui(
             let start = std::time::Instant::now();
             let heatmap_key = viewport.heatmap.as_ref().map(|h| h.key.clone());
             let uploaded = &mut viewport.uploaded;
-            if let Some(Err(error)) = ViewportRenderer::update(render_state, |renderer, device, queue| {
-                upload(renderer, device, queue, &geometry, uploaded, shape, heatmap_key)
-            }) {
+            if let Some(Err(error)) =
+                ViewportRenderer::update(render_state, |renderer, device, queue| {
+                    upload(
+                        renderer,
+                        device,
+                        queue,
+                        &geometry,
+                        uploaded,
+                        shape,
+                        heatmap_key,
+                    )
+                })
+            {
                 render_error = Some(format!("The 3D view cannot show this scene: {error}"));
             }
             viewport.last_upload_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -288,7 +298,13 @@ fn upload(
     heatmap_key: Option<HeatmapKey>,
 ) -> Result<(), crate::render::RenderError> {
     if uploaded.topology_revision != Some(shape.topology_revision) {
-        renderer.set_mesh(device, queue, geometry.positions, geometry.normals, geometry.triangles)?;
+        renderer.set_mesh(
+            device,
+            queue,
+            geometry.positions,
+            geometry.normals,
+            geometry.triangles,
+        )?;
         uploaded.topology_revision = Some(shape.topology_revision);
         uploaded.vertices_revision = Some(shape.vertices_revision);
         uploaded.heatmap = None;
@@ -330,7 +346,11 @@ fn handle_input(
 
     if viewport.drag.is_none() && !response.dragged() {
         viewport.hovered = pointer.and_then(|pointer| {
-            let positions = editor.document().points.iter().map(|p| p.deformed.as_vec3());
+            let positions = editor
+                .document()
+                .points
+                .iter()
+                .map(|p| p.deformed.as_vec3());
             marker_under(&viewport.camera, size_pt, pointer, positions)
         });
     }
@@ -438,7 +458,9 @@ fn drag_point(
     let current_f32 = current.as_vec3();
     let next: DVec3 = if along_view {
         let forward = camera.rotation() * Vec3::NEG_Z;
-        let depth = (current_f32 - camera.eye()).dot(forward).max(camera.distance * 0.01);
+        let depth = (current_f32 - camera.eye())
+            .dot(forward)
+            .max(camera.distance * 0.01);
         let scale = world_per_pt(camera, viewport.size_pt.y, depth);
         current + (forward * (-delta.y * scale)).as_dvec3()
     } else {
