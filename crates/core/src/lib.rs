@@ -13,6 +13,7 @@ mod fast_atan;
 pub mod handles;
 pub mod hull;
 pub mod io;
+mod lanes;
 pub mod layout;
 pub mod mesh;
 pub mod mvc;

@@ -1,25 +1,31 @@
-//! [`HullMvc::weights`] for many points at once: eight points per step in struct-of-arrays form,
-//! branch-free so that LLVM vectorises every loop over the lanes, compiled for AVX-512 and AVX2
-//! and chosen at run time. Points within the face tolerance of the hull take the scalar path,
-//! which owns the special cases.
+//! [`HullMvc::weights`] for many points at once: [`LANES`] points per step, every quantity
+//! one [`F64s`], compiled for AVX-512 and AVX2+FMA and chosen at run time. Points within the
+//! face tolerance of a hull plane take the scalar path, which owns the special cases.
+//!
+//! Divisions are the slowest instructions, so each point costs one square root per hull corner
+//! and edge, one division per edge ([`angle_over_sine`]), half a division per corner and
+//! triangle (pairs share one) and one for the normalisation.
 
-use crate::fast_atan::atan2_nonnegative;
+use crate::fast_atan::angle_over_sine;
+use crate::lanes::{F64s, LANES, Mask, fused_multiply_add_is_fast};
 use crate::mvc::{HullMvc, HullSide, MvcScratch};
 use glam::DVec3;
 use multiversion::multiversion;
 
-const LANES: usize = 8;
-type Lanes = [f64; LANES];
+/// A vector per lane, as x, y and z lanes.
+type Vec3s = [F64s; 3];
 
 /// Per-thread buffers of the batch kernel.
 #[derive(Clone, Debug, Default)]
 pub struct BatchScratch {
     scalar: MvcScratch,
-    to_corner: Vec<[Lanes; 3]>,
-    inverse_distance: Vec<Lanes>,
-    edge_cross: Vec<[Lanes; 3]>,
-    edge_scale: Vec<Lanes>,
-    weights: Vec<Lanes>,
+    to_corner: Vec<Vec3s>,
+    inverse_distance: Vec<F64s>,
+    edge_cross: Vec<Vec3s>,
+    /// `½ θ/sin θ` times the edge's cross product.
+    edge_mean_term: Vec<Vec3s>,
+    inverse_determinant: Vec<F64s>,
+    weights: Vec<F64s>,
 }
 
 impl HullMvc {
@@ -33,7 +39,11 @@ impl HullMvc {
         outside: &mut [bool],
     ) {
         let h = self.columns().len();
-        let blocks = xs.len() / LANES;
+        let blocks = if fused_multiply_add_is_fast() {
+            xs.len() / LANES
+        } else {
+            0
+        };
         for b in 0..blocks {
             let range = b * LANES..(b + 1) * LANES;
             let block: [DVec3; LANES] = std::array::from_fn(|l| xs[range.start + l]);
@@ -45,7 +55,7 @@ impl HullMvc {
                 &mut outside[range.clone()],
             );
             for l in 0..LANES {
-                if near[l] {
+                if near.test(l) {
                     let i = range.start + l;
                     outside[i] =
                         self.weights(xs[i], &mut scratch.scalar, &mut weights[i * h..(i + 1) * h])
@@ -60,7 +70,36 @@ impl HullMvc {
     }
 }
 
-/// Returns the lanes that are within the face tolerance (left for the scalar path).
+#[inline(always)]
+fn dot(a: &Vec3s, b: &Vec3s) -> F64s {
+    a[0].mul_add(b[0], a[1].mul_add(b[1], a[2] * b[2]))
+}
+
+#[inline(always)]
+fn cross(a: &Vec3s, b: &Vec3s) -> Vec3s {
+    [
+        a[1].mul_add(b[2], -(a[2] * b[1])),
+        a[2].mul_add(b[0], -(a[0] * b[2])),
+        a[0].mul_add(b[1], -(a[1] * b[0])),
+    ]
+}
+
+/// The cross product of unit vectors `j` and `k`, the sine and the cosine of their angle.
+#[inline(always)]
+fn cross_sine_cosine(units: &[Vec3s], [j, k]: [usize; 2]) -> (Vec3s, [F64s; 2]) {
+    let (a, b) = (&units[j], &units[k]);
+    let c = cross(a, b);
+    (c, [dot(&c, &c).sqrt(), dot(a, b)])
+}
+
+#[inline(always)]
+fn scale(a: &Vec3s, s: F64s) -> Vec3s {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+
+/// Returns the lanes left for the scalar path (their outputs here are garbage): those within the
+/// face tolerance of a hull plane, and any whose weights came out non-finite (a degenerate
+/// configuration that the shared divisions do not survive).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn weights_block(
     mvc: &HullMvc,
@@ -68,123 +107,95 @@ fn weights_block(
     scratch: &mut BatchScratch,
     weights: &mut [f64],
     outside: &mut [bool],
-) -> [bool; LANES] {
+) -> Mask {
     let h = mvc.corners.len();
-    let px: Lanes = std::array::from_fn(|l| xs[l].x);
-    let py: Lanes = std::array::from_fn(|l| xs[l].y);
-    let pz: Lanes = std::array::from_fn(|l| xs[l].z);
-    let tolerance = mvc.tolerance();
+    let mut x: Vec3s = [F64s::ZERO; 3];
+    for (l, p) in xs.iter().enumerate() {
+        x[0].0[l] = p.x;
+        x[1].0[l] = p.y;
+        x[2].0[l] = p.z;
+    }
 
-    let mut near = [false; LANES];
-    let mut out = [false; LANES];
+    let mut nearest = F64s::splat(f64::INFINITY);
+    let mut farthest_out = F64s::splat(f64::NEG_INFINITY);
     for &(n, offset) in &mvc.planes {
-        for l in 0..LANES {
-            let d = n.x * px[l] + n.y * py[l] + n.z * pz[l] - offset;
-            near[l] |= d.abs() <= tolerance;
-            out[l] |= d > tolerance;
-        }
+        let d = dot(&x, &[F64s::splat(n.x), F64s::splat(n.y), F64s::splat(n.z)]) - offset;
+        nearest = nearest.min(d.abs());
+        farthest_out = farthest_out.max(d);
+    }
+    let tolerance = F64s::splat(mvc.tolerance());
+
+    scratch.to_corner.clear();
+    scratch.inverse_distance.clear();
+    for c in &mvc.corners {
+        let d = [
+            F64s::splat(c.x) - x[0],
+            F64s::splat(c.y) - x[1],
+            F64s::splat(c.z) - x[2],
+        ];
+        scratch.inverse_distance.push(dot(&d, &d).sqrt());
+        scratch.to_corner.push(d);
+    }
+    F64s::invert_all(&mut scratch.inverse_distance);
+    for (u, &inverse) in scratch.to_corner.iter_mut().zip(&scratch.inverse_distance) {
+        *u = scale(u, inverse);
     }
 
-    scratch.to_corner.resize(h, [[0.0; LANES]; 3]);
-    scratch.inverse_distance.resize(h, [0.0; LANES]);
-    for ((u, inv), c) in scratch
-        .to_corner
-        .iter_mut()
-        .zip(&mut scratch.inverse_distance)
-        .zip(&mvc.corners)
+    scratch.edge_cross.clear();
+    scratch.edge_mean_term.clear();
+    for &edge in &mvc.edges {
+        let (c, [sine, cosine]) = cross_sine_cosine(&scratch.to_corner, edge);
+        let s = angle_over_sine(sine, cosine);
+        scratch.edge_cross.push(c);
+        scratch.edge_mean_term.push(scale(&c, s * 0.5));
+    }
+
+    scratch.inverse_determinant.clear();
+    for (t, &[(e0, s0), _, _]) in mvc.triangles.iter().zip(&mvc.opposite_edges) {
+        let determinant = dot(&scratch.to_corner[t[0]], &scratch.edge_cross[e0]) * s0;
+        scratch.inverse_determinant.push(determinant);
+    }
+    F64s::invert_all(&mut scratch.inverse_determinant);
+
+    scratch.weights.clear();
+    scratch.weights.resize(h, F64s::ZERO);
+    for ((t, opposite), &inverse) in mvc
+        .triangles
+        .iter()
+        .zip(&mvc.opposite_edges)
+        .zip(&scratch.inverse_determinant)
     {
-        for l in 0..LANES {
-            let (dx, dy, dz) = (c.x - px[l], c.y - py[l], c.z - pz[l]);
-            let i = 1.0 / (dx * dx + dy * dy + dz * dz).sqrt();
-            inv[l] = i;
-            u[0][l] = dx * i;
-            u[1][l] = dy * i;
-            u[2][l] = dz * i;
-        }
-    }
-
-    let edges = mvc.edges.len();
-    scratch.edge_cross.resize(edges, [[0.0; LANES]; 3]);
-    scratch.edge_scale.resize(edges, [0.0; LANES]);
-    for ((c, t), &[j, k]) in scratch
-        .edge_cross
-        .iter_mut()
-        .zip(&mut scratch.edge_scale)
-        .zip(&mvc.edges)
-    {
-        let (a, b) = (&scratch.to_corner[j], &scratch.to_corner[k]);
-        for l in 0..LANES {
-            let cx = a[1][l] * b[2][l] - a[2][l] * b[1][l];
-            let cy = a[2][l] * b[0][l] - a[0][l] * b[2][l];
-            let cz = a[0][l] * b[1][l] - a[1][l] * b[0][l];
-            let dot = a[0][l] * b[0][l] + a[1][l] * b[1][l] + a[2][l] * b[2][l];
-            let sine = (cx * cx + cy * cy + cz * cz).sqrt();
-            let angle = atan2_nonnegative(sine, dot);
-            t[l] = if sine > 0.0 { angle / sine } else { 1.0 };
-            c[0][l] = cx;
-            c[1][l] = cy;
-            c[2][l] = cz;
-        }
-    }
-
-    scratch.weights.resize(h, [0.0; LANES]);
-    scratch.weights.iter_mut().for_each(|w| *w = [0.0; LANES]);
-    for (t, opposite) in mvc.triangles.iter().zip(&mvc.opposite_edges) {
-        let [(e0, s0), (e1, s1)] = [opposite[0], opposite[1]];
-        let (e2, s2) = opposite[2];
-        let (c0, c1, c2) = (
-            &scratch.edge_cross[e0],
-            &scratch.edge_cross[e1],
-            &scratch.edge_cross[e2],
+        let [(e0, s0), (e1, s1), (e2, s2)] = *opposite;
+        let (m0, m1, m2) = (
+            &scratch.edge_mean_term[e0],
+            &scratch.edge_mean_term[e1],
+            &scratch.edge_mean_term[e2],
         );
-        let (t0, t1, t2) = (
-            &scratch.edge_scale[e0],
-            &scratch.edge_scale[e1],
-            &scratch.edge_scale[e2],
-        );
-        let u0 = &scratch.to_corner[t[0]];
-        let mut lambda = [[0.0; LANES]; 3];
-        for l in 0..LANES {
-            let c = [
-                [c0[0][l] * s0, c0[1][l] * s0, c0[2][l] * s0],
-                [c1[0][l] * s1, c1[1][l] * s1, c1[2][l] * s1],
-                [c2[0][l] * s2, c2[1][l] * s2, c2[2][l] * s2],
-            ];
-            let m: [f64; 3] = std::array::from_fn(|a| {
-                0.5 * (c[0][a] * t0[l] + c[1][a] * t1[l] + c[2][a] * t2[l])
-            });
-            let determinant = u0[0][l] * c[0][0] + u0[1][l] * c[0][1] + u0[2][l] * c[0][2];
-            let inverse = if determinant != 0.0 {
-                1.0 / determinant
-            } else {
-                0.0
-            };
-            for i in 0..3 {
-                lambda[i][l] = (m[0] * c[i][0] + m[1] * c[i][1] + m[2] * c[i][2]) * inverse;
-            }
-        }
-        for i in 0..3 {
-            let (w, inv) = (&mut scratch.weights[t[i]], &scratch.inverse_distance[t[i]]);
-            for l in 0..LANES {
-                w[l] += lambda[i][l] * inv[l];
-            }
+        let signs = [F64s::splat(s0), F64s::splat(s1), F64s::splat(s2)];
+        let mean: Vec3s = std::array::from_fn(|a| dot(&[m0[a], m1[a], m2[a]], &signs));
+        for (&corner, (e, sign)) in t.iter().zip(*opposite) {
+            let scale = (inverse * sign) * scratch.inverse_distance[corner];
+            let w = &mut scratch.weights[corner];
+            *w = dot(&mean, &scratch.edge_cross[e]).mul_add(scale, *w);
         }
     }
 
-    let mut sum = [0.0; LANES];
-    for w in &scratch.weights {
+    let mut sum = F64s::ZERO;
+    for &w in &scratch.weights {
+        sum = sum + w;
+    }
+    let inverse = F64s::splat(1.0) / sum;
+    for (v, &w) in scratch.weights.iter().enumerate() {
+        let w = w * inverse;
         for l in 0..LANES {
-            sum[l] += w[l];
+            weights[l * h + v] = w.0[l];
         }
     }
-    for l in 0..LANES {
-        let inverse = 1.0 / sum[l];
-        for (v, w) in scratch.weights.iter().enumerate() {
-            weights[l * h + v] = w[l] * inverse;
-        }
+    let out = farthest_out.gt(tolerance);
+    for (l, o) in outside.iter_mut().enumerate() {
+        *o = out.test(l);
     }
-    outside.copy_from_slice(&out);
-    near
+    nearest.le(tolerance) | !inverse.is_finite()
 }
 
 #[cfg(test)]
