@@ -12,7 +12,8 @@
 use crate::mvc::HullMvc;
 use crate::mvc_batch::BatchScratch;
 use crate::partition::Partition;
-use glam::DVec3;
+use glam::{DVec3, Vec3};
+use multiversion::multiversion;
 use rayon::prelude::*;
 
 /// Marks a vertex whose coordinates come from the hull alone.
@@ -20,6 +21,9 @@ pub const NO_CELL: u32 = u32::MAX;
 
 /// Vertices per parallel work item: large enough to amortise scheduling, small enough to balance.
 const CHUNK: usize = 2048;
+
+/// Vertices per block of the `f32` eq. 2 kernel (one AVX-512 register of `f32`s); divides [`CHUNK`].
+const BLOCK: usize = 16;
 
 /// Coordinates of all mesh vertices w.r.t. all control points.
 #[derive(Clone, Debug, Default)]
@@ -35,6 +39,11 @@ pub struct Coordinates {
     cell_points: Vec<[u32; 4]>,
     cell_weights: Vec<[f64; 4]>,
     outside: Vec<bool>,
+    /// The weights again for eq. 2 in `f32` (the per-frame GPU path), laid out so that its
+    /// kernel reads half the bytes and runs across vertices: per block of [`BLOCK`] vertices,
+    /// `hull_columns.len() + 4` rows of one weight per vertex, the hull weights already scaled by
+    /// ½ (or 1 without a cell), then the cell weights scaled by ½ (0 without a cell).
+    render_weights: Vec<[f32; BLOCK]>,
 }
 
 /// One vertex's cell part.
@@ -68,6 +77,7 @@ impl Coordinates {
             cell_points: vec![[0; 4]; vertices.len()],
             cell_weights: vec![[0.0; 4]; vertices.len()],
             outside: vec![false; vertices.len()],
+            render_weights: vec![[0.0; BLOCK]; vertices.len().div_ceil(BLOCK) * (h + 4)],
         };
         coordinates
             .hull_weights
@@ -93,35 +103,45 @@ impl Coordinates {
         stale: impl Fn(u32) -> bool + Sync,
     ) {
         let start = partition.any_cell();
+        let h = self.hull_columns.len();
         self.cells
             .par_chunks_mut(CHUNK)
             .zip(self.cell_points.par_chunks_mut(CHUNK))
             .zip(self.cell_weights.par_chunks_mut(CHUNK))
+            .zip(self.render_weights.par_chunks_mut(CHUNK / BLOCK * (h + 4)))
+            .zip(self.hull_weights.par_chunks(CHUNK * h.max(1)))
             .zip(self.outside.par_chunks(CHUNK))
             .zip(vertices.par_chunks(CHUNK))
-            .for_each(|((((cells, corners), weights), outside), xs)| {
-                let mut previous = start;
-                for i in 0..xs.len() {
-                    if !stale(cells[i]) {
-                        continue;
-                    }
-                    let part = match previous {
-                        Some(from) if !outside[i] => {
-                            let found = partition.locate(xs[i], from);
-                            previous = Some(found.cell);
-                            CellPart {
-                                cell: found.cell,
-                                points: partition.cell(found.cell).unwrap_or([0; 4]),
-                                weights: found.weights,
-                            }
+            .for_each(
+                |((((((cells, corners), weights), render), hull), outside), xs)| {
+                    let mut previous = start;
+                    let mut changed = false;
+                    for i in 0..xs.len() {
+                        if !stale(cells[i]) {
+                            continue;
                         }
-                        _ => NO_CELL_PART,
-                    };
-                    cells[i] = part.cell;
-                    corners[i] = part.points;
-                    weights[i] = part.weights;
-                }
-            });
+                        let part = match previous {
+                            Some(from) if !outside[i] => {
+                                let found = partition.locate(xs[i], from);
+                                previous = Some(found.cell);
+                                CellPart {
+                                    cell: found.cell,
+                                    points: partition.cell(found.cell).unwrap_or([0; 4]),
+                                    weights: found.weights,
+                                }
+                            }
+                            _ => NO_CELL_PART,
+                        };
+                        cells[i] = part.cell;
+                        corners[i] = part.points;
+                        weights[i] = part.weights;
+                        changed = true;
+                    }
+                    if changed {
+                        fill_render_weights(h, cells, weights, hull, render);
+                    }
+                },
+            );
     }
 
     /// Renumbers control points after point `removed` was deleted (it must not be referenced).
@@ -232,6 +252,11 @@ impl Coordinates {
 
     /// Eq. 2: `p' = Σ q'_i α_i(p)` for every vertex, in parallel.
     pub fn deform_into<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]) {
+        P::deform(self, deformed_points, out);
+    }
+
+    /// Eq. 2 in `f64`, rounded to `P` at the end.
+    fn deform_exactly<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]) {
         let h = self.hull_columns.len();
         let hull_points: Vec<DVec3> = self
             .hull_columns
@@ -256,6 +281,29 @@ impl Coordinates {
             });
     }
 
+    /// Eq. 2 in `f32` from [`Coordinates::render_weights`].
+    fn deform_f32(&self, deformed_points: &[DVec3], out: &mut [Vec3]) {
+        let h = self.hull_columns.len();
+        let points: Vec<Vec3> = deformed_points.iter().map(|p| p.as_vec3()).collect();
+        let hull_points: Vec<Vec3> = self
+            .hull_columns
+            .iter()
+            .map(|&c| points[c as usize])
+            .collect();
+        out.par_chunks_mut(CHUNK)
+            .zip(self.render_weights.par_chunks(CHUNK / BLOCK * (h + 4)))
+            .zip(self.cell_points.par_chunks(CHUNK))
+            .for_each(|((out, rows), cell_points)| {
+                for ((out, rows), cell_points) in out
+                    .chunks_mut(BLOCK)
+                    .zip(rows.chunks(h + 4))
+                    .zip(cell_points.chunks(BLOCK))
+                {
+                    deform_block(rows, cell_points, &hull_points, &points, out);
+                }
+            });
+    }
+
     /// Heap bytes held by the coordinates.
     pub fn memory_bytes(&self) -> usize {
         self.hull_columns.capacity() * 4
@@ -264,12 +312,75 @@ impl Coordinates {
             + self.cell_points.capacity() * 16
             + self.cell_weights.capacity() * 32
             + self.outside.capacity()
+            + self.render_weights.capacity() * 4 * BLOCK
+    }
+}
+
+/// Writes the [`Coordinates::render_weights`] blocks of one chunk of vertices.
+fn fill_render_weights(
+    h: usize,
+    cells: &[u32],
+    cell_weights: &[[f64; 4]],
+    hull_weights: &[f64],
+    render: &mut [[f32; BLOCK]],
+) {
+    for (b, rows) in render.chunks_mut(h + 4).enumerate() {
+        for l in 0..BLOCK {
+            let v = b * BLOCK + l;
+            let Some(&cell) = cells.get(v) else {
+                break;
+            };
+            let (hull_scale, cell_scale) = if cell == NO_CELL {
+                (1.0, 0.0)
+            } else {
+                (0.5, 0.5)
+            };
+            for (row, &w) in rows.iter_mut().zip(&hull_weights[v * h..(v + 1) * h]) {
+                row[l] = (w * hull_scale) as f32;
+            }
+            for (row, &w) in rows[h..].iter_mut().zip(&cell_weights[v]) {
+                row[l] = (w * cell_scale) as f32;
+            }
+        }
+    }
+}
+
+/// Eq. 2 for one block of up to [`BLOCK`] vertices: the hull rows across the block's lanes, then
+/// the cell corners vertex by vertex.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn deform_block(
+    rows: &[[f32; BLOCK]],
+    cell_points: &[[u32; 4]],
+    hull_points: &[Vec3],
+    points: &[Vec3],
+    out: &mut [Vec3],
+) {
+    let (hull_rows, cell_rows) = rows.split_at(hull_points.len());
+    let mut sum = [[0.0f32; BLOCK]; 3];
+    for (row, q) in hull_rows.iter().zip(hull_points) {
+        for l in 0..BLOCK {
+            sum[0][l] += row[l] * q.x;
+            sum[1][l] += row[l] * q.y;
+            sum[2][l] += row[l] * q.z;
+        }
+    }
+    for (l, (o, corners)) in out.iter_mut().zip(cell_points).enumerate() {
+        let mut p = Vec3::new(sum[0][l], sum[1][l], sum[2][l]);
+        for (row, &c) in cell_rows.iter().zip(corners) {
+            p += points[c as usize] * row[l];
+        }
+        *o = p;
     }
 }
 
 /// Output precision of a deformation: `f64` for files and analysis, `f32` for the GPU.
-pub trait FromDVec3: Send {
+pub trait FromDVec3: Send + Sized {
     fn from_dvec3(p: DVec3) -> Self;
+
+    /// Eq. 2 into `out` (computed in `f64` unless the type has a faster path).
+    fn deform(coordinates: &Coordinates, deformed_points: &[DVec3], out: &mut [Self]) {
+        coordinates.deform_exactly(deformed_points, out);
+    }
 }
 
 impl FromDVec3 for DVec3 {
@@ -278,8 +389,60 @@ impl FromDVec3 for DVec3 {
     }
 }
 
-impl FromDVec3 for glam::Vec3 {
+impl FromDVec3 for Vec3 {
     fn from_dvec3(p: DVec3) -> Self {
         p.as_vec3()
+    }
+
+    /// In `f32` from weights rounded to `f32`: the GPU draws in `f32`, and this runs every frame.
+    fn deform(coordinates: &Coordinates, deformed_points: &[DVec3], out: &mut [Self]) {
+        coordinates.deform_f32(deformed_points, out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hull::ConvexHull;
+
+    fn assert_f32_path_matches(coordinates: &Coordinates, targets: &[DVec3]) {
+        let mut exact = vec![DVec3::ZERO; coordinates.vertex_count()];
+        let mut fast = vec![Vec3::ZERO; coordinates.vertex_count()];
+        coordinates.deform_into(targets, &mut exact);
+        coordinates.deform_into(targets, &mut fast);
+        for (v, (e, f)) in exact.iter().zip(&fast).enumerate() {
+            assert!(
+                e.distance(f.as_dvec3()) < 1e-5 * e.length().max(1.0),
+                "vertex {v}: {e} vs {f}"
+            );
+        }
+    }
+
+    #[test]
+    fn f32_deformation_matches_f64_inside_outside_and_after_relocating() {
+        let mut rng = fastrand::Rng::with_seed(5);
+        let mut random = || DVec3::new(rng.f64(), rng.f64(), rng.f64());
+        let mut points: Vec<DVec3> = (0..10).map(|_| random() * 2.0 - 1.0).collect();
+        points.push(DVec3::splat(0.01));
+        let hull = ConvexHull::new(&points).unwrap();
+        let interior: Vec<u32> = (0..points.len() as u32)
+            .filter(|&i| !hull.is_vertex[i as usize])
+            .collect();
+        let mut partition = Partition::build(&points, &hull, &interior);
+        let mvc = HullMvc::new(&hull, &points);
+        // Not a multiple of the block size, some vertices outside the hull.
+        let vertices: Vec<DVec3> = (0..CHUNK + 37).map(|_| random() * 2.2 - 1.1).collect();
+        let mut coordinates = Coordinates::compute(&vertices, &points, &mvc, &partition);
+        assert!(coordinates.outside_count() > 0);
+        let targets: Vec<DVec3> = points.iter().map(|&p| p * 1.5 + random() * 0.3).collect();
+        assert_f32_path_matches(&coordinates, &targets);
+
+        points.push(DVec3::new(0.05, -0.02, 0.03));
+        let change = partition.insert(&points, &hull, points.len() as u32 - 1);
+        coordinates.add_point();
+        coordinates.relocate(&vertices, &partition, |cell| change.removed.contains(&cell));
+        let mut targets = targets;
+        targets.push(DVec3::new(0.3, 0.1, -0.2));
+        assert_f32_path_matches(&coordinates, &targets);
     }
 }
