@@ -1,1 +1,6 @@
 //! The cagefree editor and command line.
+
+pub mod app;
+pub mod cli;
+pub mod default_model;
+pub mod render;

@@ -1,0 +1,184 @@
+//! `cagefree bench`: Table 1 of the paper reproduced, plus the per-frame costs of the editor.
+//!
+//! Every mesh gets the same seeded layout (8 points around its bounding box, 6 interior); each
+//! figure is the median of several runs.
+
+use crate::default_model::{TEAPOT_NAME, teapot};
+use cagefree_core::io::read_mesh;
+use cagefree_core::layout::benchmark_points;
+use cagefree_core::normals::VertexNormals;
+use cagefree_core::{Deformer, HandleMode, Mesh};
+use glam::{DVec3, Vec3};
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Seed of the benchmark layout, fixed so runs compare.
+const LAYOUT_SEED: u64 = 2013;
+
+#[derive(Debug, clap::Args)]
+pub struct BenchArgs {
+    /// Meshes to measure (any readable format); the embedded teapot when none is given.
+    pub meshes: Vec<PathBuf>,
+    /// Print a JSON array instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Runs per figure; the median is reported.
+    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..))]
+    pub runs: u32,
+}
+
+/// One row of the table (the paper's columns first).
+#[derive(Debug, Serialize)]
+pub struct BenchRow {
+    pub model: String,
+    pub model_points: usize,
+    pub q: usize,
+    pub interior_q: usize,
+    pub convexes: usize,
+    pub connectivity_ms: f64,
+    pub gbc_ms: f64,
+    pub total_ms: f64,
+    /// Eq. 2 for all vertices (f32 output, as uploaded to the GPU).
+    pub deform_ms: f64,
+    /// Eq. 2 plus vertex normals: the CPU work of one dragging frame before upload.
+    pub deform_normals_ms: f64,
+    /// Inserting one interior point: partition update and the coordinates it changes.
+    pub insert_ms: f64,
+    pub coordinates_mib: f64,
+}
+
+fn median(mut samples: Vec<f64>) -> f64 {
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
+fn time_ms(f: impl FnOnce()) -> f64 {
+    let start = Instant::now();
+    f();
+    start.elapsed().as_secs_f64() * 1e3
+}
+
+pub fn measure(model: String, mesh: &Mesh, runs: u32) -> anyhow::Result<BenchRow> {
+    let (lo, hi) = mesh
+        .bounds()
+        .ok_or_else(|| anyhow::anyhow!("{model}: the mesh has no vertices"))?;
+    let points = benchmark_points(lo, hi, LAYOUT_SEED);
+    let mut builds = Vec::new();
+    for _ in 0..runs {
+        builds.push(Deformer::new(&mesh.positions, &points)?);
+    }
+    let deformer = builds.pop().ok_or_else(|| anyhow::anyhow!("no run"))?;
+    let builds: Vec<_> = builds
+        .iter()
+        .chain([&deformer])
+        .map(Deformer::timings)
+        .collect();
+    let connectivity_ms = median(builds.iter().map(|t| t.connectivity_ms).collect());
+    let gbc_ms = median(builds.iter().map(|t| t.gbc_ms).collect());
+    let total_ms = median(
+        builds
+            .iter()
+            .map(|t| t.connectivity_ms + t.gbc_ms)
+            .collect(),
+    );
+
+    let targets: Vec<DVec3> = points
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| p + DVec3::new(0.0, 0.05 * (i % 3) as f64, 0.0) * (hi - lo))
+        .collect();
+    let mut positions = vec![Vec3::ZERO; mesh.positions.len()];
+    let mut normals = vec![Vec3::ZERO; mesh.positions.len()];
+    let mut vertex_normals = VertexNormals::new(&mesh.triangles, mesh.positions.len());
+    let frames = (runs * 3) as usize;
+    let mut deform_samples = Vec::new();
+    let mut frame_samples = Vec::new();
+    for _ in 0..frames {
+        deform_samples.push(time_ms(|| {
+            let _ = deformer.deform_into(&targets, HandleMode::Paper, &mut positions);
+        }));
+        frame_samples.push(time_ms(|| {
+            let _ = deformer.deform_into(&targets, HandleMode::Paper, &mut positions);
+            vertex_normals.compute(&positions, &mut normals);
+        }));
+    }
+    let inserted = (lo + hi) * 0.5 + (hi - lo) * DVec3::new(0.03, -0.02, 0.01);
+    let mut insert_samples = Vec::new();
+    for _ in 0..runs {
+        let mut edited = deformer.clone();
+        let mut result = Ok(());
+        insert_samples.push(time_ms(|| result = edited.insert_point(inserted).map(drop)));
+        result?;
+    }
+    Ok(BenchRow {
+        model,
+        model_points: mesh.positions.len(),
+        q: points.len(),
+        interior_q: deformer.interior_count(),
+        convexes: deformer.convex_count(),
+        connectivity_ms,
+        gbc_ms,
+        total_ms,
+        deform_ms: median(deform_samples),
+        deform_normals_ms: median(frame_samples),
+        insert_ms: median(insert_samples),
+        coordinates_mib: deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0),
+    })
+}
+
+fn table(rows: &[BenchRow]) -> String {
+    let mut text = format!(
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>11} {:>20} {:>11} {:>10}\n",
+        "Model",
+        "Model points",
+        "|Q|",
+        "Interior Q",
+        "Convexes",
+        "Connectivity (ms)",
+        "GBC (ms)",
+        "Total (ms)",
+        "Deform (ms)",
+        "Deform+normals (ms)",
+        "Insert (ms)",
+        "Coords MiB"
+    );
+    for r in rows {
+        text.push_str(&format!(
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>11.2} {:>20.2} {:>11.2} {:>10.1}\n",
+            r.model,
+            r.model_points,
+            r.q,
+            r.interior_q,
+            r.convexes,
+            r.connectivity_ms,
+            r.gbc_ms,
+            r.total_ms,
+            r.deform_ms,
+            r.deform_normals_ms,
+            r.insert_ms,
+            r.coordinates_mib
+        ));
+    }
+    text
+}
+
+pub fn run(args: &BenchArgs) -> anyhow::Result<String> {
+    let mut rows = Vec::new();
+    if args.meshes.is_empty() {
+        rows.push(measure(TEAPOT_NAME.to_owned(), &teapot(), args.runs)?);
+    }
+    for path in &args.meshes {
+        let mesh = read_mesh(path)?;
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        rows.push(measure(name, &mesh, args.runs)?);
+    }
+    Ok(if args.json {
+        serde_json::to_string_pretty(&rows)?
+    } else {
+        table(&rows)
+    })
+}

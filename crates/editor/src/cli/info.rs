@@ -1,0 +1,92 @@
+//! `cagefree info`: the structure of a scene's partitions.
+
+use super::loaded_scene::LoadedScene;
+use cagefree_core::PointKind;
+use serde::Serialize;
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct InfoArgs {
+    /// Scene file (JSON).
+    #[arg(long)]
+    pub scene: PathBuf,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Serialize)]
+pub struct SceneInfo {
+    pub mesh: String,
+    pub mesh_vertices: usize,
+    pub control_points: usize,
+    pub hull_points: Vec<usize>,
+    pub interior_points: Vec<usize>,
+    /// Convexes of partition 0 (the hull) and partition 1.
+    pub convexes_per_partition: [usize; 2],
+    pub vertices_outside_hull: usize,
+    pub coordinates_bytes: usize,
+    pub handles: &'static str,
+}
+
+impl SceneInfo {
+    pub fn of(loaded: &LoadedScene) -> Self {
+        let deformer = &loaded.deformer;
+        let points = 0..deformer.points().len();
+        let of_kind = |kind| {
+            points
+                .clone()
+                .filter(|&i| deformer.point_kind(i) == kind)
+                .collect()
+        };
+        Self {
+            mesh: loaded.scene.mesh_path.display().to_string(),
+            mesh_vertices: loaded.mesh.positions.len(),
+            control_points: deformer.points().len(),
+            hull_points: of_kind(PointKind::Hull),
+            interior_points: of_kind(PointKind::Interior),
+            convexes_per_partition: [1, deformer.partition().convex_count()],
+            vertices_outside_hull: deformer.outside_count(),
+            coordinates_bytes: deformer.coordinates().memory_bytes(),
+            handles: loaded.scene.handles.name(),
+        }
+    }
+
+    fn text(&self) -> String {
+        let list = |v: &[usize]| {
+            v.iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let mut text = format!(
+            "mesh: {} ({} vertices)\ncontrol points: {}\nhull points ({}): {}\ninterior points ({}): {}\nconvexes: partition 0: {}, partition 1: {} (total {})\nvertices outside the hull: {}\ncoordinates: {:.1} MiB\nhandles: {}",
+            self.mesh,
+            self.mesh_vertices,
+            self.control_points,
+            self.hull_points.len(),
+            list(&self.hull_points),
+            self.interior_points.len(),
+            list(&self.interior_points),
+            self.convexes_per_partition[0],
+            self.convexes_per_partition[1],
+            self.convexes_per_partition.iter().sum::<usize>(),
+            self.vertices_outside_hull,
+            self.coordinates_bytes as f64 / (1024.0 * 1024.0),
+            self.handles,
+        );
+        if self.vertices_outside_hull > 0 {
+            text.push_str("\nwarning: vertices outside the hull follow the hull's mean value coordinates alone; add control points around them");
+        }
+        text
+    }
+}
+
+pub fn run(args: &InfoArgs) -> anyhow::Result<String> {
+    let info = SceneInfo::of(&LoadedScene::open(&args.scene)?);
+    Ok(if args.json {
+        serde_json::to_string_pretty(&info)?
+    } else {
+        info.text()
+    })
+}

@@ -1,0 +1,143 @@
+//! `cagefree render`: a scene's deformed pose as a PNG, without a window or display.
+
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+use cagefree_core::Deformer;
+use cagefree_core::io::read_mesh;
+use cagefree_core::io::scene::Scene;
+
+use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions};
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct RenderArgs {
+    /// The scene file (JSON) to render in its deformed pose.
+    #[arg(long, value_name = "S.json")]
+    pub scene: PathBuf,
+    /// Where to write the image (PNG).
+    #[arg(long, value_name = "shot.png")]
+    pub out: PathBuf,
+    /// Image size in pixels.
+    #[arg(long, value_name = "WxH", default_value = "1280x960", value_parser = parse_size)]
+    pub size: [u32; 2],
+    /// Colour the mesh by the coordinate of control point I (numbered from 0), with a legend.
+    #[arg(long, value_name = "I")]
+    pub heatmap: Option<usize>,
+    /// Show the hull faces and the partition-1 cell edges.
+    #[arg(long)]
+    pub partitions: bool,
+    /// Draw the mesh's edges.
+    #[arg(long)]
+    pub wireframe: bool,
+    /// Write each control point's number next to it.
+    #[arg(long)]
+    pub labels: bool,
+    /// Camera angles in degrees and distance in scene units; by default the scene is framed from
+    /// yaw 30, pitch 20.
+    #[arg(long, value_name = "yaw,pitch,distance", value_parser = parse_camera)]
+    pub camera: Option<CameraPlacement>,
+}
+
+/// The `--camera` argument: where the camera orbits, looking at the scene's centre.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraPlacement {
+    pub yaw_deg: f32,
+    pub pitch_deg: f32,
+    pub distance: f32,
+}
+
+pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
+    let scene = Scene::load(&args.scene)
+        .with_context(|| format!("cannot load the scene {}", args.scene.display()))?;
+    let mesh = read_mesh(&scene.mesh_path)
+        .with_context(|| format!("cannot read the scene's mesh {}", scene.mesh_path.display()))?;
+    let deformer = Deformer::new(&mesh.positions, &scene.rest_points())
+        .context("the scene's control points cannot carry a deformation")?;
+    let mut posed =
+        PosedScene::deformed(&mesh, &deformer, &scene.deformed_points(), scene.handles)?;
+    if let Some(point) = args.heatmap {
+        posed = posed
+            .with_coordinate_heatmap(&deformer, point)
+            .context("--heatmap")?;
+    }
+    let geometry = posed.geometry();
+    let sphere = geometry
+        .bounding_sphere()
+        .context("the scene has neither mesh vertices nor control points to show")?;
+    let aspect_ratio = args.size[0] as f32 / args.size[1] as f32;
+    let mut camera = OrbitCamera::framing(sphere, aspect_ratio);
+    if let Some(placement) = args.camera {
+        camera.yaw_deg = placement.yaw_deg;
+        camera.pitch_deg = placement.pitch_deg;
+        camera.distance = placement.distance;
+    }
+    let options = RenderOptions {
+        wireframe: args.wireframe,
+        partitions: args.partitions,
+        marker_labels: args.labels,
+        ..RenderOptions::new(args.size, camera)
+    };
+    let image = HeadlessRenderer::new(AdapterChoice::Fastest)?.render(&geometry, &options)?;
+    image
+        .save_with_format(&args.out, image::ImageFormat::Png)
+        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    Ok(())
+}
+
+fn parse_size(text: &str) -> Result<[u32; 2], String> {
+    let parse = |side: &str| side.trim().parse::<u32>().ok().filter(|&px| px > 0);
+    text.split_once(['x', 'X'])
+        .and_then(|(width, height)| Some([parse(width)?, parse(height)?]))
+        .ok_or_else(|| format!("expected WIDTHxHEIGHT in pixels, e.g. 1280x960, not `{text}`"))
+}
+
+fn parse_camera(text: &str) -> Result<CameraPlacement, String> {
+    let values: Vec<f32> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("expected yaw,pitch,distance as numbers, e.g. 30,20,5: {e}"))?;
+    match values[..] {
+        [yaw_deg, pitch_deg, distance]
+            if values.iter().all(|v| v.is_finite()) && distance > 0.0 =>
+        {
+            Ok(CameraPlacement {
+                yaw_deg,
+                pitch_deg,
+                distance,
+            })
+        }
+        _ => Err(format!(
+            "expected yaw,pitch,distance (degrees, degrees, a positive distance), e.g. 30,20,5, \
+             not `{text}`"
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn size_parses_width_by_height() {
+        assert_eq!(parse_size("480x360"), Ok([480, 360]));
+        assert!(parse_size("480").is_err());
+        assert!(parse_size("0x360").is_err());
+        assert!(parse_size("axb").is_err());
+    }
+
+    #[test]
+    fn camera_parses_three_numbers_with_positive_distance() {
+        assert_eq!(
+            parse_camera("30,-10,4.5"),
+            Ok(CameraPlacement {
+                yaw_deg: 30.0,
+                pitch_deg: -10.0,
+                distance: 4.5
+            })
+        );
+        assert!(parse_camera("30,10").is_err());
+        assert!(parse_camera("30,10,0").is_err());
+        assert!(parse_camera("30,10,nan").is_err());
+    }
+}

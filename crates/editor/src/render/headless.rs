@@ -1,0 +1,68 @@
+//! Rendering to an image without a window or display, for the command line and the tests.
+
+use super::RenderError;
+use super::gpu_context::{AdapterChoice, GpuContext};
+use super::overlay::paint_overlay;
+use super::overlay_pass::OverlayPass;
+use super::readback::Readback;
+use super::render_options::RenderOptions;
+use super::render_targets::COLOR_FORMAT_GAMMA_VIEW;
+use super::scene_geometry::SceneGeometry;
+use super::scene_renderer::SceneRenderer;
+
+/// Owns a device, the scene renderer and an egui pass for the overlay; reuse it for several
+/// images to pay for the device and pipelines once.
+#[derive(Debug)]
+pub struct HeadlessRenderer {
+    gpu: GpuContext,
+    scene: SceneRenderer,
+    overlay: OverlayPass,
+}
+
+impl HeadlessRenderer {
+    pub fn new(choice: AdapterChoice) -> Result<Self, RenderError> {
+        let gpu = GpuContext::new(choice)?;
+        let scene = SceneRenderer::new(&gpu.adapter, &gpu.device, &gpu.queue);
+        let overlay = OverlayPass::new(&gpu.device);
+        Ok(Self {
+            gpu,
+            scene,
+            overlay,
+        })
+    }
+
+    /// The adapter in use, e.g. to report which driver made an image.
+    pub fn adapter_info(&self) -> wgpu::AdapterInfo {
+        self.gpu.adapter.get_info()
+    }
+
+    /// Renders `geometry` with its overlay (legend, labels) and returns the RGBA image.
+    pub fn render(
+        &mut self,
+        geometry: &SceneGeometry<'_>,
+        options: &RenderOptions,
+    ) -> Result<image::RgbaImage, RenderError> {
+        let GpuContext { device, queue, .. } = &self.gpu;
+        self.scene.upload(device, queue, geometry)?;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("cagefree headless"),
+        });
+        let targets = self.scene.render(device, queue, &mut encoder, options)?;
+        let overlay_commands = self.overlay.record(
+            device,
+            queue,
+            &mut encoder,
+            &targets.color_view(COLOR_FORMAT_GAMMA_VIEW),
+            options.size_px,
+            options.pixels_per_point,
+            |painter, rect| paint_overlay(painter, rect, geometry, options),
+        );
+        let readback = Readback::record(device, &mut encoder, &targets.color);
+        let submission = queue.submit(overlay_commands.into_iter().chain([encoder.finish()]));
+        let image = readback.read(device, submission);
+        match self.gpu.take_error() {
+            Some(error) => Err(error),
+            None => image,
+        }
+    }
+}

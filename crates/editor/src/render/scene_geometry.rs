@@ -1,0 +1,158 @@
+//! What the renderer draws, as plain borrowed data: the caller keeps ownership, the renderer only
+//! copies it to the GPU.
+
+use glam::Vec3;
+
+use super::RenderError;
+use super::camera::BoundingSphere;
+
+/// How a control point is drawn; `Selected` and `Hovered` win over the point's partition role.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MarkerKind {
+    /// A vertex of the convex hull (partition 0).
+    Hull,
+    /// A point inside the hull, refining partition 1.
+    Interior,
+    Selected,
+    Hovered,
+}
+
+/// One control point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Marker {
+    pub position: Vec3,
+    pub kind: MarkerKind,
+    /// Shown next to the marker when labels are on; the control point's number.
+    pub label: u32,
+}
+
+/// A per-vertex scalar shown through the colormap, with its legend.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Heatmap<'a> {
+    /// One value per mesh vertex.
+    pub values: &'a [f32],
+    /// Values mapped to the two ends of the colormap; others are clamped.
+    pub value_range: [f32; 2],
+    /// The legend's title, e.g. "coordinate of point 3".
+    pub label: &'a str,
+}
+
+/// Everything in one frame of the 3D view.
+#[derive(Clone, Copy, Debug)]
+pub struct SceneGeometry<'a> {
+    pub positions: &'a [Vec3],
+    /// One unit normal per position.
+    pub normals: &'a [Vec3],
+    pub triangles: &'a [[u32; 3]],
+    pub control_points: &'a [Marker],
+    /// Faces of the control points' convex hull, as indices into `control_points`.
+    pub hull_triangles: &'a [[u32; 3]],
+    /// Edges of the partition-1 cells, as indices into `control_points`.
+    pub partition_edges: &'a [[u32; 2]],
+    pub heatmap: Option<Heatmap<'a>>,
+}
+
+impl SceneGeometry<'_> {
+    /// The sphere around the mesh and the control points, for framing the camera.
+    pub fn bounding_sphere(&self) -> Option<BoundingSphere> {
+        let points: Vec<Vec3> = self.control_points.iter().map(|m| m.position).collect();
+        match (
+            BoundingSphere::around(self.positions),
+            BoundingSphere::around(&points),
+        ) {
+            (Some(mesh), Some(points)) => Some(mesh.union(points)),
+            (mesh, points) => mesh.or(points),
+        }
+    }
+
+    /// Checks every index and length, so that bad input gives an error instead of garbage on
+    /// screen.
+    pub fn validate(&self) -> Result<(), RenderError> {
+        validate_mesh(self.positions, self.normals, self.triangles)?;
+        validate_control_points(
+            self.control_points.len(),
+            self.hull_triangles,
+            self.partition_edges,
+        )?;
+        if let Some(heatmap) = &self.heatmap {
+            validate_heatmap(heatmap, self.positions.len())?;
+        }
+        Ok(())
+    }
+}
+
+/// Checks that there is one normal per position and that triangles index existing vertices.
+pub(super) fn validate_mesh(
+    positions: &[Vec3],
+    normals: &[Vec3],
+    triangles: &[[u32; 3]],
+) -> Result<(), RenderError> {
+    if normals.len() != positions.len() {
+        return Err(RenderError::InvalidGeometry(format!(
+            "{} normals for {} positions; give one normal per vertex",
+            normals.len(),
+            positions.len()
+        )));
+    }
+    // The wireframe draws six indices per triangle, counted in u32.
+    if triangles.len() > (u32::MAX / 6) as usize {
+        return Err(RenderError::InvalidGeometry(format!(
+            "{} triangles are more than the renderer can draw ({})",
+            triangles.len(),
+            u32::MAX / 6
+        )));
+    }
+    check_indices("triangle", triangles.iter().flatten(), positions.len())
+}
+
+/// Checks that hull faces and partition edges index existing control points.
+pub(super) fn validate_control_points(
+    control_point_count: usize,
+    hull_triangles: &[[u32; 3]],
+    partition_edges: &[[u32; 2]],
+) -> Result<(), RenderError> {
+    check_indices(
+        "hull triangle",
+        hull_triangles.iter().flatten(),
+        control_point_count,
+    )?;
+    check_indices(
+        "partition edge",
+        partition_edges.iter().flatten(),
+        control_point_count,
+    )
+}
+
+/// Checks that there is one value per vertex and a usable range.
+pub(super) fn validate_heatmap(
+    heatmap: &Heatmap<'_>,
+    vertex_count: usize,
+) -> Result<(), RenderError> {
+    if heatmap.values.len() != vertex_count {
+        return Err(RenderError::InvalidGeometry(format!(
+            "the heatmap has {} values but the mesh has {vertex_count} vertices; give one value \
+             per vertex",
+            heatmap.values.len()
+        )));
+    }
+    let [low, high] = heatmap.value_range;
+    if !(low.is_finite() && high.is_finite() && low < high) {
+        return Err(RenderError::InvalidGeometry(format!(
+            "the heatmap range {low}..{high} is empty or not finite; give low < high"
+        )));
+    }
+    Ok(())
+}
+
+fn check_indices<'a>(
+    what: &str,
+    indices: impl Iterator<Item = &'a u32>,
+    count: usize,
+) -> Result<(), RenderError> {
+    match indices.copied().find(|&i| i as usize >= count) {
+        Some(index) => Err(RenderError::InvalidGeometry(format!(
+            "a {what} refers to vertex {index} but there are only {count}"
+        ))),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,177 @@
+//! End-to-end tests of the `cagefree` subcommands, run as a user runs them.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn cagefree(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cagefree"))
+        .args(args)
+        .output()
+        .expect("the cagefree binary runs")
+}
+
+fn teapot_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/teapot.obj")
+}
+
+/// A scene on the teapot (about 32 x 16 x 20 units): 8 points around it, two interior points, one of them dragged.
+fn write_scene(dir: &Path, handles: &str) -> PathBuf {
+    let scene = dir.join("scene.json");
+    let json = format!(
+        r#"{{"version": 1, "mesh": {:?}, "handles": "{handles}", "control_points": [
+            {{"rest": [-18, -9, -12]}}, {{"rest": [18, -9, -12]}}, {{"rest": [-18, 9, -12]}}, {{"rest": [18, 9, -12]}},
+            {{"rest": [-18, -9, 12]}}, {{"rest": [18, -9, 12]}}, {{"rest": [-18, 9, 12]}}, {{"rest": [18, 9, 12]}},
+            {{"rest": [0, 1.5, 0], "deformed": [0, 5, 0]}}, {{"rest": [6, 2, 0.5]}}
+        ]}}"#,
+        teapot_path().display().to_string()
+    );
+    std::fs::write(&scene, json).unwrap();
+    scene
+}
+
+fn stderr_line(output: &Output) -> String {
+    let text = String::from_utf8_lossy(&output.stderr).trim().to_owned();
+    assert_eq!(text.lines().count(), 1, "expected one line, got {text:?}");
+    text
+}
+
+#[test]
+fn coords_writes_a_numpy_matrix_whose_rows_are_partitions_of_unity() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "paper");
+    let out = dir.path().join("alpha.npy");
+    let output = cagefree(&[
+        "coords",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{output:?}");
+    let bytes = std::fs::read(&out).unwrap();
+    let npy = npyz::NpyFile::new(&bytes[..]).unwrap();
+    assert_eq!(npy.shape(), &[529, 10]);
+    let alpha: Vec<f64> = npy.into_vec().unwrap();
+    for row in alpha.chunks(10) {
+        assert!((row.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn deform_writes_every_format_with_the_files_vertex_count() {
+    let dir = tempfile::tempdir().unwrap();
+    for handles in ["paper", "interpolating"] {
+        let scene = write_scene(dir.path(), handles);
+        for ext in ["obj", "ply", "glb", "stl"] {
+            let out = dir.path().join(format!("deformed-{handles}.{ext}"));
+            let output = cagefree(&[
+                "deform",
+                "--scene",
+                scene.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            assert!(output.status.success(), "{output:?}");
+            let mesh = cagefree_core::io::read_mesh(&out).unwrap();
+            assert_eq!(mesh.triangles.len(), 992);
+            if ext != "stl" {
+                assert_eq!(mesh.positions.len(), 529);
+            }
+        }
+    }
+    let rest = cagefree_core::io::read_mesh(&teapot_path()).unwrap();
+    let paper = cagefree_core::io::read_mesh(&dir.path().join("deformed-paper.obj")).unwrap();
+    let moved = rest
+        .positions
+        .iter()
+        .zip(&paper.positions)
+        .filter(|(a, b)| a.distance(**b) > 1e-3)
+        .count();
+    assert!(
+        moved > 100,
+        "dragging an interior point moved only {moved} vertices"
+    );
+}
+
+#[test]
+fn info_reports_the_partitions() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "paper");
+    let output = cagefree(&["info", "--scene", scene.to_str().unwrap(), "--json"]);
+    assert!(output.status.success(), "{output:?}");
+    let info: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(info["hull_points"].as_array().unwrap().len(), 8);
+    assert_eq!(info["interior_points"], serde_json::json!([8, 9]));
+    assert_eq!(info["convexes_per_partition"], serde_json::json!([1, 15]));
+    assert_eq!(info["vertices_outside_hull"], 0);
+}
+
+#[test]
+fn bench_prints_the_table_1_columns() {
+    let output = cagefree(&["bench", "--json", "--runs", "1"]);
+    assert!(output.status.success(), "{output:?}");
+    let rows: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let row = &rows[0];
+    for key in [
+        "model",
+        "model_points",
+        "q",
+        "interior_q",
+        "convexes",
+        "connectivity_ms",
+        "gbc_ms",
+        "total_ms",
+        "deform_ms",
+        "insert_ms",
+    ] {
+        assert!(!row[key].is_null(), "missing {key} in {row}");
+    }
+    assert_eq!(
+        (
+            row["model_points"].as_u64(),
+            row["q"].as_u64(),
+            row["convexes"].as_u64()
+        ),
+        (Some(529), Some(14), Some(28))
+    );
+}
+
+#[test]
+fn bad_input_gives_one_line_naming_the_file_and_the_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("broken.json");
+    std::fs::write(&scene, r#"{"version": 1, "mesh": "missing.obj"}"#).unwrap();
+    let output = cagefree(&["info", "--scene", scene.to_str().unwrap()]);
+    assert!(!output.status.success());
+    assert!(stderr_line(&output).contains("missing.obj"));
+
+    std::fs::write(
+        &scene,
+        r#"{"version": 1, "mesh": "a.obj", "control_points": [{"rest": [0, 0]}]}"#,
+    )
+    .unwrap();
+    let output = cagefree(&[
+        "coords",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        "x.npy",
+    ]);
+    let line = stderr_line(&output);
+    assert!(
+        line.contains("broken.json") && line.contains("line 1"),
+        "{line}"
+    );
+
+    let duplicate = write_scene(dir.path(), "paper");
+    let text = std::fs::read_to_string(&duplicate)
+        .unwrap()
+        .replace("[6, 2, 0.5]", "[0, 1.5, 0]");
+    std::fs::write(&duplicate, text).unwrap();
+    let output = cagefree(&["info", "--scene", duplicate.to_str().unwrap()]);
+    let line = stderr_line(&output);
+    assert!(
+        line.contains("control_points") && line.contains("#8 and #9"),
+        "{line}"
+    );
+}

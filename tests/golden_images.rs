@@ -1,0 +1,418 @@
+//! Golden-image regression tests of the renderer, rendered headless with Mesa's software Vulkan
+//! driver (lavapipe) so that every machine produces the same pixels.
+//!
+//! A failing comparison writes `<name>.actual.png` and `<name>.diff.png` next to the golden image in
+//! tests/golden/. After checking that a change is intended, regenerate the goldens with
+//! `CAGEFREE_BLESS=1 cargo test -p cagefree-editor --test golden_images`, then look at them.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use cagefree_core::io::{MeshFormat, read_mesh, read_mesh_bytes};
+use cagefree_core::{Deformer, HandleMode, Mesh};
+use cagefree_editor::render::{
+    AdapterChoice, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions,
+    SOFTWARE_VULKAN_PACKAGE, SceneGeometry,
+};
+use glam::{DQuat, DVec3};
+use image::RgbaImage;
+
+/// Size of every golden image: small keeps the suite fast, large enough to judge by eye.
+const SIZE_PX: [u32; 2] = [480, 360];
+/// dify's per-pixel perceptual (YIQ) difference above which a pixel counts as changed; the value
+/// egui's own snapshot tests use.
+const PIXEL_THRESHOLD: f32 = 0.6;
+/// Changed pixels tolerated (0.1% of the image), for another Mesa or LLVM version rounding a few
+/// edge pixels differently. A real regression changes far more.
+const MAX_CHANGED_PIXELS: i32 = 172;
+const BLESS_VARIABLE: &str = "CAGEFREE_BLESS";
+
+fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn golden_dir() -> PathBuf {
+    repo_root().join("tests/golden")
+}
+
+fn shared_model(name: &str) -> PathBuf {
+    repo_root().join("../shared/models").join(name)
+}
+
+/// A renderer on lavapipe, or a failure naming the package that provides it: never a skip.
+fn renderer() -> HeadlessRenderer {
+    HeadlessRenderer::new(AdapterChoice::Software).unwrap_or_else(|error| {
+        panic!("golden images are rendered with lavapipe ({SOFTWARE_VULKAN_PACKAGE}): {error}")
+    })
+}
+
+fn teapot() -> Mesh {
+    read_mesh_bytes(
+        include_bytes!("../assets/teapot.obj"),
+        MeshFormat::Obj,
+        "teapot.obj",
+    )
+    .unwrap()
+}
+
+/// Control points around `mesh`: the corners of its bounding box grown by 5% (the hull), then
+/// the given mesh vertices (interior points, in that order).
+fn cage_points(mesh: &Mesh, interior_vertices: &[usize]) -> Vec<DVec3> {
+    let (low, high) = mesh.bounds().unwrap();
+    let margin = 0.05 * (high - low);
+    let (low, high) = (low - margin, high + margin);
+    let mut points: Vec<DVec3> = (0..8)
+        .map(|corner| {
+            DVec3::new(
+                if corner & 1 == 0 { low.x } else { high.x },
+                if corner & 2 == 0 { low.y } else { high.y },
+                if corner & 4 == 0 { low.z } else { high.z },
+            )
+        })
+        .collect();
+    points.extend(interior_vertices.iter().map(|&v| mesh.positions[v]));
+    points
+}
+
+/// The vertex farthest along `direction`: a spout tip, a lid knob, an ear.
+fn extreme_vertex(mesh: &Mesh, direction: DVec3) -> usize {
+    (0..mesh.positions.len())
+        .max_by(|&a, &b| {
+            mesh.positions[a]
+                .dot(direction)
+                .total_cmp(&mesh.positions[b].dot(direction))
+        })
+        .unwrap()
+}
+
+/// The teapot with its hull corners and two interior points, the spout tip (8) and the lid knob (9).
+fn teapot_cage() -> (Mesh, Deformer, Vec<DVec3>) {
+    let mesh = teapot();
+    let interior = [
+        extreme_vertex(&mesh, DVec3::X),
+        extreme_vertex(&mesh, DVec3::Y),
+    ];
+    let points = cage_points(&mesh, &interior);
+    let deformer = Deformer::new(&mesh.positions, &points).unwrap();
+    (mesh, deformer, points)
+}
+
+/// The top of the teapot's cage twisted and raised, the spout pulled out and up.
+fn teapot_targets(points: &[DVec3]) -> Vec<DVec3> {
+    let twist = DQuat::from_rotation_y(40_f64.to_radians());
+    points
+        .iter()
+        .enumerate()
+        .map(|(index, &p)| match index {
+            0..8 if p.y > 0.0 => twist * p + DVec3::new(0.0, 6.0, 0.0),
+            8 => p + DVec3::new(8.0, 10.0, 0.0),
+            _ => p,
+        })
+        .collect()
+}
+
+fn options_framing(geometry: &SceneGeometry<'_>) -> RenderOptions {
+    let aspect_ratio = SIZE_PX[0] as f32 / SIZE_PX[1] as f32;
+    let camera = OrbitCamera::framing(geometry.bounding_sphere().unwrap(), aspect_ratio);
+    RenderOptions::new(SIZE_PX, camera)
+}
+
+fn render(scene: &PosedScene, adjust: impl FnOnce(&mut RenderOptions)) -> RgbaImage {
+    let geometry = scene.geometry();
+    let mut options = options_framing(&geometry);
+    adjust(&mut options);
+    renderer().render(&geometry, &options).unwrap()
+}
+
+/// Compares `actual` with tests/golden/`name`.png, or replaces the golden when blessing.
+fn check_golden(name: &str, actual: &RgbaImage) {
+    let dir = golden_dir();
+    let golden_path = dir.join(format!("{name}.png"));
+    let actual_path = dir.join(format!("{name}.actual.png"));
+    let diff_path = dir.join(format!("{name}.diff.png"));
+    let regenerate = format!(
+        "if the change is intended, regenerate with `{BLESS_VARIABLE}=1 cargo test -p \
+         cagefree-editor --test golden_images` and look at the new image"
+    );
+    for stale in [&actual_path, &diff_path] {
+        if stale.exists() {
+            std::fs::remove_file(stale).unwrap();
+        }
+    }
+    if std::env::var_os(BLESS_VARIABLE).is_some_and(|v| v != "0") {
+        actual.save(&golden_path).unwrap();
+        return;
+    }
+    let golden = match image::open(&golden_path) {
+        Ok(golden) => golden.to_rgba8(),
+        Err(error) => {
+            actual.save(&actual_path).unwrap();
+            panic!(
+                "no golden image {} ({error}); the render is in {}; {regenerate}",
+                golden_path.display(),
+                actual_path.display()
+            );
+        }
+    };
+    if golden.dimensions() != actual.dimensions() {
+        actual.save(&actual_path).unwrap();
+        panic!(
+            "{name}: the golden image is {:?} px but the render is {:?} px ({}); {regenerate}",
+            golden.dimensions(),
+            actual.dimensions(),
+            actual_path.display()
+        );
+    }
+    let diff = dify::diff::get_results(
+        golden,
+        actual.clone(),
+        PIXEL_THRESHOLD,
+        true,
+        Some(0.15),
+        &None,
+        &None,
+    );
+    let (changed_pixels, diff_image) = diff.unwrap_or_default();
+    if changed_pixels > MAX_CHANGED_PIXELS {
+        actual.save(&actual_path).unwrap();
+        diff_image.save(&diff_path).unwrap();
+        panic!(
+            "{name}: {changed_pixels} pixels differ from {} (at most {MAX_CHANGED_PIXELS} may); \
+             see {} and {} (changes in red); {regenerate}",
+            golden_path.display(),
+            actual_path.display(),
+            diff_path.display()
+        );
+    }
+}
+
+#[test]
+fn teapot_rest() {
+    let (mesh, deformer, points) = teapot_cage();
+    let scene = PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper).unwrap();
+    check_golden("teapot_rest", &render(&scene, |_| {}));
+}
+
+#[test]
+fn teapot_deformed() {
+    let (mesh, deformer, points) = teapot_cage();
+    let targets = teapot_targets(&points);
+    let scene = PosedScene::deformed(&mesh, &deformer, &targets, HandleMode::Paper).unwrap();
+    check_golden("teapot_deformed", &render(&scene, |_| {}));
+}
+
+#[test]
+fn teapot_wireframe() {
+    let (mesh, deformer, points) = teapot_cage();
+    let scene = PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper).unwrap();
+    check_golden(
+        "teapot_wireframe",
+        &render(&scene, |options| options.wireframe = true),
+    );
+}
+
+/// The coordinate of the spout's control point: hot at the spout, fading towards the body.
+fn teapot_heatmap_scene() -> PosedScene {
+    let (mesh, deformer, points) = teapot_cage();
+    PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper)
+        .unwrap()
+        .with_coordinate_heatmap(&deformer, 8)
+        .unwrap()
+}
+
+#[test]
+fn teapot_heatmap() {
+    check_golden("teapot_heatmap", &render(&teapot_heatmap_scene(), |_| {}));
+}
+
+#[test]
+fn teapot_partitions() {
+    let (mesh, deformer, points) = teapot_cage();
+    let scene = PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper).unwrap();
+    check_golden(
+        "teapot_partitions",
+        &render(&scene, |options| {
+            options.partitions = true;
+            options.marker_labels = true;
+        }),
+    );
+}
+
+#[test]
+fn bunny_deformed() {
+    let mesh = read_mesh(&shared_model("bunny.obj")).unwrap();
+    let ear = extreme_vertex(&mesh, DVec3::Y);
+    let points = cage_points(&mesh, &[ear]);
+    let deformer = Deformer::new(&mesh.positions, &points).unwrap();
+    // The ear pulled up and back, the top of the cage sheared forwards.
+    let targets: Vec<DVec3> = points
+        .iter()
+        .enumerate()
+        .map(|(index, &p)| match index {
+            0..8 if p.y > 0.0 => p + DVec3::new(0.35, 0.0, 0.0),
+            8 => p + DVec3::new(-0.25, 0.35, 0.0),
+            _ => p,
+        })
+        .collect();
+    let scene =
+        PosedScene::deformed(&mesh, &deformer, &targets, HandleMode::Interpolating).unwrap();
+    check_golden("bunny_deformed", &render(&scene, |_| {}));
+}
+
+#[test]
+fn same_scene_and_options_give_identical_bytes() {
+    let scene = teapot_heatmap_scene();
+    let geometry = scene.geometry();
+    let options = RenderOptions {
+        wireframe: true,
+        partitions: true,
+        marker_labels: true,
+        ..options_framing(&geometry)
+    };
+    let mut renderer = renderer();
+    let first = renderer.render(&geometry, &options).unwrap();
+    let again = renderer.render(&geometry, &options).unwrap();
+    let fresh = self::renderer().render(&geometry, &options).unwrap();
+    assert!(first.as_raw() == again.as_raw(), "a second render differs");
+    assert!(
+        first.as_raw() == fresh.as_raw(),
+        "a new renderer's render differs"
+    );
+}
+
+/// Multisampling (the editor's mode) only smooths edges: most pixels stay as in the deterministic
+/// render, and some along the silhouettes change.
+#[test]
+fn msaa_changes_only_edges() {
+    let (mesh, deformer, points) = teapot_cage();
+    let scene = PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper).unwrap();
+    let geometry = scene.geometry();
+    let deterministic = options_framing(&geometry);
+    let msaa = RenderOptions {
+        antialiasing: Antialiasing::Msaa4x,
+        ..deterministic
+    };
+    let mut renderer = renderer();
+    let sharp = renderer.render(&geometry, &deterministic).unwrap();
+    let smooth = renderer.render(&geometry, &msaa).unwrap();
+    let (changed, _) = dify::diff::get_results(sharp, smooth, PIXEL_THRESHOLD, false, None, &None, &None)
+        .unwrap_or_default();
+    let pixel_count = (SIZE_PX[0] * SIZE_PX[1]) as i32;
+    assert!(
+        changed > 200 && changed < pixel_count / 20,
+        "{changed} of {pixel_count} pixels changed"
+    );
+}
+
+/// The editor's viewport (an egui paint callback compositing the renderer's target) shows the
+/// same image as headless rendering.
+#[test]
+fn editor_viewport_matches_headless_render() {
+    let scene = teapot_heatmap_scene();
+    let geometry = scene.geometry();
+    let options = options_framing(&geometry);
+    let render_state = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    ViewportRenderer::install(&render_state, &egui_wgpu::RendererOptions::PREDICTABLE);
+    ViewportRenderer::update(&render_state, |scene, device, queue| {
+        scene.upload(device, queue, &geometry)
+    })
+    .unwrap()
+    .unwrap();
+    let mut harness = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(SIZE_PX[0] as f32, SIZE_PX[1] as f32))
+        .with_pixels_per_point(1.0)
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            render_state.clone(),
+        ))
+        .build_ui(|ui| {
+            let rect = ui.ctx().content_rect();
+            let painter = ui.painter().with_clip_rect(rect);
+            painter.add(ViewportCallback::paint_callback(
+                rect,
+                ui.ctx().pixels_per_point(),
+                options,
+            ));
+            overlay::paint_overlay(&painter, rect, &geometry, &options);
+        });
+    let in_window = harness.render().unwrap();
+    assert!(ViewportRenderer::take_error(&render_state).is_none());
+    let headless = renderer().render(&geometry, &options).unwrap();
+    assert_eq!(in_window.dimensions(), headless.dimensions());
+    let (changed, diff) =
+        dify::diff::get_results(headless, in_window.clone(), PIXEL_THRESHOLD, true, Some(0.15), &None, &None)
+            .unwrap_or_default();
+    if changed > MAX_CHANGED_PIXELS {
+        let dir = golden_dir();
+        in_window.save(dir.join("editor_viewport.actual.png")).unwrap();
+        diff.save(dir.join("editor_viewport.diff.png")).unwrap();
+        panic!("{changed} pixels differ between the viewport and headless rendering, see tests/golden/editor_viewport.*.png");
+    }
+}
+
+/// The editor's largest case: 557k vertices, headless on the software driver.
+#[test]
+fn bunny_sub2_renders_in_seconds() {
+    #![expect(clippy::print_stdout)]
+    let started = Instant::now();
+    let mesh = read_mesh(&shared_model("bunny-sub2.ply")).unwrap();
+    let read_s = started.elapsed().as_secs_f64();
+    let points = cage_points(&mesh, &[]);
+    let deformer_started = Instant::now();
+    let deformer = Deformer::new(&mesh.positions, &points).unwrap();
+    let scene = PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper).unwrap();
+    let pose_s = deformer_started.elapsed().as_secs_f64();
+    let geometry = scene.geometry();
+    let options = options_framing(&geometry);
+    let mut renderer = renderer();
+    let render_started = Instant::now();
+    let image = renderer.render(&geometry, &options).unwrap();
+    let first_render_s = render_started.elapsed().as_secs_f64();
+    let again_started = Instant::now();
+    renderer.render(&geometry, &options).unwrap();
+    let second_render_s = again_started.elapsed().as_secs_f64();
+    println!(
+        "bunny-sub2 ({} vertices, {} triangles) at {}x{} on {}: read {read_s:.2} s, coordinates \
+         and pose {pose_s:.2} s, render {first_render_s:.2} s, again {second_render_s:.2} s",
+        mesh.positions.len(),
+        mesh.triangles.len(),
+        SIZE_PX[0],
+        SIZE_PX[1],
+        renderer.adapter_info().name
+    );
+    let lit = image.pixels().filter(|p| p[0] > 60).count();
+    assert!(
+        lit > 10_000,
+        "the bunny should cover much of the image, {lit} bright pixels"
+    );
+    assert!(
+        first_render_s < 15.0,
+        "rendering took {first_render_s:.1} s (upload, draw and readback)"
+    );
+}
+
+/// Without a Vulkan driver the tests must fail and say what to install. The child process runs
+/// one golden test with the Vulkan loader pointed at no driver at all.
+#[test]
+fn without_a_vulkan_driver_the_failure_names_the_package() {
+    if std::env::var_os("CAGEFREE_CHILD_WITHOUT_VULKAN").is_some() {
+        return;
+    }
+    let output = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", "teapot_rest", "--test-threads", "1"])
+        .env("CAGEFREE_CHILD_WITHOUT_VULKAN", "1")
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .env("WGPU_BACKEND", "vulkan")
+        .env_remove(BLESS_VARIABLE)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&output.stdout) + String::from_utf8_lossy(&output.stderr);
+    assert!(
+        !output.status.success(),
+        "the child passed without a driver:\n{text}"
+    );
+    assert!(text.contains(SOFTWARE_VULKAN_PACKAGE), "{text}");
+}
