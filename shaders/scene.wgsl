@@ -90,13 +90,14 @@ struct Lighting {
 
 fn light(normal: vec3<f32>, to_eye: vec3<f32>) -> Lighting {
     let headlight = max(dot(normal, to_eye), 0.0);
-    let key_direction = normalize(vec3<f32>(-0.45, 0.75, 0.50));
-    let key = max(dot(normal, key_direction), 0.0);
+    let key_direction = normalize(vec3<f32>(-0.50, 0.80, 0.35));
+    let key_cosine = dot(normal, key_direction);
+    let key = max(key_cosine, 0.0);
     let sky = 0.5 + 0.5 * normal.y;
     let half_vector = normalize(key_direction + to_eye);
     var lighting: Lighting;
-    lighting.diffuse = 0.10 + 0.08 * sky + 0.52 * headlight + 0.40 * key;
-    lighting.specular = 0.18 * pow(max(dot(normal, half_vector), 0.0), 40.0) * step(0.0, key);
+    lighting.diffuse = 0.06 + 0.10 * sky + 0.42 * headlight + 0.55 * key;
+    lighting.specular = 0.25 * pow(max(dot(normal, half_vector), 0.0), 48.0) * step(0.0, key_cosine);
     return lighting;
 }
 
@@ -116,7 +117,7 @@ fn fs_mesh(in: MeshOut) -> @location(0) vec4<f32> {
         let shade = 0.55 + 0.45 * min(lighting.diffuse, 1.0);
         return vec4<f32>(albedo * shade + 0.5 * lighting.specular, 1.0);
     }
-    let clay = vec3<f32>(0.62, 0.60, 0.56);
+    let clay = vec3<f32>(0.66, 0.62, 0.56);
     return vec4<f32>(clay * lighting.diffuse + lighting.specular, 1.0);
 }
 

@@ -5,14 +5,17 @@
 //! tests/golden/. After checking that a change is intended, regenerate the goldens with
 //! `CAGEFREE_BLESS=1 cargo test -p cagefree-editor --test golden_images`, then look at them.
 
+// Helpers outside #[test] functions unwrap too; a panic is how a test reports.
+#![allow(clippy::unwrap_used)]
+
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use cagefree_core::io::{MeshFormat, read_mesh, read_mesh_bytes};
 use cagefree_core::{Deformer, HandleMode, Mesh};
 use cagefree_editor::render::{
-    AdapterChoice, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions,
-    SOFTWARE_VULKAN_PACKAGE, SceneGeometry,
+    AdapterChoice, Antialiasing, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions,
+    SOFTWARE_VULKAN_PACKAGE, SceneGeometry, ViewportCallback, ViewportRenderer, overlay,
 };
 use glam::{DQuat, DVec3};
 use image::RgbaImage;
@@ -295,8 +298,9 @@ fn msaa_changes_only_edges() {
     let mut renderer = renderer();
     let sharp = renderer.render(&geometry, &deterministic).unwrap();
     let smooth = renderer.render(&geometry, &msaa).unwrap();
-    let (changed, _) = dify::diff::get_results(sharp, smooth, PIXEL_THRESHOLD, false, None, &None, &None)
-        .unwrap_or_default();
+    let (changed, _) =
+        dify::diff::get_results(sharp, smooth, PIXEL_THRESHOLD, false, None, &None, &None)
+            .unwrap_or_default();
     let pixel_count = (SIZE_PX[0] * SIZE_PX[1]) as i32;
     assert!(
         changed > 200 && changed < pixel_count / 20,
@@ -341,21 +345,31 @@ fn editor_viewport_matches_headless_render() {
     assert!(ViewportRenderer::take_error(&render_state).is_none());
     let headless = renderer().render(&geometry, &options).unwrap();
     assert_eq!(in_window.dimensions(), headless.dimensions());
-    let (changed, diff) =
-        dify::diff::get_results(headless, in_window.clone(), PIXEL_THRESHOLD, true, Some(0.15), &None, &None)
-            .unwrap_or_default();
+    let (changed, diff) = dify::diff::get_results(
+        headless,
+        in_window.clone(),
+        PIXEL_THRESHOLD,
+        true,
+        Some(0.15),
+        &None,
+        &None,
+    )
+    .unwrap_or_default();
     if changed > MAX_CHANGED_PIXELS {
         let dir = golden_dir();
-        in_window.save(dir.join("editor_viewport.actual.png")).unwrap();
+        in_window
+            .save(dir.join("editor_viewport.actual.png"))
+            .unwrap();
         diff.save(dir.join("editor_viewport.diff.png")).unwrap();
-        panic!("{changed} pixels differ between the viewport and headless rendering, see tests/golden/editor_viewport.*.png");
+        panic!(
+            "{changed} pixels differ between the viewport and headless rendering, see tests/golden/editor_viewport.*.png"
+        );
     }
 }
 
 /// The editor's largest case: 557k vertices, headless on the software driver.
 #[test]
 fn bunny_sub2_renders_in_seconds() {
-    #![expect(clippy::print_stdout)]
     let started = Instant::now();
     let mesh = read_mesh(&shared_model("bunny-sub2.ply")).unwrap();
     let read_s = started.elapsed().as_secs_f64();

@@ -1,6 +1,9 @@
 //! Every WGSL file in shaders/ must parse and validate with naga (the compiler inside wgpu), so a
 //! broken shader fails the tests on machines without a GPU too.
 
+// Helpers outside #[test] functions unwrap too; a panic is how a test reports.
+#![allow(clippy::unwrap_used)]
+
 use std::path::{Path, PathBuf};
 
 fn shader_files() -> Vec<PathBuf> {

@@ -53,8 +53,7 @@ impl HeadlessRenderer {
             queue,
             &mut encoder,
             &targets.color_view(COLOR_FORMAT_GAMMA_VIEW),
-            options.size_px,
-            options.pixels_per_point,
+            options,
             |painter, rect| paint_overlay(painter, rect, geometry, options),
         );
         let readback = Readback::record(device, &mut encoder, &targets.color);

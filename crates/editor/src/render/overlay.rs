@@ -1,7 +1,10 @@
 //! Text and legends over the 3D view, painted with egui. The editor paints them on its viewport,
 //! headless rendering on an offscreen egui pass, so a screenshot and the window look alike.
 
-use egui::{Align2, Color32, FontId, Painter, Pos2, Rect, Stroke, Vec2, pos2, vec2};
+use std::f32::consts::FRAC_PI_2;
+
+use egui::epaint::TextShape;
+use egui::{Align2, Color32, FontId, Painter, Pos2, Rect, Stroke, StrokeKind, Vec2, pos2, vec2};
 
 use super::camera::OrbitCamera;
 use super::colormap;
@@ -29,33 +32,31 @@ pub fn paint_overlay(
     }
 }
 
-/// The colorbar of `heatmap` at the right edge of `view_rect`, with tick values and its title.
+/// The colorbar of `heatmap` at the right edge of `view_rect`: tick values on its left, the title
+/// along its right side (as in matplotlib), so the legend stays a narrow column.
 pub fn paint_legend(painter: &Painter, view_rect: Rect, heatmap: &Heatmap<'_>) {
     let [low, high] = heatmap.value_range;
     let font = FontId::proportional(12.0);
     let margin = 12.0;
-    let padding = 8.0;
-    let bar_size = vec2(14.0, (0.5 * view_rect.height()).clamp(60.0, 260.0));
+    let padding = 6.0;
+    let gap = 5.0;
+    let bar_size = vec2(14.0, (0.45 * view_rect.height()).clamp(60.0, 260.0));
     let title = painter.layout_no_wrap(heatmap.label.to_owned(), font.clone(), TEXT);
-    let ticks: Vec<(f32, String)> = (0..TICK_COUNT)
+    let ticks: Vec<_> = (0..TICK_COUNT)
         .map(|i| {
             let t = i as f32 / (TICK_COUNT - 1) as f32;
-            (t, format_value(low + t * (high - low), high - low))
+            let text = format_value(low + t * (high - low), high - low);
+            (t, painter.layout_no_wrap(text, font.clone(), TEXT))
         })
         .collect();
-    let tick_galleys: Vec<_> = ticks
+    let tick_width = ticks
         .iter()
-        .map(|(_, text)| painter.layout_no_wrap(text.clone(), font.clone(), TEXT))
-        .collect();
-    let tick_width = tick_galleys
-        .iter()
-        .map(|g| g.size().x)
+        .map(|(_, galley)| galley.size().x)
         .fold(0.0_f32, f32::max);
-    let tick_gap = 6.0;
-    let title_gap = 6.0;
+    // The rotated title runs along the bar: its height becomes a width.
     let content_size = vec2(
-        (tick_width + tick_gap + bar_size.x).max(title.size().x),
-        title.size().y + title_gap + bar_size.y,
+        tick_width + gap + bar_size.x + gap + title.size().y,
+        bar_size.y.max(title.size().x),
     );
     let content = Rect::from_min_size(
         pos2(
@@ -64,28 +65,28 @@ pub fn paint_legend(painter: &Painter, view_rect: Rect, heatmap: &Heatmap<'_>) {
         ),
         content_size,
     );
-    painter.rect_filled(content.expand(padding), 6.0, PANEL_FILL);
-    painter.galley(
-        pos2(content.right() - title.size().x, content.top()),
-        title,
-        TEXT,
-    );
-    let bar = Rect::from_min_size(
-        pos2(content.right() - bar_size.x, content.bottom() - bar_size.y),
+    painter.rect_filled(content.expand(padding), 5.0, PANEL_FILL);
+    let bar = Rect::from_center_size(
+        pos2(
+            content.left() + tick_width + gap + 0.5 * bar_size.x,
+            content.center().y,
+        ),
         bar_size,
     );
     painter.add(gradient_mesh(bar));
-    painter.rect_stroke(bar, 0.0, Stroke::new(1.0, TEXT), egui::StrokeKind::Outside);
-    for ((t, _), galley) in ticks.iter().zip(tick_galleys) {
+    painter.rect_stroke(bar, 0.0, Stroke::new(1.0, TEXT), StrokeKind::Outside);
+    for (t, galley) in ticks {
         let y = bar.bottom() - t * bar.height();
         painter.line_segment(
             [pos2(bar.left() - 3.0, y), pos2(bar.left(), y)],
             Stroke::new(1.0, TEXT),
         );
-        let anchor = pos2(bar.left() - tick_gap, y);
-        let rect = Align2::RIGHT_CENTER.anchor_size(anchor, galley.size());
+        let rect = Align2::RIGHT_CENTER.anchor_size(pos2(bar.left() - gap, y), galley.size());
         painter.galley(rect.min, galley, TEXT);
     }
+    // Rotated a quarter turn anticlockwise about its top left corner, reading upwards.
+    let title_origin = pos2(bar.right() + gap, content.center().y + 0.5 * title.size().x);
+    painter.add(TextShape::new(title_origin, title, TEXT).with_angle(-FRAC_PI_2));
 }
 
 /// Each marker's number beside it.

@@ -3,6 +3,7 @@
 
 use egui::{Painter, Pos2, Rect, ViewportId};
 
+use super::render_options::RenderOptions;
 use super::render_targets::COLOR_FORMAT_GAMMA_VIEW;
 
 pub struct OverlayPass {
@@ -29,19 +30,23 @@ impl OverlayPass {
         }
     }
 
-    /// Runs one egui pass of `paint` over an image of `size_px` and records its drawing onto
-    /// `target` (a [`COLOR_FORMAT_GAMMA_VIEW`] view, kept as it is underneath). Returns egui's own
-    /// command buffers, to be submitted before `encoder`.
+    /// Runs one egui pass of `paint` over an image of `options.size_px` and records its drawing
+    /// onto `target` (a [`COLOR_FORMAT_GAMMA_VIEW`] view, kept as it is underneath). Returns egui's
+    /// own command buffers, to be submitted before `encoder`.
     pub fn record(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
-        size_px: [u32; 2],
-        pixels_per_point: f32,
+        options: &RenderOptions,
         mut paint: impl FnMut(&Painter, Rect),
     ) -> Vec<wgpu::CommandBuffer> {
+        let RenderOptions {
+            size_px,
+            pixels_per_point,
+            ..
+        } = *options;
         let size_pt = egui::vec2(size_px[0] as f32, size_px[1] as f32) / pixels_per_point;
         let mut input = egui::RawInput {
             screen_rect: Some(Rect::from_min_size(Pos2::ZERO, size_pt)),
