@@ -51,6 +51,8 @@ pub struct Editor {
     saved_state: StateId,
     scene_path: Option<PathBuf>,
     error: Option<String>,
+    /// The last thing done worth confirming ("Saved …", "Opened … in 0.8 s").
+    notice: Option<String>,
     waker: Waker,
     /// Block on workers instead of polling (tests, scripted use): every call leaves the editor
     /// settled.
@@ -87,6 +89,7 @@ impl Editor {
             saved_state: 0,
             scene_path: None,
             error: None,
+            notice: None,
             waker,
             blocking,
         };
@@ -131,6 +134,14 @@ impl Editor {
 
     pub fn dismiss_error(&mut self) {
         self.error = None;
+    }
+
+    pub fn notice(&self) -> Option<&str> {
+        self.notice.as_deref()
+    }
+
+    pub fn notify(&mut self, message: impl Into<String>) {
+        self.notice = Some(message.into());
     }
 
     /// Reports a failure; the state stays what it was before the failed action.
@@ -181,6 +192,7 @@ impl Editor {
             )),
         };
         let label = loading.task.label.clone();
+        let elapsed = loading.task.elapsed();
         let generation = loading.generation;
         self.loading = None;
         if generation != self.load_generation {
@@ -199,6 +211,11 @@ impl Editor {
                 self.scene_path = loaded.scene_path;
                 self.saved_state = self.history.current_id();
                 self.selection = None;
+                self.notify(format!(
+                    "Opened {name}: {} vertices, ready to deform in {:.0} ms",
+                    self.document.mesh.vertex_count(),
+                    elapsed.as_secs_f64() * 1e3
+                ));
             }
             Err(error) => self.fail(format!("{label} failed: {error:#}")),
         }

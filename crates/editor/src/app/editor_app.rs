@@ -69,9 +69,10 @@ pub struct EditorApp {
     recent: RecentFiles,
     render_state: Option<egui_wgpu::RenderState>,
     times: FrameTimes,
-    /// Confirmation of the last file written.
-    notice: Option<String>,
-    screenshot_results: (mpsc::Sender<ScreenshotResult>, mpsc::Receiver<ScreenshotResult>),
+    screenshot_results: (
+        mpsc::Sender<ScreenshotResult>,
+        mpsc::Receiver<ScreenshotResult>,
+    ),
     /// The user agreed to quit with unsaved changes.
     quitting: bool,
 }
@@ -106,7 +107,6 @@ impl EditorApp {
             recent,
             render_state,
             times: FrameTimes::default(),
-            notice: None,
             screenshot_results: mpsc::channel(),
             quitting: false,
         })
@@ -215,7 +215,7 @@ impl EditorApp {
     fn save_scene(&mut self, path: &Path) {
         match self.editor.save_scene(path) {
             Ok(()) => {
-                self.notice = Some(format!("Saved {}", path.display()));
+                self.editor.notify(format!("Saved {}", path.display()));
                 if let Err(message) = self.recent.add(path) {
                     self.editor.fail(message);
                 }
@@ -249,7 +249,7 @@ impl EditorApp {
             }
         };
         match written {
-            Ok(()) => self.notice = Some(format!("Wrote {}", path.display())),
+            Ok(()) => self.editor.notify(format!("Wrote {}", path.display())),
             Err(error) => self.editor.fail(format!("Export failed: {error:#}")),
         }
     }
@@ -412,7 +412,7 @@ impl EditorApp {
                 if ui.small_button("Dismiss").clicked() {
                     self.editor.dismiss_error();
                 }
-            } else if let Some(notice) = &self.notice {
+            } else if let Some(notice) = self.editor.notice() {
                 ui.label(notice);
             } else {
                 ui.weak("Click the mesh to add a point, drag a point to deform, F1 for help.");
@@ -490,7 +490,10 @@ impl eframe::App for EditorApp {
         }
         while let Ok(result) = self.screenshot_results.1.try_recv() {
             match result {
-                Ok(path) => self.notice = Some(format!("Saved screenshot {}", path.display())),
+                Ok(path) => {
+                    self.editor
+                        .notify(format!("Saved screenshot {}", path.display()));
+                }
                 Err(message) => self.editor.fail(format!("Screenshot failed: {message}")),
             }
         }
@@ -505,7 +508,7 @@ impl eframe::App for EditorApp {
         egui::Panel::top("menu bar").show(ui, |ui| self.menu_bar_ui(ui));
         egui::Panel::bottom("status bar").show(ui, |ui| self.status_bar_ui(ui));
         egui::Panel::right("side panel")
-            .default_size(320.0)
+            .default_size(380.0)
             .show(ui, |ui| {
                 side_panel_ui(ui, &mut self.editor, &mut self.side_panel, self.times);
             });

@@ -365,18 +365,31 @@ fn handle_input(
     }
 
     let delta = Vec2::new(pointer_delta.x, pointer_delta.y);
-    if response.drag_started_by(PointerButton::Primary)
-        && let Some(index) = viewport.hovered
-    {
-        let origin = ui
-            .input(|i| i.pointer.press_origin())
-            .map_or(pointer.unwrap_or_default(), to_view);
+    // What is under the cursor where the button went down: a slow frame may see the press and
+    // the first moves together, when the cursor has already left the marker.
+    let press_origin = ui.input(|i| i.pointer.press_origin()).map(to_view);
+    let camera = viewport.camera;
+    let marker_at = |editor: &Editor, at: Vec2| {
+        let positions = editor
+            .document()
+            .points
+            .iter()
+            .map(|p| p.deformed.as_vec3());
+        marker_under(&camera, size_pt, at, positions)
+    };
+    let grabbed = if response.drag_started_by(PointerButton::Primary) {
+        press_origin.and_then(|origin| Some((origin, marker_at(editor, origin)?)))
+    } else {
+        None
+    };
+    if let Some((origin, index)) = grabbed {
         let position = editor.document().points[index].deformed.as_vec3();
         let on_plane = drag_plane_hit(&viewport.camera, size_pt, origin, position);
         viewport.drag = Some(PointDrag {
             index,
             grab_offset: on_plane.map_or(Vec3::ZERO, |hit| position - hit),
         });
+        viewport.hovered = Some(index);
         editor.select(Some(index));
     }
     if let Some(drag) = viewport.drag {
@@ -399,9 +412,10 @@ fn handle_input(
     }
 
     if response.clicked_by(PointerButton::Primary)
-        && let Some(pointer) = pointer
+        && let Some(at) = response.interact_pointer_pos().map(to_view)
     {
-        click(editor, viewport, pointer, modifiers.shift);
+        let on_marker = marker_at(editor, at);
+        click(editor, viewport, at, on_marker, modifiers.shift);
     }
     if response.secondary_clicked() {
         viewport.context_point = viewport.hovered.or(editor.selection());
@@ -411,8 +425,14 @@ fn handle_input(
 
 /// A click selects the point under the cursor, or inserts one on the surface (with Shift, in
 /// the middle of the model's thickness), or clears the selection on empty space.
-fn click(editor: &mut Editor, viewport: &mut Viewport, pointer: Vec2, through_thickness: bool) {
-    if let Some(index) = viewport.hovered {
+fn click(
+    editor: &mut Editor,
+    viewport: &Viewport,
+    pointer: Vec2,
+    on_marker: Option<usize>,
+    through_thickness: bool,
+) {
+    if let Some(index) = on_marker {
         editor.select(Some(index));
         return;
     }

@@ -1,0 +1,210 @@
+//! The real editor app driven through egui_kittest like a user: click the mesh to insert a
+//! point, drag it and check the mesh moved as eq. 2 says, delete it, undo and redo.
+
+#![allow(
+    clippy::unwrap_used,
+    reason = "test helpers: a panic is the test failing"
+)]
+
+use cagefree_core::Deformer;
+use cagefree_editor::app::{AppOptions, Document, EditorApp, insertion_point, ray_through};
+use egui::{Event, Key, Modifiers, PointerButton, Pos2, Vec2, vec2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use glam::DVec3;
+
+fn harness() -> Harness<'static, EditorApp> {
+    Harness::builder()
+        .with_size(vec2(1100.0, 760.0))
+        .build_eframe(|cc| EditorApp::new(cc, None, AppOptions::for_tests()).unwrap())
+}
+
+fn press(harness: &mut Harness<'_, EditorApp>, pos: Pos2, pressed: bool, modifiers: Modifiers) {
+    harness.event(Event::PointerButton {
+        pos,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers,
+    });
+    harness.step();
+}
+
+fn click(harness: &mut Harness<'_, EditorApp>, pos: Pos2, modifiers: Modifiers) {
+    harness.hover_at(pos);
+    harness.step();
+    press(harness, pos, true, modifiers);
+    press(harness, pos, false, modifiers);
+    harness.run_steps(2);
+}
+
+/// Eq. 2 from scratch for the document, to compare with what the editor shows.
+fn eq2(document: &Document) -> Vec<DVec3> {
+    Deformer::new(&document.mesh.positions, &document.rest_points())
+        .unwrap()
+        .deform(&document.deformed_points(), document.mode)
+        .unwrap()
+}
+
+fn assert_shape_is_eq2(app: &EditorApp) {
+    let expected = eq2(app.editor().document());
+    let shown = &app.editor().solver().shape().positions;
+    assert_eq!(shown.len(), expected.len());
+    for (shown, expected) in shown.iter().zip(&expected) {
+        assert!(
+            shown.as_dvec3().distance(*expected) < 1e-5,
+            "{shown} vs {expected}"
+        );
+    }
+}
+
+#[test]
+fn click_inserts_drag_deforms_delete_and_undo_redo_restore_exact_states() {
+    let mut harness = harness();
+    harness.run_steps(3);
+    let start = harness.state().editor().document().clone();
+    assert_eq!(
+        start.points.len(),
+        9,
+        "the teapot starts with 8 surrounding points and 1 inside"
+    );
+
+    // Click the middle of the view, where the framed teapot is.
+    let rect = harness.state().viewport().rect();
+    let target = rect.center() + vec2(-30.0, 20.0);
+    let expected_point = {
+        let app = harness.state_mut();
+        let camera = app.viewport().camera;
+        let size = glam::Vec2::new(rect.width(), rect.height());
+        let pointer = glam::Vec2::new(target.x - rect.min.x, target.y - rect.min.y);
+        let ray = ray_through(&camera, size, pointer);
+        let hits = app.editor_mut().hits(&ray);
+        insertion_point(&hits, &ray, false, 1e-9).expect("the ray through the view hits the teapot")
+    };
+    click(&mut harness, target, Modifiers::NONE);
+    let inserted = harness.state().editor().document().clone();
+    assert_eq!(
+        inserted.points.len(),
+        10,
+        "{:?}",
+        harness.state().editor().error()
+    );
+    let new_point = inserted.points[9];
+    assert!(
+        new_point.rest.distance(expected_point) < 1e-4,
+        "inserted at the surface hit"
+    );
+    assert_eq!(harness.state().editor().selection(), Some(9));
+
+    // Drag the new point 40 points right and 25 up, in several frames.
+    let grab = harness
+        .state()
+        .viewport()
+        .screen_position(new_point.deformed.as_vec3())
+        .unwrap();
+    harness.hover_at(grab);
+    harness.step();
+    press(&mut harness, grab, true, Modifiers::NONE);
+    for step in 1..=5 {
+        harness.hover_at(grab + Vec2::new(8.0, -5.0) * step as f32);
+        harness.step();
+        // The mesh follows in the same frame, not on release.
+        assert_shape_is_eq2(harness.state());
+    }
+    press(
+        &mut harness,
+        grab + vec2(40.0, -25.0),
+        false,
+        Modifiers::NONE,
+    );
+    harness.run_steps(2);
+    let dragged = harness.state().editor().document().clone();
+    let moved = dragged.points[9];
+    assert_eq!(moved.rest, new_point.rest);
+    assert!(
+        moved.deformed.distance(new_point.deformed) > 1e-3,
+        "the point moved"
+    );
+    let landed = harness
+        .state()
+        .viewport()
+        .screen_position(moved.deformed.as_vec3())
+        .unwrap();
+    assert!(
+        (landed - (grab + vec2(40.0, -25.0))).length() < 1.5,
+        "it stays under the cursor"
+    );
+    assert_shape_is_eq2(harness.state());
+    let shape = &harness.state().editor().solver().shape().positions;
+    let rest_shape = eq2(&inserted);
+    let moved_vertices = shape
+        .iter()
+        .zip(&rest_shape)
+        .filter(|(a, b)| a.as_dvec3().distance(**b) > 1e-4)
+        .count();
+    assert!(moved_vertices > 0, "vertices near the point moved");
+
+    // Delete it with the Delete key.
+    harness.key_press(Key::Delete);
+    harness.run_steps(2);
+    let deleted = harness.state().editor().document().clone();
+    assert_eq!(deleted.points.len(), 9);
+
+    // Undo three times: delete, drag (one step), insert; each exact.
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    harness.run_steps(2);
+    assert_eq!(*harness.state().editor().document(), dragged);
+    assert_shape_is_eq2(harness.state());
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    harness.run_steps(2);
+    assert_eq!(*harness.state().editor().document(), inserted);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    harness.run_steps(2);
+    assert_eq!(*harness.state().editor().document(), start);
+    assert!(!harness.state().editor().has_unsaved_changes());
+
+    // Redo with both shortcuts.
+    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    harness.run_steps(2);
+    assert_eq!(*harness.state().editor().document(), inserted);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Y);
+    harness.run_steps(2);
+    assert_eq!(*harness.state().editor().document(), dragged);
+    assert_shape_is_eq2(harness.state());
+    assert!(harness.state().editor().has_unsaved_changes());
+}
+
+#[test]
+fn shift_click_inserts_inside_the_model() {
+    let mut harness = harness();
+    harness.run_steps(3);
+    let rect = harness.state().viewport().rect();
+    let target = rect.center() + vec2(-30.0, 20.0);
+    click(&mut harness, target, Modifiers::SHIFT);
+    let document = harness.state().editor().document().clone();
+    assert_eq!(document.points.len(), 10);
+    let inside = document.points[9].rest;
+    // Between the first two hits: the ray enters the model before this point and leaves after.
+    let app = harness.state_mut();
+    let camera = app.viewport().camera;
+    let eye = camera.eye().as_dvec3();
+    let ray = cagefree_core::ray::Ray::new(eye, inside - eye);
+    let hits = app.editor_mut().hits(&ray);
+    assert!(hits.iter().any(|h| h.t < 1.0) && hits.iter().any(|h| h.t > 1.0));
+}
+
+#[test]
+fn side_panel_lists_points_and_table_1_and_switches_handles() {
+    let mut harness = harness();
+    harness.run_steps(3);
+    harness.get_by_label("Model points");
+    harness.get_by_label("Convexes");
+    harness.get_by_label("interpolating").click();
+    harness.run_steps(2);
+    assert_eq!(
+        harness.state().editor().document().mode,
+        cagefree_core::HandleMode::Interpolating
+    );
+    harness.key_press(Key::F1);
+    harness.run_steps(2);
+    harness.get_by_label("Undo");
+}
