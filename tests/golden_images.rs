@@ -12,12 +12,13 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use cagefree_core::io::{MeshFormat, read_mesh, read_mesh_bytes};
+use cagefree_core::normals::vertex_normals;
 use cagefree_core::{Deformer, HandleMode, Mesh};
 use cagefree_editor::render::{
     AdapterChoice, Antialiasing, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions,
     SOFTWARE_VULKAN_PACKAGE, SceneGeometry, ViewportCallback, ViewportRenderer, overlay,
 };
-use glam::{DQuat, DVec3};
+use glam::{DQuat, DVec3, Vec3};
 use image::RgbaImage;
 
 /// Size of every golden image: small keeps the suite fast, large enough to judge by eye.
@@ -367,18 +368,24 @@ fn editor_viewport_matches_headless_render() {
     }
 }
 
-/// The editor's largest case: 557k vertices, headless on the software driver.
+/// The editor's largest case, at rest (the renderer's cost, not the coordinates'): 557k vertices
+/// headless on the software driver, and the per-frame update while dragging.
 #[test]
 fn bunny_sub2_renders_in_seconds() {
     let started = Instant::now();
     let mesh = read_mesh(&shared_model("bunny-sub2.ply")).unwrap();
     let read_s = started.elapsed().as_secs_f64();
-    let points = cage_points(&mesh, &[]);
-    let deformer_started = Instant::now();
-    let deformer = Deformer::new(&mesh.positions, &points).unwrap();
-    let scene = PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper).unwrap();
-    let pose_s = deformer_started.elapsed().as_secs_f64();
-    let geometry = scene.geometry();
+    let positions: Vec<Vec3> = mesh.positions.iter().map(|p| p.as_vec3()).collect();
+    let normals = vertex_normals(&positions, &mesh.triangles);
+    let geometry = SceneGeometry {
+        positions: &positions,
+        normals: &normals,
+        triangles: &mesh.triangles,
+        control_points: &[],
+        hull_triangles: &[],
+        partition_edges: &[],
+        heatmap: None,
+    };
     let options = options_framing(&geometry);
     let mut renderer = renderer();
     let render_started = Instant::now();
@@ -387,9 +394,11 @@ fn bunny_sub2_renders_in_seconds() {
     let again_started = Instant::now();
     renderer.render(&geometry, &options).unwrap();
     let second_render_s = again_started.elapsed().as_secs_f64();
+    let frame_ms = vertex_update_ms(&geometry);
     println!(
-        "bunny-sub2 ({} vertices, {} triangles) at {}x{} on {}: read {read_s:.2} s, coordinates \
-         and pose {pose_s:.2} s, render {first_render_s:.2} s, again {second_render_s:.2} s",
+        "bunny-sub2 ({} vertices, {} triangles) at {}x{} on {}: read {read_s:.2} s, render \
+         (upload, draw, overlay, readback) {first_render_s:.2} s, again {second_render_s:.2} s, \
+         per-frame drag update {frame_ms:.1} ms",
         mesh.positions.len(),
         mesh.triangles.len(),
         SIZE_PX[0],
@@ -405,6 +414,36 @@ fn bunny_sub2_renders_in_seconds() {
         first_render_s < 15.0,
         "rendering took {first_render_s:.1} s (upload, draw and readback)"
     );
+}
+
+/// The editor's cost per frame while dragging: `update_vertices` through the viewport's scene
+/// renderer, then waiting for the GPU to take the data.
+fn vertex_update_ms(geometry: &SceneGeometry<'_>) -> f64 {
+    const FRAMES: u32 = 10;
+    let render_state = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    ViewportRenderer::install(&render_state, &egui_wgpu::RendererOptions::PREDICTABLE);
+    ViewportRenderer::update(&render_state, |renderer, device, queue| {
+        renderer.upload(device, queue, geometry)
+    })
+    .unwrap()
+    .unwrap();
+    let started = Instant::now();
+    for _ in 0..FRAMES {
+        ViewportRenderer::update(&render_state, |renderer, device, queue| {
+            renderer.update_vertices(device, queue, geometry.positions, geometry.normals)
+        })
+        .unwrap()
+        .unwrap();
+        render_state.queue.submit([]);
+    }
+    render_state
+        .device
+        .poll(egui_wgpu::wgpu::PollType::wait_indefinitely())
+        .unwrap();
+    started.elapsed().as_secs_f64() * 1e3 / f64::from(FRAMES)
 }
 
 /// Without a Vulkan driver the tests must fail and say what to install. The child process runs

@@ -156,3 +156,102 @@ fn check_indices<'a>(
         None => Ok(()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const POSITIONS: [Vec3; 3] = [Vec3::ZERO, Vec3::X, Vec3::Y];
+    const NORMALS: [Vec3; 3] = [Vec3::Z; 3];
+
+    fn markers(count: usize) -> Vec<Marker> {
+        (0..count)
+            .map(|i| Marker {
+                position: Vec3::splat(i as f32),
+                kind: MarkerKind::Hull,
+                label: i as u32,
+            })
+            .collect()
+    }
+
+    fn scene<'a>(markers: &'a [Marker], triangles: &'a [[u32; 3]]) -> SceneGeometry<'a> {
+        SceneGeometry {
+            positions: &POSITIONS,
+            normals: &NORMALS,
+            triangles,
+            control_points: markers,
+            hull_triangles: &[],
+            partition_edges: &[],
+            heatmap: None,
+        }
+    }
+
+    fn message(result: Result<(), RenderError>) -> String {
+        result.unwrap_err().to_string()
+    }
+
+    #[test]
+    fn a_consistent_scene_is_valid() {
+        let markers = markers(4);
+        let geometry = SceneGeometry {
+            hull_triangles: &[[0, 1, 2], [0, 2, 3]],
+            partition_edges: &[[0, 3]],
+            ..scene(&markers, &[[0, 1, 2]])
+        };
+        geometry.validate().unwrap();
+    }
+
+    #[test]
+    fn dangling_indices_are_errors_that_name_the_index() {
+        let markers = markers(2);
+        assert!(message(scene(&markers, &[[0, 1, 3]]).validate()).contains("vertex 3"));
+        let hull = SceneGeometry {
+            hull_triangles: &[[0, 1, 2]],
+            ..scene(&markers, &[])
+        };
+        assert!(message(hull.validate()).contains("hull triangle"));
+        let edges = SceneGeometry {
+            partition_edges: &[[0, 5]],
+            ..scene(&markers, &[])
+        };
+        assert!(message(edges.validate()).contains("partition edge"));
+    }
+
+    #[test]
+    fn normals_and_heatmap_must_match_the_vertex_count() {
+        let normals = SceneGeometry {
+            normals: &NORMALS[..2],
+            ..scene(&[], &[])
+        };
+        assert!(message(normals.validate()).contains("2 normals for 3 positions"));
+        let values = [0.0, 1.0];
+        let short = SceneGeometry {
+            heatmap: Some(Heatmap {
+                values: &values,
+                value_range: [0.0, 1.0],
+                label: "",
+            }),
+            ..scene(&[], &[])
+        };
+        assert!(message(short.validate()).contains("2 values"));
+        let values = [0.0; 3];
+        let empty_range = SceneGeometry {
+            heatmap: Some(Heatmap {
+                values: &values,
+                value_range: [1.0, 1.0],
+                label: "",
+            }),
+            ..scene(&[], &[])
+        };
+        assert!(message(empty_range.validate()).contains("low < high"));
+    }
+
+    #[test]
+    fn bounding_sphere_covers_mesh_and_control_points() {
+        let markers = markers(4);
+        let sphere = scene(&markers, &[]).bounding_sphere().unwrap();
+        for p in POSITIONS.iter().chain(markers.iter().map(|m| &m.position)) {
+            assert!(p.distance(sphere.center) <= sphere.radius + 1e-5);
+        }
+    }
+}
