@@ -441,7 +441,7 @@ fn vertex_update_ms(geometry: &SceneGeometry<'_>) -> f64 {
     }
     render_state
         .device
-        .poll(egui_wgpu::wgpu::PollType::wait_indefinitely())
+        .poll(wgpu::PollType::wait_indefinitely())
         .unwrap();
     started.elapsed().as_secs_f64() * 1e3 / f64::from(FRAMES)
 }
