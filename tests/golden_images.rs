@@ -32,7 +32,8 @@ const MAX_CHANGED_PIXELS: i32 = 172;
 const BLESS_VARIABLE: &str = "CAGEFREE_BLESS";
 
 fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    let editor_crate = Path::new(env!("CARGO_MANIFEST_DIR"));
+    editor_crate.ancestors().nth(2).unwrap().to_path_buf()
 }
 
 fn golden_dir() -> PathBuf {
