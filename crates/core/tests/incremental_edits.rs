@@ -8,7 +8,8 @@ use common::{jitter, random_points, random_vertices};
 use glam::DVec3;
 
 fn assert_same_coordinates(edited: &Deformer, context: &str) {
-    let fresh = Deformer::new(edited.rest_vertices(), edited.points()).unwrap();
+    let fresh = Deformer::new(edited.rest_vertices(), edited.points())
+        .expect("points that an edit accepted rebuild from scratch");
     assert_eq!(edited.convex_count(), fresh.convex_count(), "{context}");
     let (a, b) = (
         edited.coordinates().to_dense(),

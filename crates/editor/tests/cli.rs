@@ -25,7 +25,7 @@ fn write_scene(dir: &Path, handles: &str) -> PathBuf {
         ]}}"#,
         teapot_path().display().to_string()
     );
-    std::fs::write(&scene, json).unwrap();
+    std::fs::write(&scene, json).expect("the temporary folder is writable");
     scene
 }
 
