@@ -2,12 +2,14 @@
 //! million-triangle surface under the cursor is instant.
 //!
 //! Built by median splits along the longest axis of the triangle centroids: linear work per
-//! level, so a million triangles build in a fraction of a second, and a balanced tree for the
-//! one ray per click the editor casts. Nodes live in one flat array in depth-first order (left
-//! child right after its parent), so [`Bvh::refit`] can follow a deforming mesh by one backward
-//! sweep instead of a rebuild.
+//! level, so a million triangles build in a fraction of a second (the two halves of large
+//! subtrees on two threads), and a balanced tree for the one ray per click the editor casts.
+//! Nodes live in one flat array in depth-first order (left child right after its parent, so
+//! every subtree is a contiguous range), so [`Bvh::refit`] can follow a deforming mesh by
+//! backward sweeps instead of a rebuild.
 
 use glam::DVec3;
+use rayon::prelude::*;
 
 use crate::ray::{Hit, Ray, intersect_triangle};
 
@@ -57,87 +59,152 @@ fn triangle_bounds(positions: &[DVec3], triangle: [u32; 3]) -> (DVec3, DVec3) {
     }
 }
 
+/// A triangle while building: its box, stored next to its index so that the splits move
+/// contiguous memory instead of chasing indices.
+#[derive(Clone, Copy, Debug)]
+struct Item {
+    min: DVec3,
+    max: DVec3,
+    triangle: u32,
+}
+
+impl Item {
+    /// Twice the centroid's coordinate on `axis` (the factor does not change the order).
+    fn centroid2(&self, axis: usize) -> f64 {
+        self.min[axis] + self.max[axis]
+    }
+}
+
+/// Subtrees with fewer triangles than this are built or refitted on one thread.
+const PARALLEL_MIN_TRIANGLES: usize = 32 * 1024;
+
+fn union(nodes: (&Node, &Node)) -> (DVec3, DVec3) {
+    (nodes.0.min.min(nodes.1.min), nodes.0.max.max(nodes.1.max))
+}
+
+/// Appends the subtree over `items` to `nodes`, depth first, with child indices relative to
+/// the start of `nodes`; `offset` is where `items` start in the final triangle order. Returns
+/// the index of the subtree's root.
+fn build_sequential(items: &mut [Item], offset: usize, nodes: &mut Vec<Node>) -> usize {
+    let index = nodes.len();
+    match split(items, offset) {
+        Err(leaf) => nodes.push(leaf),
+        Ok((node, half)) => {
+            nodes.push(node);
+            let (left, right) = items.split_at_mut(half);
+            build_sequential(left, offset, nodes);
+            let right_index = build_sequential(right, offset + half, nodes);
+            nodes[index].first = right_index as u32;
+        }
+    }
+    index
+}
+
+/// The subtree over `items` as its own node array (relative indices), the two halves of large
+/// subtrees built in parallel.
+fn build_parallel(items: &mut [Item], offset: usize) -> Vec<Node> {
+    if items.len() < PARALLEL_MIN_TRIANGLES {
+        let mut nodes = Vec::with_capacity(items.len());
+        build_sequential(items, offset, &mut nodes);
+        return nodes;
+    }
+    match split(items, offset) {
+        Err(leaf) => vec![leaf],
+        Ok((mut node, half)) => {
+            let (left, right) = items.split_at_mut(half);
+            let (left, right) = rayon::join(
+                || build_parallel(left, offset),
+                || build_parallel(right, offset + half),
+            );
+            node.first = (1 + left.len()) as u32;
+            let mut nodes = Vec::with_capacity(1 + left.len() + right.len());
+            nodes.push(node);
+            let shift = |by: usize| {
+                move |mut n: Node| {
+                    if !n.is_leaf() {
+                        n.first += by as u32;
+                    }
+                    n
+                }
+            };
+            nodes.extend(left.into_iter().map(shift(1)));
+            let right_start = nodes.len();
+            nodes.extend(right.into_iter().map(shift(right_start)));
+            nodes
+        }
+    }
+}
+
+/// The node over `items`: a leaf (`Err`), or an inner node and the split position after
+/// reordering `items` around the median centroid of the longest axis.
+fn split(items: &mut [Item], offset: usize) -> Result<(Node, usize), Node> {
+    let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+    let (mut centroid_min, mut centroid_max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+    for item in items.iter() {
+        min = min.min(item.min);
+        max = max.max(item.max);
+        let centroid2 = item.min + item.max;
+        centroid_min = centroid_min.min(centroid2);
+        centroid_max = centroid_max.max(centroid2);
+    }
+    let node = Node {
+        min,
+        max,
+        first: offset as u32,
+        count: items.len() as u32,
+    };
+    let extent = centroid_max - centroid_min;
+    // All centroids in one spot (or non-finite) cannot be split; keep them in one leaf.
+    let splittable = extent.max_element() > 0.0;
+    if items.len() <= MAX_LEAF_TRIANGLES || !splittable {
+        return Err(node);
+    }
+    let axis = extent.max_position();
+    let half = items.len() / 2;
+    items.select_nth_unstable_by(half, |a, b| a.centroid2(axis).total_cmp(&b.centroid2(axis)));
+    Ok((Node { count: 0, ..node }, half))
+}
+
 impl Bvh {
     /// Builds the hierarchy over `triangles`, whose indices point into `positions`.
     pub fn build(positions: &[DVec3], triangles: &[[u32; 3]]) -> Self {
-        let bounds: Vec<(DVec3, DVec3)> = triangles
-            .iter()
-            .map(|&t| triangle_bounds(positions, t))
+        let mut items: Vec<Item> = triangles
+            .par_iter()
+            .enumerate()
+            .map(|(index, &t)| {
+                let (min, max) = triangle_bounds(positions, t);
+                Item {
+                    min,
+                    max,
+                    triangle: index as u32,
+                }
+            })
             .collect();
-        let centroids: Vec<DVec3> = bounds.iter().map(|(lo, hi)| 0.5 * (*lo + *hi)).collect();
-        let mut bvh = Self {
-            nodes: Vec::with_capacity(2 * triangles.len() / MAX_LEAF_TRIANGLES + 1),
-            order: (0..triangles.len() as u32).collect(),
+        let nodes = if items.is_empty() {
+            Vec::new()
+        } else {
+            build_parallel(&mut items, 0)
         };
-        if !triangles.is_empty() {
-            bvh.build_node(0, triangles.len(), &bounds, &centroids);
+        Self {
+            nodes,
+            order: items.iter().map(|item| item.triangle).collect(),
         }
-        bvh
     }
 
-    /// Appends the node for `order[start..end]` and its subtree; returns the node's index.
-    fn build_node(
-        &mut self,
-        start: usize,
-        end: usize,
-        bounds: &[(DVec3, DVec3)],
-        centroids: &[DVec3],
-    ) -> usize {
-        let triangles = &mut self.order[start..end];
-        let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-        let (mut centroid_min, mut centroid_max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-        for &t in triangles.iter() {
-            let (lo, hi) = bounds[t as usize];
-            min = min.min(lo);
-            max = max.max(hi);
-            centroid_min = centroid_min.min(centroids[t as usize]);
-            centroid_max = centroid_max.max(centroids[t as usize]);
-        }
-        let index = self.nodes.len();
-        self.nodes.push(Node {
-            min,
-            max,
-            first: start as u32,
-            count: triangles.len() as u32,
-        });
-        let extent = centroid_max - centroid_min;
-        // All centroids in one spot (or non-finite) cannot be split; keep them in one leaf.
-        let splittable = extent.max_element() > 0.0;
-        if triangles.len() <= MAX_LEAF_TRIANGLES || !splittable {
-            return index;
-        }
-        let axis = extent.max_position();
-        let half = triangles.len() / 2;
-        triangles.select_nth_unstable_by(half, |&a, &b| {
-            centroids[a as usize][axis].total_cmp(&centroids[b as usize][axis])
-        });
-        self.build_node(start, start + half, bounds, centroids);
-        let right = self.build_node(start + half, end, bounds, centroids);
-        self.nodes[index].first = right as u32;
-        self.nodes[index].count = 0;
-        index
-    }
-
-    /// Recomputes every box for moved `positions`, keeping the tree. Children come after their
-    /// parent in the array, so one backward sweep sees children before parents.
+    /// Recomputes every box for moved `positions`, keeping the tree. A subtree occupies a
+    /// contiguous range of the array with children after their parent, so large subtrees are
+    /// refitted in parallel and small ones by one backward sweep.
     pub fn refit(&mut self, positions: &[DVec3], triangles: &[[u32; 3]]) {
-        for index in (0..self.nodes.len()).rev() {
-            let node = self.nodes[index];
-            let (min, max) = if node.is_leaf() {
-                self.leaf_triangles(&node)
-                    .iter()
-                    .map(|&t| triangle_bounds(positions, triangles[t as usize]))
-                    .fold(
-                        (DVec3::INFINITY, DVec3::NEG_INFINITY),
-                        |(a, b), (lo, hi)| (a.min(lo), b.max(hi)),
-                    )
-            } else {
-                let (left, right) = (self.nodes[index + 1], self.nodes[node.first as usize]);
-                (left.min.min(right.min), left.max.max(right.max))
-            };
-            self.nodes[index].min = min;
-            self.nodes[index].max = max;
-        }
+        let order = &self.order;
+        refit_subtree(&mut self.nodes, 0, &|leaf: &Node| {
+            order[leaf.first as usize..(leaf.first + leaf.count) as usize]
+                .iter()
+                .map(|&t| triangle_bounds(positions, triangles[t as usize]))
+                .fold(
+                    (DVec3::INFINITY, DVec3::NEG_INFINITY),
+                    |(a, b), (lo, hi)| (a.min(lo), b.max(hi)),
+                )
+        });
     }
 
     fn leaf_triangles(&self, leaf: &Node) -> &[u32] {
@@ -203,6 +270,40 @@ impl Bvh {
             stack.push(near);
         }
     }
+}
+
+/// Refits the subtree stored in `nodes`, whose root has index `base` in the whole array.
+fn refit_subtree(
+    nodes: &mut [Node],
+    base: usize,
+    leaf_bounds: &(impl Fn(&Node) -> (DVec3, DVec3) + Sync),
+) {
+    let Some(&root) = nodes.first() else {
+        return;
+    };
+    if root.is_leaf() || nodes.len() < PARALLEL_MIN_TRIANGLES / 2 {
+        for index in (0..nodes.len()).rev() {
+            let node = nodes[index];
+            let (min, max) = if node.is_leaf() {
+                leaf_bounds(&node)
+            } else {
+                union((&nodes[index + 1], &nodes[node.first as usize - base]))
+            };
+            nodes[index].min = min;
+            nodes[index].max = max;
+        }
+        return;
+    }
+    let right_offset = root.first as usize - base;
+    let (head, children) = nodes.split_at_mut(1);
+    let (left, right) = children.split_at_mut(right_offset - 1);
+    rayon::join(
+        || refit_subtree(left, base + 1, leaf_bounds),
+        || refit_subtree(right, base + right_offset, leaf_bounds),
+    );
+    let (min, max) = union((&left[0], &right[0]));
+    head[0].min = min;
+    head[0].max = max;
 }
 
 fn hit_triangle(
@@ -299,9 +400,10 @@ mod tests {
         positions: &[DVec3],
         triangles: &[[u32; 3]],
         rng: &mut Rng,
+        rays: usize,
     ) {
         let mut rays_that_hit = 0;
-        for _ in 0..400 {
+        for _ in 0..rays {
             let ray = random_ray(rng);
             let expected = brute_force(positions, triangles, &ray);
             assert_eq!(bvh.hits(positions, triangles, &ray), expected);
@@ -312,7 +414,7 @@ mod tests {
             rays_that_hit += usize::from(!expected.is_empty());
         }
         assert!(
-            rays_that_hit > 100,
+            rays_that_hit > rays / 4,
             "the rays must mostly hit for the test to mean something"
         );
     }
@@ -322,7 +424,7 @@ mod tests {
         let mut rng = Rng(7);
         let (positions, triangles) = soup(&mut rng, 3000);
         let bvh = Bvh::build(&positions, &triangles);
-        assert_matches_brute_force(&bvh, &positions, &triangles, &mut rng);
+        assert_matches_brute_force(&bvh, &positions, &triangles, &mut rng, 400);
     }
 
     #[test]
@@ -335,7 +437,21 @@ mod tests {
             .map(|p| DVec3::new(p.x + 0.5 * p.y * p.z, p.y * 1.5, p.z - 0.3 * p.x))
             .collect();
         bvh.refit(&twisted, &triangles);
-        assert_matches_brute_force(&bvh, &twisted, &triangles, &mut rng);
+        assert_matches_brute_force(&bvh, &twisted, &triangles, &mut rng, 400);
+    }
+
+    #[test]
+    fn parallel_build_and_refit_of_large_meshes_match_brute_force() {
+        let mut rng = Rng(13);
+        let (positions, triangles) = soup(&mut rng, 2 * PARALLEL_MIN_TRIANGLES);
+        let mut bvh = Bvh::build(&positions, &triangles);
+        assert_matches_brute_force(&bvh, &positions, &triangles, &mut rng, 40);
+        let moved: Vec<DVec3> = positions
+            .iter()
+            .map(|p| *p * DVec3::new(1.2, 0.8, 1.0))
+            .collect();
+        bvh.refit(&moved, &triangles);
+        assert_matches_brute_force(&bvh, &moved, &triangles, &mut rng, 40);
     }
 
     #[test]
