@@ -32,7 +32,7 @@ impl MeshOrigin {
     }
 }
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Document {
     /// The rest shape eq. 2 deforms.
     pub mesh: Arc<Mesh>,
@@ -40,6 +40,17 @@ pub struct Document {
     /// In insertion order, which is the order partition 1 is built in.
     pub points: Vec<ControlPoint>,
     pub mode: HandleMode,
+}
+
+/// Equal documents have equal meshes; the same shared mesh is recognised without comparing
+/// half a million vertices (edits compare documents to skip empty undo steps).
+impl PartialEq for Document {
+    fn eq(&self, other: &Self) -> bool {
+        (Arc::ptr_eq(&self.mesh, &other.mesh) || self.mesh == other.mesh)
+            && self.mesh_origin == other.mesh_origin
+            && self.points == other.points
+            && self.mode == other.mode
+    }
 }
 
 impl Document {

@@ -134,6 +134,8 @@ pub struct Shape {
     pub topology_revision: u64,
     /// Bumped whenever positions change: upload the vertices.
     pub vertices_revision: u64,
+    /// The rest mesh the topology was taken from.
+    mesh: Option<Arc<Mesh>>,
     vertex_normals: VertexNormals,
 }
 
@@ -320,15 +322,23 @@ impl Solver {
         };
         let start = std::time::Instant::now();
         let shape = &mut self.shape;
-        let vertex_count = solved.mesh.vertex_count();
-        if shape.triangles.as_slice() != solved.mesh.triangles.as_slice()
-            || shape.positions.len() != vertex_count
+        // Topology is compared once per new mesh (a bake keeps it), not every frame.
+        if !shape
+            .mesh
+            .as_ref()
+            .is_some_and(|mesh| Arc::ptr_eq(mesh, &solved.mesh))
         {
-            shape.triangles = Arc::new(solved.mesh.triangles.clone());
-            shape.vertex_normals = VertexNormals::new(&solved.mesh.triangles, vertex_count);
-            shape.positions = vec![Vec3::ZERO; vertex_count];
-            shape.normals = vec![Vec3::Z; vertex_count];
-            shape.topology_revision += 1;
+            let vertex_count = solved.mesh.vertex_count();
+            if shape.triangles.as_slice() != solved.mesh.triangles.as_slice()
+                || shape.positions.len() != vertex_count
+            {
+                shape.triangles = Arc::new(solved.mesh.triangles.clone());
+                shape.vertex_normals = VertexNormals::new(&solved.mesh.triangles, vertex_count);
+                shape.positions = vec![Vec3::ZERO; vertex_count];
+                shape.normals = vec![Vec3::Z; vertex_count];
+                shape.topology_revision += 1;
+            }
+            shape.mesh = Some(Arc::clone(&solved.mesh));
         }
         // The points match the deformer (checked by `current`), so this cannot fail.
         if solved
