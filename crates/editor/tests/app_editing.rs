@@ -208,3 +208,28 @@ fn side_panel_lists_points_and_table_1_and_switches_handles() {
     harness.run_steps(2);
     harness.get_by_label("Undo");
 }
+
+#[test]
+fn side_panel_buttons_delete_reorder_and_refuse_a_flat_hull() {
+    let mut harness = harness();
+    harness.run_steps(3);
+    let start = harness.state().editor().document().clone();
+    // Moving point 8 up the partition order keeps the set of points.
+    harness.get_all_by_label("Up").last().unwrap().click();
+    harness.run_steps(2);
+    let reordered = harness.state().editor().document().clone();
+    assert_eq!(reordered.points[7], start.points[8]);
+    assert_eq!(reordered.points[8], start.points[7]);
+    // Delete the first row until only 4 points are left; the next delete is refused.
+    for expected in (4..9).rev() {
+        harness.get_all_by_label("Delete").next().unwrap().click();
+        harness.run_steps(2);
+        assert_eq!(harness.state().editor().document().points.len(), expected);
+    }
+    harness.get_all_by_label("Delete").next().unwrap().click();
+    harness.run_steps(2);
+    assert_eq!(harness.state().editor().document().points.len(), 4);
+    let error = harness.state().editor().error().unwrap().to_owned();
+    assert!(error.contains("at least 4 points"), "{error}");
+    harness.get_by_label(&format!("Error: {error}"));
+}

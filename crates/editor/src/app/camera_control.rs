@@ -43,7 +43,7 @@ pub fn scroll_zoom_factor(scroll_pt: f32) -> f32 {
 
 /// Views along the axes, as on Blender's numpad: front looks along -Z, right along -X, top
 /// down -Y; their opposites look the other way.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum AxisView {
     Front,
     Back,

@@ -5,7 +5,8 @@ use super::shortcuts::{Command, GESTURES, SHORTCUTS, shortcut_text};
 pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
     egui::Window::new("Help")
         .open(open)
-        .default_width(520.0)
+        .default_width(560.0)
+        .default_height(620.0)
         .show(ctx, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 ui.strong("Mouse and trackpad");
@@ -19,13 +20,12 @@ pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
                 ui.add_space(8.0);
                 ui.strong("Keyboard");
                 egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
-                    let mut listed: Vec<Command> = Vec::new();
-                    for (command, _) in SHORTCUTS {
-                        if listed.contains(command) {
-                            continue;
-                        }
-                        listed.push(*command);
-                        ui.monospace(shortcut_text(ctx, *command));
+                    // In the order of the commands, not of the matching table.
+                    let mut commands: Vec<Command> = SHORTCUTS.iter().map(|(c, _)| *c).collect();
+                    commands.sort();
+                    commands.dedup();
+                    for command in commands {
+                        ui.monospace(shortcut_text(ctx, command));
                         ui.label(command.description());
                         ui.end_row();
                     }

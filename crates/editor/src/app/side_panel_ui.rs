@@ -131,6 +131,16 @@ fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {
     }
 }
 
+/// What a row of the points list asks for; applied after the list is drawn, since it may
+/// change the list.
+#[derive(Clone, Copy, Debug)]
+enum RowAction {
+    Select(Option<usize>),
+    Reorder { from: usize, to: usize },
+    Reset(usize),
+    Delete(usize),
+}
+
 fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
     ui.horizontal(|ui| {
         ui.strong("Control points");
@@ -143,6 +153,7 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
             .collect()
     };
     let count = kinds.len();
+    let mut action = None;
     for (index, kind) in kinds.into_iter().enumerate() {
         let point = editor.document().points[index];
         let moved = point.deformed != point.rest;
@@ -161,35 +172,48 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
                 .selectable_label(selected, RichText::new(text).monospace())
                 .clicked()
             {
-                editor.select(if selected { None } else { Some(index) });
+                action = Some(RowAction::Select((!selected).then_some(index)));
             }
             if ui
                 .add_enabled(index > 0, egui::Button::new("Up").small())
                 .on_hover_text("Earlier in the partition order")
                 .clicked()
             {
-                editor.reorder_point(index, index - 1);
+                action = Some(RowAction::Reorder {
+                    from: index,
+                    to: index - 1,
+                });
             }
             if ui
                 .add_enabled(index + 1 < count, egui::Button::new("Down").small())
                 .on_hover_text("Later in the partition order")
                 .clicked()
             {
-                editor.reorder_point(index, index + 1);
+                action = Some(RowAction::Reorder {
+                    from: index,
+                    to: index + 1,
+                });
             }
             if ui
                 .add_enabled(moved, egui::Button::new("Reset").small())
                 .clicked()
             {
-                editor.reset_point(index);
+                action = Some(RowAction::Reset(index));
             }
             if ui.small_button("Delete").clicked() {
-                editor.delete_point(index);
+                action = Some(RowAction::Delete(index));
             }
         });
         if editor.selection() == Some(index) {
             selected_point_ui(ui, editor, index);
         }
+    }
+    match action {
+        Some(RowAction::Select(selection)) => editor.select(selection),
+        Some(RowAction::Reorder { from, to }) => editor.reorder_point(from, to),
+        Some(RowAction::Reset(index)) => editor.reset_point(index),
+        Some(RowAction::Delete(index)) => editor.delete_point(index),
+        None => {}
     }
     ui.horizontal(|ui| {
         if ui.button("Reset all").clicked() {
