@@ -288,3 +288,26 @@ fn inserting_while_deformed_bakes_the_pose_and_undo_restores_it() {
     editor.undo();
     assert_eq!(*editor.document(), rest);
 }
+
+#[test]
+fn the_outside_vertices_fix_adds_only_the_missing_corners() {
+    let mut editor = Editor::with_default_scene(None, true).unwrap();
+    editor.add_surrounding_points();
+    assert_eq!(
+        editor.document().points.len(),
+        9,
+        "all 8 corners are there already"
+    );
+    editor.delete_point(0);
+    editor.delete_point(0);
+    let deformer = editor.solver().current(editor.document()).unwrap();
+    assert!(
+        deformer.outside_count() > 0,
+        "two corners gone: vertices stick out"
+    );
+    editor.add_surrounding_points();
+    assert_eq!(editor.error(), None);
+    assert_eq!(editor.document().points.len(), 9);
+    let deformer = editor.solver().current(editor.document()).unwrap();
+    assert_eq!(deformer.outside_count(), 0);
+}

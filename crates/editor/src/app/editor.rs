@@ -380,10 +380,25 @@ impl Editor {
         let Some(mut next) = self.baked() else {
             return;
         };
+        // Corners already there (the usual start) are not added twice.
         let surrounding = next.surrounding_points();
-        next.points.extend(surrounding);
+        let diagonal = surrounding[0].rest.distance(surrounding[7].rest);
+        let missing: Vec<ControlPoint> = surrounding
+            .into_iter()
+            .filter(|corner| {
+                next.points
+                    .iter()
+                    .all(|p| p.rest.distance(corner.rest) > 1e-6 * diagonal)
+            })
+            .collect();
+        if missing.is_empty() {
+            self.notify("The 8 surrounding points are already there");
+            return;
+        }
+        let label = format!("Add {} surrounding points", missing.len());
+        next.points.extend(missing);
         if self.check_points(&next) {
-            self.commit("Add 8 surrounding points".to_owned(), next);
+            self.commit(label, next);
         }
     }
 
