@@ -485,7 +485,11 @@ impl eframe::App for EditorApp {
         for command in pressed_commands(&ctx) {
             self.run_command(&ctx, command);
         }
-        if let Some((action, path)) = self.dialogs.poll() {
+        if let Some((action, path)) = self
+            .dialogs
+            .poll()
+            .or_else(|| self.dialogs.typed_path_ui(&ctx))
+        {
             self.file_chosen(&ctx, action, path);
         }
         while let Ok(result) = self.screenshot_results.1.try_recv() {
