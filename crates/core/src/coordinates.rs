@@ -425,10 +425,7 @@ mod tests {
         let mut points: Vec<DVec3> = (0..10).map(|_| random() * 2.0 - 1.0).collect();
         points.push(DVec3::splat(0.01));
         let hull = ConvexHull::new(&points).unwrap();
-        let interior: Vec<u32> = (0..points.len() as u32)
-            .filter(|&i| !hull.is_vertex[i as usize])
-            .collect();
-        let mut partition = Partition::build(&points, &hull, &interior);
+        let mut partition = Partition::build(&points, &hull, &hull.interior_points());
         let mvc = HullMvc::new(&hull, &points);
         // Not a multiple of the block size, some vertices outside the hull.
         let vertices: Vec<DVec3> = (0..CHUNK + 37).map(|_| random() * 2.2 - 1.1).collect();

@@ -85,10 +85,7 @@ impl Deformer {
         hull: ConvexHull,
         start: Instant,
     ) -> Self {
-        let interior: Vec<u32> = (0..points.len() as u32)
-            .filter(|&i| !hull.is_vertex[i as usize])
-            .collect();
-        let partition = Partition::build(&points, &hull, &interior);
+        let partition = Partition::build(&points, &hull, &hull.interior_points());
         let hull_mvc = HullMvc::new(&hull, &points);
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
@@ -129,14 +126,14 @@ impl Deformer {
     fn rebuild(&mut self, points: Vec<DVec3>) -> Result<Change, CageError> {
         let start = Instant::now();
         let hull = ConvexHull::new(&points)?;
-        let removed = self.partition.cells().map(|(id, _)| id).collect();
+        let removed = self.partition.cell_ids();
         let rest_vertices = std::mem::take(&mut self.rest_vertices);
         *self = Self::assemble(rest_vertices, points, hull, start);
         Ok(Change {
             hull_changed: true,
             cells: CellChange {
                 removed,
-                added: self.partition.cells().map(|(id, _)| id).collect(),
+                added: self.partition.cell_ids(),
             },
             vertices: ChangedVertices::All,
         })
@@ -190,16 +187,33 @@ impl Deformer {
         self.coordinates.add_point();
         self.coordinates
             .relocate(&self.rest_vertices, &self.partition, stale);
+        Ok(self.finish_partition_edit(
+            connectivity_ms,
+            start,
+            cells,
+            ChangedVertices::Some(vertices),
+        ))
+    }
+
+    /// What every edit that keeps the hull ends with: the interpolating-handle weights, the
+    /// timings and the change set.
+    fn finish_partition_edit(
+        &mut self,
+        connectivity_ms: f64,
+        gbc_start: Instant,
+        cells: CellChange,
+        vertices: ChangedVertices,
+    ) -> Change {
         self.refresh_interior_hull_weights();
         self.timings = Timings {
             connectivity_ms,
-            gbc_ms: elapsed_ms(start),
+            gbc_ms: elapsed_ms(gbc_start),
         };
-        Ok(Change {
+        Change {
             hull_changed: false,
             cells,
-            vertices: ChangedVertices::Some(vertices),
-        })
+            vertices,
+        }
     }
 
     /// Deletes control point `index`; later points shift down by one. Deleting an interior
@@ -225,29 +239,18 @@ impl Deformer {
             *t = t.map(renumber);
         }
         self.hull_mvc = HullMvc::new(&self.hull, &self.points);
-        let interior: Vec<u32> = (0..self.points.len() as u32)
-            .filter(|&i| !self.hull.is_vertex[i as usize])
-            .collect();
-        let old_cells: Vec<u32> = self.partition.cells().map(|(id, _)| id).collect();
-        self.partition = Partition::build(&self.points, &self.hull, &interior);
+        let old_cells = self.partition.cell_ids();
+        self.partition = Partition::build(&self.points, &self.hull, &self.hull.interior_points());
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
         self.coordinates.forget_point(removed);
         self.coordinates
             .relocate(&self.rest_vertices, &self.partition, |_| true);
-        self.refresh_interior_hull_weights();
-        self.timings = Timings {
-            connectivity_ms,
-            gbc_ms: elapsed_ms(start),
+        let cells = CellChange {
+            removed: old_cells,
+            added: self.partition.cell_ids(),
         };
-        Ok(Change {
-            hull_changed: false,
-            cells: CellChange {
-                removed: old_cells,
-                added: self.partition.cells().map(|(id, _)| id).collect(),
-            },
-            vertices: ChangedVertices::All,
-        })
+        Ok(self.finish_partition_edit(connectivity_ms, start, cells, ChangedVertices::All))
     }
 
     pub fn points(&self) -> &[DVec3] {

@@ -121,6 +121,14 @@ impl ConvexHull {
         self.triangles.extend(split);
     }
 
+    /// Control points strictly inside the hull, in insertion order: the points partition 1 is
+    /// built from.
+    pub fn interior_points(&self) -> Vec<u32> {
+        (0..self.is_vertex.len() as u32)
+            .filter(|&i| !self.is_vertex[i as usize])
+            .collect()
+    }
+
     /// Whether `p` is strictly inside the hull (not on its boundary), decided exactly.
     pub fn strictly_contains(&self, points: &[DVec3], p: DVec3) -> bool {
         self.triangles.iter().all(|t| {

@@ -81,6 +81,11 @@ impl Partition {
             .filter_map(|(id, c)| c.map(|c| (id as u32, c)))
     }
 
+    /// Ids of the live cells, ascending.
+    pub fn cell_ids(&self) -> Vec<u32> {
+        self.cells().map(|(id, _)| id).collect()
+    }
+
     /// One past the largest cell id ever used.
     pub fn slot_count(&self) -> usize {
         self.cells.len()
