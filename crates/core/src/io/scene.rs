@@ -197,48 +197,35 @@ mod tests {
         assert!(saved.contains("\"m/teapot.obj\""), "{saved}");
     }
 
+    /// The message of the error that parsing `text` gives.
+    fn parse_error(text: &str) -> String {
+        Scene::parse(text, Path::new("bad.json"))
+            .unwrap_err()
+            .to_string()
+    }
+
     #[test]
     fn errors_name_the_field_and_position() {
-        let path = Path::new("bad.json");
-        let missing = Scene::parse(r#"{"version": 1}"#, path)
-            .unwrap_err()
-            .to_string();
+        let missing = parse_error(r#"{"version": 1}"#);
         assert!(missing.contains("missing field `mesh`"), "{missing}");
-        let typo = Scene::parse(
-            r#"{"version": 1, "mesh": "a.obj", "handle": "paper"}"#,
-            path,
-        )
-        .unwrap_err()
-        .to_string();
+        let typo = parse_error(r#"{"version": 1, "mesh": "a.obj", "handle": "paper"}"#);
         assert!(
             typo.contains("unknown field `handle`") && typo.contains("line 1"),
             "{typo}"
         );
-        let mode = Scene::parse(
-            r#"{"version": 1, "mesh": "a.obj", "handles": "cage"}"#,
-            path,
-        )
-        .unwrap_err()
-        .to_string();
+        let mode = parse_error(r#"{"version": 1, "mesh": "a.obj", "handles": "cage"}"#);
         assert!(
             mode.contains("paper") && mode.contains("interpolating"),
             "{mode}"
         );
-        let version = Scene::parse(r#"{"version": 2, "mesh": "a.obj"}"#, path).unwrap_err();
-        assert!(matches!(version, SceneError::Version { found: 2, .. }));
-        let short = Scene::parse(
-            r#"{"version": 1, "mesh": "a.obj", "control_points": [{"rest": [1, 2]}]}"#,
-            path,
-        )
-        .unwrap_err()
-        .to_string();
+        let version = Scene::parse(r#"{"version": 2, "mesh": "a.obj"}"#, Path::new("bad.json"));
+        assert!(matches!(version, Err(SceneError::Version { found: 2, .. })));
+        let short =
+            parse_error(r#"{"version": 1, "mesh": "a.obj", "control_points": [{"rest": [1, 2]}]}"#);
         assert!(short.contains("line 1"), "{short}");
-        let huge = Scene::parse(
+        let huge = parse_error(
             r#"{"version": 1, "mesh": "a.obj", "control_points": [{"rest": [1, 2, 1e999]}]}"#,
-            path,
-        )
-        .unwrap_err()
-        .to_string();
+        );
         assert!(huge.contains("out of range"), "{huge}");
     }
 }
