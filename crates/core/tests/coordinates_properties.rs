@@ -4,10 +4,24 @@
 mod common;
 
 use cagefree_core::mvc::FACE_TOLERANCE_RELATIVE;
+use cagefree_core::partition::Partition;
 use cagefree_core::{Deformer, HandleMode, PointKind};
-use common::{jitter, random_points, random_vertices};
+use common::{jitter, max_abs_difference, random_points, random_vertices};
 use glam::{DMat3, DVec3};
 use std::collections::HashMap;
+
+/// How many cells of partition 1 share each triangle (vertex indices sorted).
+fn face_counts(partition: &Partition) -> HashMap<[u32; 3], usize> {
+    let mut faces = HashMap::new();
+    for (_, cell) in partition.cells() {
+        for k in 0..4 {
+            let mut face = [cell[(k + 1) % 4], cell[(k + 2) % 4], cell[(k + 3) % 4]];
+            face.sort_unstable();
+            *faces.entry(face).or_default() += 1;
+        }
+    }
+    faces
+}
 
 fn dense(deformer: &Deformer) -> Vec<f64> {
     deformer.coordinates().to_dense()
@@ -133,15 +147,7 @@ fn coordinates_are_continuous_across_every_interior_face_of_partition_1() {
     let mut rng = fastrand::Rng::with_seed(4);
     let points = random_points(&mut rng, 8);
     let deformer = Deformer::new(&[], &points).unwrap();
-    let partition = deformer.partition();
-    let mut faces: HashMap<[u32; 3], usize> = HashMap::new();
-    for (_, cell) in partition.cells() {
-        for k in 0..4 {
-            let mut face = [cell[(k + 1) % 4], cell[(k + 2) % 4], cell[(k + 3) % 4]];
-            face.sort_unstable();
-            *faces.entry(face).or_default() += 1;
-        }
-    }
+    let faces = face_counts(deformer.partition());
     let delta = 1e-8;
     for (face, count) in faces {
         if count != 2 {
@@ -152,11 +158,7 @@ fn coordinates_are_continuous_across_every_interior_face_of_partition_1() {
         let centre = (a + b + c) / 3.0;
         let front = deformer.coordinates_at(centre + normal * delta);
         let back = deformer.coordinates_at(centre - normal * delta);
-        let jump = front
-            .iter()
-            .zip(&back)
-            .map(|(f, b)| (f - b).abs())
-            .fold(0.0, f64::max);
+        let jump = max_abs_difference(&front, &back);
         assert!(
             jump < 1e-5,
             "coordinates jump by {jump} across face {face:?}"
@@ -170,14 +172,7 @@ fn partition_1_is_conforming_and_fills_the_hull() {
     for interior in [1, 3, 10, 30] {
         let points = random_points(&mut rng, interior);
         let deformer = Deformer::new(&[], &points).unwrap();
-        let mut faces: HashMap<[u32; 3], usize> = HashMap::new();
-        for (_, cell) in deformer.partition().cells() {
-            for k in 0..4 {
-                let mut face = [cell[(k + 1) % 4], cell[(k + 2) % 4], cell[(k + 3) % 4]];
-                face.sort_unstable();
-                *faces.entry(face).or_default() += 1;
-            }
-        }
+        let faces = face_counts(deformer.partition());
         let mut hull_faces: Vec<[u32; 3]> = deformer
             .hull_triangles()
             .iter()

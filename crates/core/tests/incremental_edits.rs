@@ -4,7 +4,7 @@
 mod common;
 
 use cagefree_core::{CageError, ChangedVertices, Deformer};
-use common::{jitter, random_points, random_vertices};
+use common::{jitter, max_abs_difference, random_points, random_vertices};
 use glam::DVec3;
 
 fn assert_same_coordinates(edited: &Deformer, context: &str) {
@@ -15,11 +15,7 @@ fn assert_same_coordinates(edited: &Deformer, context: &str) {
         edited.coordinates().to_dense(),
         fresh.coordinates().to_dense(),
     );
-    let worst = a
-        .iter()
-        .zip(&b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max);
+    let worst = max_abs_difference(&a, &b);
     assert!(
         worst < 1e-12,
         "{context}: incremental differs from rebuild by {worst}"

@@ -27,3 +27,12 @@ pub fn random_vertices(rng: &mut fastrand::Rng, points: &[DVec3], count: usize) 
     vertices.push(DVec3::new(3.0, 0.2, -0.1));
     vertices
 }
+
+/// The largest entry-wise difference between two equally long rows or matrices.
+pub fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
