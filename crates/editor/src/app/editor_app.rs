@@ -280,8 +280,9 @@ impl EditorApp {
         let colors: Vec<[u8; 3]> = column
             .iter()
             .map(|&alpha| {
-                let color = colorous::TURBO.eval_continuous((alpha * scale).clamp(0.0, 1.0));
-                [color.r, color.g, color.b]
+                let [r, g, b, _] =
+                    crate::render::colormap::color_at((alpha * scale) as f32).to_array();
+                [r, g, b]
             })
             .collect();
         let mesh: Mesh = self

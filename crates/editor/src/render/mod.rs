@@ -6,7 +6,7 @@
 //! Shaders are `shaders/*.wgsl` at the repository root.
 
 mod camera;
-mod colormap;
+pub mod colormap;
 mod error;
 mod gpu_context;
 mod growable_buffer;
