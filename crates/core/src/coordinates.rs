@@ -9,8 +9,9 @@
 //! eq. 6 equal that triangle's barycentric coordinates, and it keeps partition of unity and
 //! linear precision (the weights can be negative out there).
 
+use crate::huge_pages::filled_vec;
 use crate::mvc::HullMvc;
-use crate::mvc_batch::BatchScratch;
+use crate::mvc_batch::{BLOCK, BatchScratch, BlockPoints, BlockRow};
 use crate::partition::Partition;
 use glam::{DVec3, Vec3};
 use multiversion::multiversion;
@@ -19,46 +20,42 @@ use rayon::prelude::*;
 /// Marks a vertex whose coordinates come from the hull alone.
 pub const NO_CELL: u32 = u32::MAX;
 
-/// Vertices per parallel work item: large enough to amortise scheduling, small enough to balance.
+/// Vertices per parallel work item: large enough to amortise scheduling, small enough to balance
+/// and for a chunk's weights to stay in cache between the passes over it. A multiple of [`BLOCK`].
 const CHUNK: usize = 2048;
 
-/// Vertices per block of the `f32` eq. 2 kernel (one AVX-512 register of `f32`s); divides [`CHUNK`].
-const BLOCK: usize = 16;
-
 /// Coordinates of all mesh vertices w.r.t. all control points.
+///
+/// Weights are stored in blocks of [`BLOCK`] vertices, one row of the block's weights per
+/// column, so that the SIMD kernels read and write whole registers.
 #[derive(Clone, Debug, Default)]
 pub struct Coordinates {
     point_count: usize,
     /// Control-point index of each hull weight column.
     hull_columns: Vec<u32>,
-    /// Vertex-major, `hull_columns.len()` mean value coordinates per vertex.
-    hull_weights: Vec<f64>,
+    /// Per block, `hull_columns.len()` rows of mean value coordinates.
+    hull_weights: Vec<BlockRow<f64>>,
     /// Partition-1 cell of each vertex, or [`NO_CELL`].
     cells: Vec<u32>,
     /// The cell's corners (control-point indices) and barycentric weights.
     cell_points: Vec<[u32; 4]>,
     cell_weights: Vec<[f64; 4]>,
     outside: Vec<bool>,
-    /// The weights again for eq. 2 in `f32` (the per-frame GPU path), laid out so that its
-    /// kernel reads half the bytes and runs across vertices: per block of [`BLOCK`] vertices,
-    /// `hull_columns.len() + 4` rows of one weight per vertex, the hull weights already scaled by
-    /// ½ (or 1 without a cell), then the cell weights scaled by ½ (0 without a cell).
-    render_weights: Vec<[f32; BLOCK]>,
+    /// The weights again for eq. 2 in `f32` (the per-frame GPU path), so that its kernel reads
+    /// half the bytes: per block, `hull_columns.len() + 4` rows, the hull weights already
+    /// scaled by ½ (or 1 without a cell), then the cell weights scaled by ½ (0 without a cell).
+    render_weights: Vec<BlockRow<f32>>,
 }
 
-/// One vertex's cell part.
-#[derive(Clone, Copy)]
-struct CellPart {
-    cell: u32,
-    points: [u32; 4],
-    weights: [f64; 4],
+/// The mutable state of [`CHUNK`] consecutive vertices, one parallel work item.
+struct ChunkMut<'a> {
+    cells: &'a mut [u32],
+    cell_points: &'a mut [[u32; 4]],
+    cell_weights: &'a mut [[f64; 4]],
+    outside: &'a mut [bool],
+    hull_weights: &'a mut [BlockRow<f64>],
+    render_weights: &'a mut [BlockRow<f32>],
 }
-
-const NO_CELL_PART: CellPart = CellPart {
-    cell: NO_CELL,
-    points: [0; 4],
-    weights: [0.0; 4],
-};
 
 impl Coordinates {
     /// Computes the coordinates of `vertices` from scratch, in parallel.
@@ -68,29 +65,37 @@ impl Coordinates {
         hull: &HullMvc,
         partition: &Partition,
     ) -> Self {
-        let h = hull.columns().len();
+        let (n, h) = (vertices.len(), hull.columns().len());
+        let blocks = n.div_ceil(BLOCK);
         let mut coordinates = Self {
             point_count: points.len(),
             hull_columns: hull.columns().to_vec(),
-            hull_weights: vec![0.0; vertices.len() * h],
-            cells: vec![NO_CELL; vertices.len()],
-            cell_points: vec![[0; 4]; vertices.len()],
-            cell_weights: vec![[0.0; 4]; vertices.len()],
-            outside: vec![false; vertices.len()],
-            render_weights: vec![[0.0; BLOCK]; vertices.len().div_ceil(BLOCK) * (h + 4)],
+            hull_weights: filled_vec(blocks * h, BlockRow::splat(0.0)),
+            cells: filled_vec(n, NO_CELL),
+            cell_points: filled_vec(n, [0; 4]),
+            cell_weights: filled_vec(n, [0.0; 4]),
+            outside: filled_vec(n, false),
+            render_weights: filled_vec(blocks * (h + 4), BlockRow::splat(0.0)),
         };
+        let start = partition.any_cell();
         coordinates
-            .hull_weights
-            .par_chunks_mut(CHUNK * h.max(1))
-            .zip(coordinates.outside.par_chunks_mut(CHUNK))
+            .chunks_mut()
+            .into_par_iter()
             .zip(vertices.par_chunks(CHUNK))
-            .for_each_init(
-                BatchScratch::default,
-                |scratch, ((weights, outside), xs)| {
-                    hull.weights_batch(xs, scratch, weights, outside);
-                },
-            );
-        coordinates.relocate(vertices, partition, |_| true);
+            .for_each_init(BatchScratch::default, |scratch, (mut chunk, xs)| {
+                for ((rows, outside), xs) in chunk
+                    .hull_weights
+                    .chunks_mut(h.max(1))
+                    .zip(chunk.outside.chunks_mut(BLOCK))
+                    .zip(xs.chunks(BLOCK))
+                {
+                    let bits = hull.weights_block(&block_points(xs), xs.len(), scratch, rows);
+                    for (l, o) in outside.iter_mut().enumerate() {
+                        *o = bits >> l & 1 == 1;
+                    }
+                }
+                chunk.relocate(h, xs, partition, start, |_| true);
+            });
         coordinates
     }
 
@@ -104,44 +109,39 @@ impl Coordinates {
     ) {
         let start = partition.any_cell();
         let h = self.hull_columns.len();
-        self.cells
-            .par_chunks_mut(CHUNK)
-            .zip(self.cell_points.par_chunks_mut(CHUNK))
-            .zip(self.cell_weights.par_chunks_mut(CHUNK))
-            .zip(self.render_weights.par_chunks_mut(CHUNK / BLOCK * (h + 4)))
-            .zip(self.hull_weights.par_chunks(CHUNK * h.max(1)))
-            .zip(self.outside.par_chunks(CHUNK))
+        self.chunks_mut()
+            .into_par_iter()
             .zip(vertices.par_chunks(CHUNK))
-            .for_each(
-                |((((((cells, corners), weights), render), hull), outside), xs)| {
-                    let mut previous = start;
-                    let mut changed = false;
-                    for i in 0..xs.len() {
-                        if !stale(cells[i]) {
-                            continue;
-                        }
-                        let part = match previous {
-                            Some(from) if !outside[i] => {
-                                let found = partition.locate(xs[i], from);
-                                previous = Some(found.cell);
-                                CellPart {
-                                    cell: found.cell,
-                                    points: partition.cell(found.cell).unwrap_or([0; 4]),
-                                    weights: found.weights,
-                                }
-                            }
-                            _ => NO_CELL_PART,
-                        };
-                        cells[i] = part.cell;
-                        corners[i] = part.points;
-                        weights[i] = part.weights;
-                        changed = true;
-                    }
-                    if changed {
-                        fill_render_weights(h, cells, weights, hull, render);
+            .for_each(|(mut chunk, xs)| chunk.relocate(h, xs, partition, start, &stale));
+    }
+
+    /// The state split into [`CHUNK`]s of vertices.
+    fn chunks_mut(&mut self) -> Vec<ChunkMut<'_>> {
+        let h = self.hull_columns.len();
+        let blocks = CHUNK / BLOCK;
+        self.cells
+            .chunks_mut(CHUNK)
+            .zip(self.cell_points.chunks_mut(CHUNK))
+            .zip(self.cell_weights.chunks_mut(CHUNK))
+            .zip(self.outside.chunks_mut(CHUNK))
+            .zip(self.hull_weights.chunks_mut(blocks * h.max(1)))
+            .zip(self.render_weights.chunks_mut(blocks * (h + 4)))
+            .map(
+                |(
+                    ((((cells, cell_points), cell_weights), outside), hull_weights),
+                    render_weights,
+                )| {
+                    ChunkMut {
+                        cells,
+                        cell_points,
+                        cell_weights,
+                        outside,
+                        hull_weights,
+                        render_weights,
                     }
                 },
-            );
+            )
+            .collect()
     }
 
     /// Renumbers control points after point `removed` was deleted (it must not be referenced).
@@ -193,16 +193,20 @@ impl Coordinates {
         }
     }
 
+    /// The hull weights of `vertex`, one per hull column.
+    fn hull_row(&self, vertex: usize) -> impl Iterator<Item = f64> + '_ {
+        let h = self.hull_columns.len();
+        let block = vertex / BLOCK * h;
+        self.hull_weights[block..block + h]
+            .iter()
+            .map(move |row| row[vertex % BLOCK])
+    }
+
     /// The full row of vertex `vertex`: one weight per control point, in control-point order.
     pub fn row(&self, vertex: usize, row: &mut [f64]) {
         row.fill(0.0);
-        let h = self.hull_columns.len();
         let scale = self.hull_scale(vertex);
-        for (&column, &w) in self
-            .hull_columns
-            .iter()
-            .zip(&self.hull_weights[vertex * h..(vertex + 1) * h])
-        {
+        for (&column, w) in self.hull_columns.iter().zip(self.hull_row(vertex)) {
             row[column as usize] += scale * w;
         }
         if self.cells[vertex] != NO_CELL {
@@ -229,12 +233,12 @@ impl Coordinates {
     /// The coordinate of every vertex w.r.t. control point `point` (a heatmap).
     pub fn column(&self, point: usize) -> Vec<f64> {
         let hull_column = self.hull_columns.iter().position(|&c| c as usize == point);
-        let h = self.hull_columns.len();
         (0..self.vertex_count())
             .into_par_iter()
             .map(|v| {
-                let hull =
-                    hull_column.map_or(0.0, |k| self.hull_scale(v) * self.hull_weights[v * h + k]);
+                let hull = hull_column
+                    .and_then(|k| self.hull_row(v).nth(k))
+                    .map_or(0.0, |w| self.hull_scale(v) * w);
                 let cell: f64 = if self.cells[v] == NO_CELL {
                     0.0
                 } else {
@@ -257,7 +261,6 @@ impl Coordinates {
 
     /// Eq. 2 in `f64`, rounded to `P` at the end.
     fn deform_exactly<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]) {
-        let h = self.hull_columns.len();
         let hull_points: Vec<DVec3> = self
             .hull_columns
             .iter()
@@ -269,8 +272,11 @@ impl Coordinates {
                 let first = chunk * CHUNK;
                 for (i, o) in out.iter_mut().enumerate() {
                     let v = first + i;
-                    let weights = &self.hull_weights[v * h..(v + 1) * h];
-                    let hull: DVec3 = hull_points.iter().zip(weights).map(|(&q, &w)| q * w).sum();
+                    let hull: DVec3 = hull_points
+                        .iter()
+                        .zip(self.hull_row(v))
+                        .map(|(&q, w)| q * w)
+                        .sum();
                     let cell: DVec3 = self.cell_points[v]
                         .iter()
                         .zip(&self.cell_weights[v])
@@ -307,7 +313,7 @@ impl Coordinates {
     /// Heap bytes held by the coordinates.
     pub fn memory_bytes(&self) -> usize {
         self.hull_columns.capacity() * 4
-            + self.hull_weights.capacity() * 8
+            + self.hull_weights.capacity() * 8 * BLOCK
             + self.cells.capacity() * 4
             + self.cell_points.capacity() * 16
             + self.cell_weights.capacity() * 32
@@ -316,30 +322,84 @@ impl Coordinates {
     }
 }
 
-/// Writes the [`Coordinates::render_weights`] blocks of one chunk of vertices.
-fn fill_render_weights(
-    h: usize,
-    cells: &[u32],
-    cell_weights: &[[f64; 4]],
-    hull_weights: &[f64],
-    render: &mut [[f32; BLOCK]],
-) {
-    for (b, rows) in render.chunks_mut(h + 4).enumerate() {
-        for l in 0..BLOCK {
-            let v = b * BLOCK + l;
-            let Some(&cell) = cells.get(v) else {
-                break;
-            };
-            let (hull_scale, cell_scale) = if cell == NO_CELL {
-                (1.0, 0.0)
-            } else {
-                (0.5, 0.5)
-            };
-            for (row, &w) in rows.iter_mut().zip(&hull_weights[v * h..(v + 1) * h]) {
-                row[l] = (w * hull_scale) as f32;
+/// Up to [`BLOCK`] points as rows of x, y and z, padded with copies of the first.
+fn block_points(xs: &[DVec3]) -> BlockPoints {
+    let mut rows = [BlockRow::splat(0.0); 3];
+    let [x, y, z] = &mut rows;
+    let lanes = x.iter_mut().zip(y.iter_mut()).zip(z.iter_mut());
+    for (l, ((x, y), z)) in lanes.enumerate() {
+        let p = xs.get(l).or(xs.first()).copied().unwrap_or_default();
+        (*x, *y, *z) = (p.x, p.y, p.z);
+    }
+    rows
+}
+
+impl ChunkMut<'_> {
+    /// The cell part of the chunk's vertices (`xs`) for which `stale(cell)` holds, walking from
+    /// the previous vertex's cell (file order is spatially coherent), then the chunk's
+    /// [`Coordinates::render_weights`] if anything changed.
+    fn relocate(
+        &mut self,
+        h: usize,
+        xs: &[DVec3],
+        partition: &Partition,
+        start: Option<u32>,
+        stale: impl Fn(u32) -> bool,
+    ) {
+        let mut previous = start;
+        let mut changed = false;
+        for (i, &x) in xs.iter().enumerate() {
+            if !stale(self.cells[i]) {
+                continue;
             }
-            for (row, &w) in rows[h..].iter_mut().zip(&cell_weights[v]) {
-                row[l] = (w * cell_scale) as f32;
+            changed = true;
+            match previous {
+                Some(from) if !self.outside[i] => {
+                    let found = partition.locate(x, from);
+                    previous = Some(found.cell);
+                    self.cells[i] = found.cell;
+                    self.cell_points[i] = partition.cell(found.cell).unwrap_or([0; 4]);
+                    self.cell_weights[i] = found.weights;
+                }
+                _ => {
+                    self.cells[i] = NO_CELL;
+                    self.cell_points[i] = [0; 4];
+                    self.cell_weights[i] = [0.0; 4];
+                }
+            }
+        }
+        if changed {
+            self.fill_render_weights(h);
+        }
+    }
+
+    fn fill_render_weights(&mut self, h: usize) {
+        let blocks = self
+            .render_weights
+            .chunks_mut(h + 4)
+            .zip(self.hull_weights.chunks(h.max(1)))
+            .zip(
+                self.cells
+                    .chunks(BLOCK)
+                    .zip(self.cell_weights.chunks(BLOCK)),
+            );
+        for ((render, hull), (cells, cell_weights)) in blocks {
+            let mut hull_scale = [1.0; BLOCK];
+            let mut cell_scale = [0.0; BLOCK];
+            for (l, &cell) in cells.iter().enumerate() {
+                if cell != NO_CELL {
+                    (hull_scale[l], cell_scale[l]) = (0.5, 0.5);
+                }
+            }
+            for (render, hull) in render.iter_mut().zip(hull) {
+                for l in 0..BLOCK {
+                    render[l] = (hull[l] * hull_scale[l]) as f32;
+                }
+            }
+            for (c, render) in render[h..].iter_mut().enumerate() {
+                for (l, w) in cell_weights.iter().enumerate() {
+                    render[l] = (w[c] * cell_scale[l]) as f32;
+                }
             }
         }
     }
@@ -349,7 +409,7 @@ fn fill_render_weights(
 /// the cell corners vertex by vertex.
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn deform_block(
-    rows: &[[f32; BLOCK]],
+    rows: &[BlockRow<f32>],
     cell_points: &[[u32; 4]],
     hull_points: &[Vec3],
     points: &[Vec3],

@@ -1,221 +1,370 @@
-//! Sixteen `f64` lanes with element-wise arithmetic, for the coordinate kernels.
+//! `f64` SIMD registers for the coordinate kernel: one trait, implemented for AVX-512 (8 lanes)
+//! and AVX2 with FMA (4 lanes), so the kernel is written once and compiled for each.
 //!
-//! Every operation is one loop over a fixed-size array with no branch and no bounds check, which
-//! LLVM compiles to two AVX-512 or four AVX2 instructions inside a `multiversion` function (all
-//! methods are `#[inline(always)]` so that they inherit its target features). Comparisons give
-//! all-ones / all-zeros bit masks rather than `bool`s, which would stop the vectoriser.
+//! The kernel used to be written over plain `[f64; 16]` arrays left to LLVM's vectoriser, which
+//! turned parts of it into gathers, scatters and stack traffic; explicit registers keep every
+//! operation one instruction. Square roots and divisions share one slow unit, so
+//! [`Lanes::inverse_sqrt`] uses the AVX-512 reciprocal-square-root estimate refined by Newton
+//! steps on the multiply-add units instead.
+//!
+//! A value of these types may only exist inside a function compiled with its target features,
+//! entered after checking them at run time ([`Avx512::is_available`], [`Avx2::is_available`]):
+//! that is what makes the `unsafe` intrinsic calls below sound.
 
-use std::ops::{Add, BitAnd, BitOr, BitXor, Div, Mul, Neg, Not, Sub};
+use std::arch::x86_64::*;
+use std::ops::{Add, BitAnd, BitOr, BitXor, Mul, Neg, Not, Sub};
 
-/// Two AVX-512 registers: the independent halves hide the latency of the long dependency
-/// chains (square root, division, polynomial), and per-step overhead is shared by more points.
-pub const LANES: usize = 16;
+/// Element-wise `f64` arithmetic on one register.
+pub trait Lanes:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
+{
+    /// Per lane all bits set (true) or clear (false).
+    type Mask: Copy
+        + BitAnd<Output = Self::Mask>
+        + BitOr<Output = Self::Mask>
+        + BitXor<Output = Self::Mask>
+        + Not<Output = Self::Mask>;
 
-/// Whether this CPU has fused multiply-add instructions, which the kernels depend on: without
-/// them, [`F64s::mul_add`] is a library call per lane and the scalar paths are faster.
-pub fn fused_multiply_add_is_fast() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        cfg!(any(target_arch = "aarch64", target_feature = "fma"))
-    }
-}
+    const COUNT: usize;
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(64))]
-pub struct F64s(pub [f64; LANES]);
-
-/// Per lane all bits set (true) or clear (false).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(C, align(64))]
-pub struct Mask([u64; LANES]);
-
-/// Builds a `[T; LANES]` from an expression in the lane index `l`, as a plain loop (a closure
-/// passed to `array::from_fn` may be left out of line, without the caller's target features).
-macro_rules! per_lane {
-    ($zero:expr, |$l:ident| $value:expr) => {{
-        let mut lanes = [$zero; LANES];
-        for $l in 0..LANES {
-            lanes[$l] = $value;
-        }
-        lanes
-    }};
-}
-
-impl F64s {
-    pub const ZERO: Self = Self([0.0; LANES]);
-
-    #[inline(always)]
-    pub fn splat(value: f64) -> Self {
-        Self([value; LANES])
-    }
-
-    /// `self * b + c` rounded once: one instruction where the kernel was compiled with FMA, a
-    /// slow library call elsewhere (see [`fused_multiply_add_is_fast`]).
-    #[inline(always)]
-    pub fn mul_add(self, b: Self, c: Self) -> Self {
-        Self(per_lane!(0.0, |l| self.0[l].mul_add(b.0[l], c.0[l])))
-    }
-
-    #[inline(always)]
-    pub fn sqrt(self) -> Self {
-        Self(per_lane!(0.0, |l| self.0[l].sqrt()))
-    }
-
-    #[inline(always)]
-    pub fn abs(self) -> Self {
-        Self(per_lane!(0.0, |l| self.0[l].abs()))
-    }
-
-    /// The smaller per lane (`other` where either is NaN: unlike `f64::min`, one instruction).
-    #[inline(always)]
-    pub fn min(self, other: Self) -> Self {
-        Self(per_lane!(0.0, |l| if self.0[l] < other.0[l] {
-            self.0[l]
-        } else {
-            other.0[l]
-        }))
-    }
-
-    #[inline(always)]
-    pub fn max(self, other: Self) -> Self {
-        Self(per_lane!(0.0, |l| if self.0[l] > other.0[l] {
-            self.0[l]
-        } else {
-            other.0[l]
-        }))
-    }
-
-    /// `(1 / a, 1 / b)` with one division; non-finite in both where either is 0.
-    #[inline(always)]
-    pub fn reciprocal_pair(a: Self, b: Self) -> (Self, Self) {
-        let reciprocal = Self::splat(1.0) / (a * b);
-        (reciprocal * b, reciprocal * a)
-    }
-
-    /// Replaces every value by its reciprocal, two per division (see [`F64s::reciprocal_pair`]).
-    #[inline(always)]
-    pub fn invert_all(values: &mut [Self]) {
-        let mut pairs = values.chunks_exact_mut(2);
-        for pair in &mut pairs {
-            (pair[0], pair[1]) = Self::reciprocal_pair(pair[0], pair[1]);
-        }
-        for last in pairs.into_remainder() {
-            *last = Self::splat(1.0) / *last;
-        }
-    }
-
-    #[inline(always)]
-    pub fn is_finite(self) -> Mask {
-        Mask(per_lane!(0, |l| if self.0[l].is_finite() {
-            u64::MAX
-        } else {
-            0
-        }))
-    }
-
+    fn splat(value: f64) -> Self;
+    /// The first [`Lanes::COUNT`] values of `values`.
+    fn load(values: &[f64]) -> Self;
+    /// Into the first [`Lanes::COUNT`] values of `values`.
+    fn store(self, values: &mut [f64]);
+    /// `self * b + c`, rounded once.
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    fn divide(self, by: Self) -> Self;
+    fn sqrt(self) -> Self;
+    /// `1 / √self` within a few ulp; NaN or infinite where `self` is 0 (callers mask those).
+    fn inverse_sqrt(self) -> Self;
+    fn abs(self) -> Self;
+    fn min(self, other: Self) -> Self;
+    fn max(self, other: Self) -> Self;
+    fn lt(self, other: Self) -> Self::Mask;
+    fn gt(self, other: Self) -> Self::Mask;
+    fn le(self, other: Self) -> Self::Mask;
+    fn is_finite(self) -> Self::Mask;
+    /// `yes` where `mask` holds, `no` elsewhere.
+    fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
     /// The sign of `self` flipped where `mask` holds.
-    #[inline(always)]
-    pub fn flip_sign(self, mask: Mask) -> Self {
-        Self(per_lane!(0.0, |l| f64::from_bits(
-            self.0[l].to_bits() ^ (mask.0[l] & (1 << 63))
-        )))
+    fn flip_sign(self, mask: Self::Mask) -> Self;
+    /// Bit `l` set where lane `l` of `mask` holds.
+    fn bits(mask: Self::Mask) -> u32;
+
+    fn reciprocal(self) -> Self {
+        Self::splat(1.0).divide(self)
     }
 }
 
-macro_rules! lane_comparison {
-    ($name:ident, $op:tt) => {
-        impl F64s {
-            #[inline(always)]
-            pub fn $name(self, other: Self) -> Mask {
-                Mask(per_lane!(0, |l| if self.0[l] $op other.0[l] { u64::MAX } else { 0 }))
-            }
-        }
-    };
-}
+/// One AVX-512 register of 8 lanes.
+#[derive(Clone, Copy, Debug)]
+pub struct Avx512(__m512d);
 
-lane_comparison!(lt, <);
-lane_comparison!(le, <=);
-lane_comparison!(gt, >);
+/// The 8 lane flags of an AVX-512 comparison.
+#[derive(Clone, Copy, Debug)]
+pub struct Mask8(__mmask8);
 
-impl Mask {
-    /// `yes` where the mask holds, `no` elsewhere.
-    #[inline(always)]
-    pub fn select(self, yes: F64s, no: F64s) -> F64s {
-        F64s(per_lane!(0.0, |l| f64::from_bits(
-            (yes.0[l].to_bits() & self.0[l]) | (no.0[l].to_bits() & !self.0[l])
-        )))
-    }
+/// One AVX2 register of 4 lanes.
+#[derive(Clone, Copy, Debug)]
+pub struct Avx2(__m256d);
 
-    #[inline(always)]
-    pub fn test(self, lane: usize) -> bool {
-        self.0[lane] != 0
+/// The 4 lane flags of an AVX2 comparison, as all-ones / all-zeros lanes.
+#[derive(Clone, Copy, Debug)]
+pub struct Mask4(__m256d);
+
+impl Avx512 {
+    pub fn is_available() -> bool {
+        is_x86_feature_detected!("avx512f") && Avx2::is_available()
     }
 }
 
-macro_rules! lane_operator {
-    ($trait:ident, $method:ident, $op:tt) => {
-        impl $trait for F64s {
+impl Avx2 {
+    pub fn is_available() -> bool {
+        is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
+    }
+}
+
+/// Implements a binary operator trait with one intrinsic.
+macro_rules! binary {
+    ($ty:ident, $trait:ident, $method:ident, $intrinsic:ident) => {
+        impl $trait for $ty {
             type Output = Self;
             #[inline(always)]
             fn $method(self, other: Self) -> Self {
-                Self(per_lane!(0.0, |l| self.0[l] $op other.0[l]))
-            }
-        }
-        impl $trait<f64> for F64s {
-            type Output = Self;
-            #[inline(always)]
-            fn $method(self, other: f64) -> Self {
-                Self(per_lane!(0.0, |l| self.0[l] $op other))
+                // SAFETY: a value of this type exists only where its features are enabled.
+                Self(unsafe { $intrinsic(self.0, other.0) })
             }
         }
     };
 }
 
-lane_operator!(Add, add, +);
-lane_operator!(Sub, sub, -);
-lane_operator!(Mul, mul, *);
-lane_operator!(Div, div, /);
+binary!(Avx512, Add, add, _mm512_add_pd);
+binary!(Avx512, Sub, sub, _mm512_sub_pd);
+binary!(Avx512, Mul, mul, _mm512_mul_pd);
+binary!(Avx2, Add, add, _mm256_add_pd);
+binary!(Avx2, Sub, sub, _mm256_sub_pd);
+binary!(Avx2, Mul, mul, _mm256_mul_pd);
+binary!(Mask4, BitAnd, bitand, _mm256_and_pd);
+binary!(Mask4, BitOr, bitor, _mm256_or_pd);
+binary!(Mask4, BitXor, bitxor, _mm256_xor_pd);
 
-impl Neg for F64s {
+impl Neg for Avx512 {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        Self(per_lane!(0.0, |l| -self.0[l]))
+        self.flip_sign(Mask8(0xff))
     }
 }
 
-impl BitOr for Mask {
+impl Neg for Avx2 {
     type Output = Self;
     #[inline(always)]
-    fn bitor(self, other: Self) -> Self {
-        Self(per_lane!(0, |l| self.0[l] | other.0[l]))
+    fn neg(self) -> Self {
+        // SAFETY: see the module documentation.
+        Self(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
     }
 }
 
-impl BitAnd for Mask {
+impl BitAnd for Mask8 {
     type Output = Self;
     #[inline(always)]
     fn bitand(self, other: Self) -> Self {
-        Self(per_lane!(0, |l| self.0[l] & other.0[l]))
+        Self(self.0 & other.0)
     }
 }
 
-impl BitXor for Mask {
+impl BitOr for Mask8 {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(self, other: Self) -> Self {
+        Self(self.0 | other.0)
+    }
+}
+
+impl BitXor for Mask8 {
     type Output = Self;
     #[inline(always)]
     fn bitxor(self, other: Self) -> Self {
-        Self(per_lane!(0, |l| self.0[l] ^ other.0[l]))
+        Self(self.0 ^ other.0)
     }
 }
 
-impl Not for Mask {
+impl Not for Mask8 {
     type Output = Self;
     #[inline(always)]
     fn not(self) -> Self {
-        Self(per_lane!(0, |l| !self.0[l]))
+        Self(!self.0)
+    }
+}
+
+impl Not for Mask4 {
+    type Output = Self;
+    #[inline(always)]
+    fn not(self) -> Self {
+        // SAFETY: see the module documentation.
+        Self(unsafe { _mm256_xor_pd(self.0, _mm256_castsi256_pd(_mm256_set1_epi64x(-1))) })
+    }
+}
+
+// SAFETY (every `unsafe` block below): a value of `Avx512` or `Avx2` exists only inside
+// functions compiled with, and entered after detecting, that type's features; loads and stores
+// index checked slices.
+impl Lanes for Avx512 {
+    type Mask = Mask8;
+    const COUNT: usize = 8;
+
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        Self(unsafe { _mm512_set1_pd(value) })
+    }
+
+    #[inline(always)]
+    fn load(values: &[f64]) -> Self {
+        let values = &values[..Self::COUNT];
+        Self(unsafe { _mm512_loadu_pd(values.as_ptr()) })
+    }
+
+    #[inline(always)]
+    fn store(self, values: &mut [f64]) {
+        let values = &mut values[..Self::COUNT];
+        unsafe { _mm512_storeu_pd(values.as_mut_ptr(), self.0) }
+    }
+
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        Self(unsafe { _mm512_fmadd_pd(self.0, b.0, c.0) })
+    }
+
+    #[inline(always)]
+    fn divide(self, by: Self) -> Self {
+        Self(unsafe { _mm512_div_pd(self.0, by.0) })
+    }
+
+    /// `x · (1 / √x)`, 0 at 0.
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        let zero = Self::splat(0.0);
+        Self::select(self.gt(zero), self * self.inverse_sqrt(), zero)
+    }
+
+    /// A 14-bit estimate and two Newton steps `y += y (½ − ½ x y²)`: each squares the
+    /// relative error, 2⁻¹⁴ → 2⁻²⁷ → below 2⁻⁵³.
+    #[inline(always)]
+    fn inverse_sqrt(self) -> Self {
+        let half_x = self * Self::splat(0.5);
+        let mut y = Self(unsafe { _mm512_rsqrt14_pd(self.0) });
+        for _ in 0..2 {
+            let e = (-(half_x * y)).mul_add(y, Self::splat(0.5));
+            y = y.mul_add(e, y);
+        }
+        y
+    }
+
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Self(unsafe { _mm512_abs_pd(self.0) })
+    }
+
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        Self(unsafe { _mm512_min_pd(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        Self(unsafe { _mm512_max_pd(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn lt(self, other: Self) -> Mask8 {
+        Mask8(unsafe { _mm512_cmp_pd_mask::<_CMP_LT_OQ>(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn gt(self, other: Self) -> Mask8 {
+        Mask8(unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn le(self, other: Self) -> Mask8 {
+        Mask8(unsafe { _mm512_cmp_pd_mask::<_CMP_LE_OQ>(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn is_finite(self) -> Mask8 {
+        self.abs().lt(Self::splat(f64::INFINITY))
+    }
+
+    #[inline(always)]
+    fn select(mask: Mask8, yes: Self, no: Self) -> Self {
+        Self(unsafe { _mm512_mask_blend_pd(mask.0, no.0, yes.0) })
+    }
+
+    #[inline(always)]
+    fn flip_sign(self, mask: Mask8) -> Self {
+        Self(unsafe {
+            let bits = _mm512_castpd_si512(self.0);
+            let sign = _mm512_set1_epi64(i64::MIN);
+            _mm512_castsi512_pd(_mm512_mask_xor_epi64(bits, mask.0, bits, sign))
+        })
+    }
+
+    #[inline(always)]
+    fn bits(mask: Mask8) -> u32 {
+        u32::from(mask.0)
+    }
+}
+
+impl Lanes for Avx2 {
+    type Mask = Mask4;
+    const COUNT: usize = 4;
+
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        Self(unsafe { _mm256_set1_pd(value) })
+    }
+
+    #[inline(always)]
+    fn load(values: &[f64]) -> Self {
+        let values = &values[..Self::COUNT];
+        Self(unsafe { _mm256_loadu_pd(values.as_ptr()) })
+    }
+
+    #[inline(always)]
+    fn store(self, values: &mut [f64]) {
+        let values = &mut values[..Self::COUNT];
+        unsafe { _mm256_storeu_pd(values.as_mut_ptr(), self.0) }
+    }
+
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        Self(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
+    }
+
+    #[inline(always)]
+    fn divide(self, by: Self) -> Self {
+        Self(unsafe { _mm256_div_pd(self.0, by.0) })
+    }
+
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Self(unsafe { _mm256_sqrt_pd(self.0) })
+    }
+
+    /// AVX2 has no `f64` estimate, so this is the exact square root and a division.
+    #[inline(always)]
+    fn inverse_sqrt(self) -> Self {
+        self.sqrt().reciprocal()
+    }
+
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Self(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
+    }
+
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        Self(unsafe { _mm256_min_pd(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        Self(unsafe { _mm256_max_pd(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn lt(self, other: Self) -> Mask4 {
+        Mask4(unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn gt(self, other: Self) -> Mask4 {
+        Mask4(unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn le(self, other: Self) -> Mask4 {
+        Mask4(unsafe { _mm256_cmp_pd::<_CMP_LE_OQ>(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn is_finite(self) -> Mask4 {
+        self.abs().lt(Self::splat(f64::INFINITY))
+    }
+
+    #[inline(always)]
+    fn select(mask: Mask4, yes: Self, no: Self) -> Self {
+        Self(unsafe { _mm256_blendv_pd(no.0, yes.0, mask.0) })
+    }
+
+    #[inline(always)]
+    fn flip_sign(self, mask: Mask4) -> Self {
+        Self(unsafe { _mm256_xor_pd(self.0, _mm256_and_pd(mask.0, _mm256_set1_pd(-0.0))) })
+    }
+
+    #[inline(always)]
+    fn bits(mask: Mask4) -> u32 {
+        (unsafe { _mm256_movemask_pd(mask.0) }) as u32
     }
 }

@@ -9,15 +9,18 @@ pub mod bvh;
 pub mod coordinates;
 pub mod deformer;
 pub mod error;
+#[cfg(target_arch = "x86_64")]
 mod fast_atan;
 pub mod handles;
+mod huge_pages;
 pub mod hull;
 pub mod io;
+#[cfg(target_arch = "x86_64")]
 mod lanes;
 pub mod layout;
 pub mod mesh;
 pub mod mvc;
-mod mvc_batch;
+pub mod mvc_batch;
 pub mod normals;
 pub mod partition;
 pub mod predicates;

@@ -1,82 +1,197 @@
-//! [`HullMvc::weights`] for many points at once: [`LANES`] points per step, every quantity
-//! one [`F64s`], compiled for AVX-512 and AVX2+FMA and chosen at run time. Points within the
-//! face tolerance of a hull plane take the scalar path, which owns the special cases.
+//! [`HullMvc::weights`] for a block of [`BLOCK`] points at once, on SIMD registers ([`Lanes`]):
+//! AVX-512 or AVX2 with FMA, chosen at run time, and the scalar path elsewhere. Points within
+//! the face tolerance of a hull plane also take the scalar path, which owns the special cases.
 //!
-//! Divisions are the slowest instructions, so each point costs one square root per hull corner
-//! and edge, one division per edge ([`angle_over_sine`]), half a division per corner and
-//! triangle (pairs share one) and one for the normalisation.
+//! Divisions and square roots are the slowest instructions, so each point costs one division
+//! per edge (inside [`angle_over_sine`]), one per pair of triangles and one for the
+//! normalisation; on AVX-512 the square roots are Newton-refined estimates.
 
+#[cfg(target_arch = "x86_64")]
 use crate::fast_atan::angle_over_sine;
-use crate::lanes::{F64s, LANES, Mask, fused_multiply_add_is_fast};
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::{Avx2, Avx512, Lanes};
 use crate::mvc::{HullMvc, HullSide, MvcScratch};
 use glam::DVec3;
-use multiversion::multiversion;
 
-/// A vector per lane, as x, y and z lanes.
-type Vec3s = [F64s; 3];
+/// Points per block: the unit of the blocked weight layouts of [`crate::Coordinates`].
+pub const BLOCK: usize = 16;
 
-/// Per-thread buffers of the batch kernel.
+/// One value per point of a block, aligned so that SIMD loads and stores of it never split a
+/// cache line (which made the kernel a third slower).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(64))]
+pub struct BlockRow<T>(pub [T; BLOCK]);
+
+impl<T: Copy> BlockRow<T> {
+    pub const fn splat(value: T) -> Self {
+        Self([value; BLOCK])
+    }
+}
+
+impl<T> std::ops::Deref for BlockRow<T> {
+    type Target = [T; BLOCK];
+    fn deref(&self) -> &[T; BLOCK] {
+        &self.0
+    }
+}
+
+impl<T> std::ops::DerefMut for BlockRow<T> {
+    fn deref_mut(&mut self) -> &mut [T; BLOCK] {
+        &mut self.0
+    }
+}
+
+/// One block of points, as x, y and z rows.
+pub type BlockPoints = [BlockRow<f64>; 3];
+
+/// Per-thread buffers of the block kernel.
 #[derive(Clone, Debug, Default)]
 pub struct BatchScratch {
     scalar: MvcScratch,
-    to_corner: Vec<Vec3s>,
-    inverse_distance: Vec<F64s>,
-    edge_cross: Vec<Vec3s>,
-    /// `½ θ/sin θ` times the edge's cross product.
-    edge_mean_term: Vec<Vec3s>,
-    inverse_determinant: Vec<F64s>,
-    weights: Vec<F64s>,
+    row: Vec<f64>,
+    /// The kernel's registers, spilled: see [`Registers`].
+    #[cfg(target_arch = "x86_64")]
+    registers: Vec<Register>,
+}
+
+/// One spilled register, aligned so that its loads and stores never split a cache line.
+#[derive(Clone, Copy, Debug)]
+#[repr(align(64))]
+struct Register([f64; 8]);
+
+/// A SIMD kernel for one block: `(lanes left for the scalar path, lanes outside the hull)`.
+/// Unsafe to call on a CPU without the kernel's features; [`kernels`] only lists those it has.
+type Kernel =
+    unsafe fn(&HullMvc, &BlockPoints, &mut BatchScratch, &mut [BlockRow<f64>]) -> (u32, u32);
+
+/// The kernels this CPU runs, fastest first.
+#[cfg(target_arch = "x86_64")]
+fn kernels() -> impl Iterator<Item = Kernel> {
+    let avx512 = Avx512::is_available().then_some(weights_block_avx512 as Kernel);
+    let avx2 = Avx2::is_available().then_some(weights_block_avx2 as Kernel);
+    avx512.into_iter().chain(avx2)
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn kernels() -> impl Iterator<Item = Kernel> {
+    std::iter::empty()
 }
 
 impl HullMvc {
-    /// Weights of every point of `xs` into `weights` (`xs.len()` rows of one weight per column)
-    /// and whether each point is outside the hull.
-    pub fn weights_batch(
+    /// Weights of the first `count` points of `xs` (the rest is padding) into `rows` (one row of
+    /// [`BLOCK`] per column); returns a bit per point outside the hull.
+    pub fn weights_block(
         &self,
-        xs: &[DVec3],
+        xs: &BlockPoints,
+        count: usize,
         scratch: &mut BatchScratch,
-        weights: &mut [f64],
-        outside: &mut [bool],
-    ) {
-        let h = self.columns().len();
-        let blocks = if fused_multiply_add_is_fast() {
-            xs.len() / LANES
-        } else {
-            0
-        };
-        for b in 0..blocks {
-            let range = b * LANES..(b + 1) * LANES;
-            let block: [DVec3; LANES] = std::array::from_fn(|l| xs[range.start + l]);
-            let near = weights_block(
-                self,
-                &block,
-                scratch,
-                &mut weights[range.start * h..range.end * h],
-                &mut outside[range.clone()],
-            );
-            for l in 0..LANES {
-                if near.test(l) {
-                    let i = range.start + l;
-                    outside[i] =
-                        self.weights(xs[i], &mut scratch.scalar, &mut weights[i * h..(i + 1) * h])
-                            == HullSide::Outside;
-                }
+        rows: &mut [BlockRow<f64>],
+    ) -> u32 {
+        self.weights_block_using(kernels().next(), xs, count, scratch, rows)
+    }
+
+    fn weights_block_using(
+        &self,
+        kernel: Option<Kernel>,
+        xs: &BlockPoints,
+        count: usize,
+        scratch: &mut BatchScratch,
+        rows: &mut [BlockRow<f64>],
+    ) -> u32 {
+        // SAFETY: `kernels` lists only kernels whose features this CPU has.
+        let (mut scalar_bits, outside_bits) =
+            kernel.map_or((u32::MAX, 0), |k| unsafe { k(self, xs, scratch, rows) });
+        let used = (1u32 << count) - 1;
+        scalar_bits &= used;
+        let mut outside_bits = outside_bits & used & !scalar_bits;
+        scratch.row.resize(self.columns().len(), 0.0);
+        while scalar_bits != 0 {
+            let l = scalar_bits.trailing_zeros() as usize;
+            scalar_bits &= scalar_bits - 1;
+            let x = DVec3::new(xs[0][l], xs[1][l], xs[2][l]);
+            if self.weights(x, &mut scratch.scalar, &mut scratch.row) == HullSide::Outside {
+                outside_bits |= 1 << l;
+            }
+            for (row, &w) in rows.iter_mut().zip(&scratch.row) {
+                row[l] = w;
             }
         }
-        for i in blocks * LANES..xs.len() {
-            outside[i] = self.weights(xs[i], &mut scratch.scalar, &mut weights[i * h..(i + 1) * h])
-                == HullSide::Outside;
+        outside_bits
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+fn weights_block_avx512(
+    mvc: &HullMvc,
+    xs: &BlockPoints,
+    scratch: &mut BatchScratch,
+    rows: &mut [BlockRow<f64>],
+) -> (u32, u32) {
+    weights_block_with::<Avx512>(mvc, xs, scratch, rows)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn weights_block_avx2(
+    mvc: &HullMvc,
+    xs: &BlockPoints,
+    scratch: &mut BatchScratch,
+    rows: &mut [BlockRow<f64>],
+) -> (u32, u32) {
+    weights_block_with::<Avx2>(mvc, xs, scratch, rows)
+}
+
+/// Where each quantity of one step lives in [`BatchScratch::registers`]: `h` corners, `e`
+/// edges and `t` triangles.
+#[cfg(target_arch = "x86_64")]
+struct Registers {
+    /// Unit vectors to the corners, 3 per corner.
+    to_corner: usize,
+    inverse_distance: usize,
+    /// `u_j × u_k` per edge, 3 each.
+    edge_cross: usize,
+    /// `½ θ/sin θ` times the edge's cross product, 3 each.
+    edge_mean_term: usize,
+    inverse_determinant: usize,
+    weights: usize,
+    len: usize,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Registers {
+    fn new(h: usize, e: usize, t: usize) -> Self {
+        let to_corner = 0;
+        let inverse_distance = to_corner + 3 * h;
+        let edge_cross = inverse_distance + h;
+        let edge_mean_term = edge_cross + 3 * e;
+        let inverse_determinant = edge_mean_term + 3 * e;
+        let weights = inverse_determinant + t;
+        Self {
+            to_corner,
+            inverse_distance,
+            edge_cross,
+            edge_mean_term,
+            inverse_determinant,
+            weights,
+            len: weights + h,
         }
     }
 }
 
+/// A vector per lane, as x, y and z registers.
+#[cfg(target_arch = "x86_64")]
+type Vec3s<V> = [V; 3];
+
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn dot(a: &Vec3s, b: &Vec3s) -> F64s {
+fn dot<V: Lanes>(a: &Vec3s<V>, b: &Vec3s<V>) -> V {
     a[0].mul_add(b[0], a[1].mul_add(b[1], a[2] * b[2]))
 }
 
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn cross(a: &Vec3s, b: &Vec3s) -> Vec3s {
+fn cross<V: Lanes>(a: &Vec3s<V>, b: &Vec3s<V>) -> Vec3s<V> {
     [
         a[1].mul_add(b[2], -(a[2] * b[1])),
         a[2].mul_add(b[0], -(a[0] * b[2])),
@@ -84,118 +199,151 @@ fn cross(a: &Vec3s, b: &Vec3s) -> Vec3s {
     ]
 }
 
-/// The cross product of unit vectors `j` and `k`, the sine and the cosine of their angle.
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn cross_sine_cosine(units: &[Vec3s], [j, k]: [usize; 2]) -> (Vec3s, [F64s; 2]) {
-    let (a, b) = (&units[j], &units[k]);
-    let c = cross(a, b);
-    (c, [dot(&c, &c).sqrt(), dot(a, b)])
+fn load3<V: Lanes>(registers: &[Register], at: usize) -> Vec3s<V> {
+    [
+        V::load(&registers[at].0),
+        V::load(&registers[at + 1].0),
+        V::load(&registers[at + 2].0),
+    ]
 }
 
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn scale(a: &Vec3s, s: F64s) -> Vec3s {
-    [a[0] * s, a[1] * s, a[2] * s]
+fn store3<V: Lanes>(registers: &mut [Register], at: usize, [x, y, z]: Vec3s<V>) {
+    x.store(&mut registers[at].0);
+    y.store(&mut registers[at + 1].0);
+    z.store(&mut registers[at + 2].0);
 }
 
-/// Returns the lanes left for the scalar path (their outputs here are garbage): those within the
-/// face tolerance of a hull plane, and any whose weights came out non-finite (a degenerate
-/// configuration that the shared divisions do not survive).
-#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn weights_block(
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn scale<V: Lanes>([x, y, z]: Vec3s<V>, s: V) -> Vec3s<V> {
+    [x * s, y * s, z * s]
+}
+
+/// `det(u_0, u_1, u_2)` of triangle `f`, from the cross product of its edge opposite corner 0.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn determinant<V: Lanes>(mvc: &HullMvc, at: &Registers, r: &[Register], f: usize) -> V {
+    let (e0, s0) = mvc.opposite_edges[f][0];
+    let u: Vec3s<V> = load3(r, at.to_corner + 3 * mvc.triangles[f][0]);
+    dot(&u, &load3(r, at.edge_cross + 3 * e0)) * V::splat(s0)
+}
+
+/// The lanes `step` of a block's points.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn load_points<V: Lanes>(xs: &BlockPoints, step: usize) -> Vec3s<V> {
+    let lanes = step * V::COUNT..(step + 1) * V::COUNT;
+    [
+        V::load(&xs[0][lanes.clone()]),
+        V::load(&xs[1][lanes.clone()]),
+        V::load(&xs[2][lanes]),
+    ]
+}
+
+/// The block in steps of `V::COUNT` lanes; see [`HullMvc::weights_block`].
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn weights_block_with<V: Lanes>(
     mvc: &HullMvc,
-    xs: &[DVec3; LANES],
+    xs: &BlockPoints,
     scratch: &mut BatchScratch,
-    weights: &mut [f64],
-    outside: &mut [bool],
-) -> Mask {
-    let h = mvc.corners.len();
-    let mut x: Vec3s = [F64s::ZERO; 3];
-    for (l, p) in xs.iter().enumerate() {
-        x[0].0[l] = p.x;
-        x[1].0[l] = p.y;
-        x[2].0[l] = p.z;
-    }
+    rows: &mut [BlockRow<f64>],
+) -> (u32, u32) {
+    let (h, e, t) = (mvc.corners.len(), mvc.edges.len(), mvc.triangles.len());
+    let at = Registers::new(h, e, t);
+    scratch.registers.resize(at.len, Register([0.0; 8]));
+    let r = &mut scratch.registers[..at.len];
+    let (mut scalar_bits, mut outside_bits) = (0, 0);
+    for step in 0..BLOCK / V::COUNT {
+        let lanes = step * V::COUNT..(step + 1) * V::COUNT;
+        let x: Vec3s<V> = load_points(xs, step);
 
-    let mut nearest = F64s::splat(f64::INFINITY);
-    let mut farthest_out = F64s::splat(f64::NEG_INFINITY);
-    for &(n, offset) in &mvc.planes {
-        let d = dot(&x, &[F64s::splat(n.x), F64s::splat(n.y), F64s::splat(n.z)]) - offset;
-        nearest = nearest.min(d.abs());
-        farthest_out = farthest_out.max(d);
-    }
-    let tolerance = F64s::splat(mvc.tolerance());
-
-    scratch.to_corner.clear();
-    scratch.inverse_distance.clear();
-    for c in &mvc.corners {
-        let d = [
-            F64s::splat(c.x) - x[0],
-            F64s::splat(c.y) - x[1],
-            F64s::splat(c.z) - x[2],
-        ];
-        scratch.inverse_distance.push(dot(&d, &d).sqrt());
-        scratch.to_corner.push(d);
-    }
-    F64s::invert_all(&mut scratch.inverse_distance);
-    for (u, &inverse) in scratch.to_corner.iter_mut().zip(&scratch.inverse_distance) {
-        *u = scale(u, inverse);
-    }
-
-    scratch.edge_cross.clear();
-    scratch.edge_mean_term.clear();
-    for &edge in &mvc.edges {
-        let (c, [sine, cosine]) = cross_sine_cosine(&scratch.to_corner, edge);
-        let s = angle_over_sine(sine, cosine);
-        scratch.edge_cross.push(c);
-        scratch.edge_mean_term.push(scale(&c, s * 0.5));
-    }
-
-    scratch.inverse_determinant.clear();
-    for (t, &[(e0, s0), _, _]) in mvc.triangles.iter().zip(&mvc.opposite_edges) {
-        let determinant = dot(&scratch.to_corner[t[0]], &scratch.edge_cross[e0]) * s0;
-        scratch.inverse_determinant.push(determinant);
-    }
-    F64s::invert_all(&mut scratch.inverse_determinant);
-
-    scratch.weights.clear();
-    scratch.weights.resize(h, F64s::ZERO);
-    for ((t, opposite), &inverse) in mvc
-        .triangles
-        .iter()
-        .zip(&mvc.opposite_edges)
-        .zip(&scratch.inverse_determinant)
-    {
-        let [(e0, s0), (e1, s1), (e2, s2)] = *opposite;
-        let (m0, m1, m2) = (
-            &scratch.edge_mean_term[e0],
-            &scratch.edge_mean_term[e1],
-            &scratch.edge_mean_term[e2],
-        );
-        let signs = [F64s::splat(s0), F64s::splat(s1), F64s::splat(s2)];
-        let mean: Vec3s = std::array::from_fn(|a| dot(&[m0[a], m1[a], m2[a]], &signs));
-        for (&corner, (e, sign)) in t.iter().zip(*opposite) {
-            let scale = (inverse * sign) * scratch.inverse_distance[corner];
-            let w = &mut scratch.weights[corner];
-            *w = dot(&mean, &scratch.edge_cross[e]).mul_add(scale, *w);
+        let mut nearest = V::splat(f64::INFINITY);
+        let mut farthest_out = V::splat(f64::NEG_INFINITY);
+        for &(n, offset) in &mvc.planes {
+            let n = [V::splat(n.x), V::splat(n.y), V::splat(n.z)];
+            let d = dot(&x, &n) - V::splat(offset);
+            nearest = nearest.min(d.abs());
+            farthest_out = farthest_out.max(d);
         }
-    }
+        let tolerance = V::splat(mvc.tolerance());
 
-    let mut sum = F64s::ZERO;
-    for &w in &scratch.weights {
-        sum = sum + w;
-    }
-    let inverse = F64s::splat(1.0) / sum;
-    for (v, &w) in scratch.weights.iter().enumerate() {
-        let w = w * inverse;
-        for l in 0..LANES {
-            weights[l * h + v] = w.0[l];
+        for (k, c) in mvc.corners.iter().enumerate() {
+            let d = [
+                V::splat(c.x) - x[0],
+                V::splat(c.y) - x[1],
+                V::splat(c.z) - x[2],
+            ];
+            let inverse = dot(&d, &d).inverse_sqrt();
+            inverse.store(&mut r[at.inverse_distance + k].0);
+            store3(r, at.to_corner + 3 * k, scale(d, inverse));
         }
+
+        for (i, &[j, k]) in mvc.edges.iter().enumerate() {
+            let a: Vec3s<V> = load3(r, at.to_corner + 3 * j);
+            let b: Vec3s<V> = load3(r, at.to_corner + 3 * k);
+            let c = cross(&a, &b);
+            let s = angle_over_sine(dot(&c, &c).sqrt(), dot(&a, &b)) * V::splat(0.5);
+            store3(r, at.edge_cross + 3 * i, c);
+            store3(r, at.edge_mean_term + 3 * i, scale(c, s));
+        }
+
+        // Reciprocal determinants, two per division.
+        for f in (0..t).step_by(2) {
+            let a: V = determinant(mvc, &at, r, f);
+            if f + 1 < t {
+                let b: V = determinant(mvc, &at, r, f + 1);
+                let reciprocal = (a * b).reciprocal();
+                (reciprocal * b).store(&mut r[at.inverse_determinant + f].0);
+                (reciprocal * a).store(&mut r[at.inverse_determinant + f + 1].0);
+            } else {
+                a.reciprocal().store(&mut r[at.inverse_determinant + f].0);
+            }
+        }
+
+        for k in 0..h {
+            V::splat(0.0).store(&mut r[at.weights + k].0);
+        }
+        for (f, (corners, opposite)) in mvc.triangles.iter().zip(&mvc.opposite_edges).enumerate() {
+            let mut mean = [V::splat(0.0); 3];
+            for &(edge, sign) in opposite {
+                let m: Vec3s<V> = load3(r, at.edge_mean_term + 3 * edge);
+                let sign = V::splat(sign);
+                mean = [
+                    m[0].mul_add(sign, mean[0]),
+                    m[1].mul_add(sign, mean[1]),
+                    m[2].mul_add(sign, mean[2]),
+                ];
+            }
+            let inverse = V::load(&r[at.inverse_determinant + f].0);
+            for (&corner, &(edge, sign)) in corners.iter().zip(opposite) {
+                let c: Vec3s<V> = load3(r, at.edge_cross + 3 * edge);
+                let scale =
+                    (inverse * V::splat(sign)) * V::load(&r[at.inverse_distance + corner].0);
+                let w = V::load(&r[at.weights + corner].0);
+                dot(&mean, &c)
+                    .mul_add(scale, w)
+                    .store(&mut r[at.weights + corner].0);
+            }
+        }
+
+        let mut sum = V::splat(0.0);
+        for k in 0..h {
+            sum = sum + V::load(&r[at.weights + k].0);
+        }
+        let inverse = sum.reciprocal();
+        for (k, row) in rows.iter_mut().enumerate().take(h) {
+            (V::load(&r[at.weights + k].0) * inverse).store(&mut row[lanes.clone()]);
+        }
+        let scalar = nearest.le(tolerance) | !inverse.is_finite();
+        scalar_bits |= V::bits(scalar) << lanes.start;
+        outside_bits |= V::bits(farthest_out.gt(tolerance)) << lanes.start;
     }
-    let out = farthest_out.gt(tolerance);
-    for (l, o) in outside.iter_mut().enumerate() {
-        *o = out.test(l);
-    }
-    nearest.le(tolerance) | !inverse.is_finite()
+    (scalar_bits, outside_bits)
 }
 
 #[cfg(test)]
@@ -204,7 +352,7 @@ mod tests {
     use crate::hull::ConvexHull;
 
     #[test]
-    fn batch_equals_scalar_inside_outside_and_next_to_faces() {
+    fn every_kernel_equals_scalar_inside_outside_and_next_to_faces() {
         let mut rng = fastrand::Rng::with_seed(21);
         let mut random = || DVec3::new(rng.f64(), rng.f64(), rng.f64());
         let points: Vec<DVec3> = (0..12).map(|_| random() * 2.0 - 1.0).collect();
@@ -218,21 +366,39 @@ mod tests {
             xs.rotate_left(11);
         }
         let h = mvc.columns().len();
-        let mut batch = vec![0.0; xs.len() * h];
-        let mut outside = vec![false; xs.len()];
-        mvc.weights_batch(&xs, &mut BatchScratch::default(), &mut batch, &mut outside);
-        let mut scratch = MvcScratch::default();
+        let mut scratch = BatchScratch::default();
+        let mut scalar_scratch = MvcScratch::default();
         let mut row = vec![0.0; h];
-        for (i, &x) in xs.iter().enumerate() {
-            let side = mvc.weights(x, &mut scratch, &mut row);
-            assert_eq!(outside[i], side == HullSide::Outside, "point {i}");
-            for (a, b) in row.iter().zip(&batch[i * h..(i + 1) * h]) {
-                assert!(
-                    (a - b).abs() < 1e-12 * a.abs().max(1.0),
-                    "point {i}: {a} vs {b}"
-                );
+        let (mut inside, mut outside) = (0, 0);
+        let every_path = kernels().map(Some).chain([None]);
+        for (kernel, block) in every_path.flat_map(|k| xs.chunks(BLOCK).map(move |b| (k, b))) {
+            let mut points = [BlockRow::splat(0.0); 3];
+            for (l, p) in block.iter().enumerate() {
+                (points[0][l], points[1][l], points[2][l]) = (p.x, p.y, p.z);
             }
+            let mut rows = vec![BlockRow::splat(f64::NAN); h];
+            let outside_bits =
+                mvc.weights_block_using(kernel, &points, block.len(), &mut scratch, &mut rows);
+            for (l, &x) in block.iter().enumerate() {
+                let side = mvc.weights(x, &mut scalar_scratch, &mut row);
+                let is_outside = side == HullSide::Outside;
+                assert_eq!(outside_bits >> l & 1 == 1, is_outside, "point {x}");
+                if is_outside {
+                    outside += 1;
+                } else {
+                    inside += 1;
+                }
+                for (a, b) in row.iter().zip(&rows) {
+                    let b = b[l];
+                    assert!((a - b).abs() < 1e-12 * a.abs().max(1.0), "{x}: {a} vs {b}");
+                }
+            }
+            assert_eq!(
+                outside_bits >> block.len(),
+                0,
+                "padding lanes are not reported"
+            );
         }
-        assert!(outside.iter().any(|&o| o) && outside.iter().any(|&o| !o));
+        assert!(inside > 0 && outside > 0);
     }
 }
