@@ -1,5 +1,6 @@
-//! `f64` SIMD registers for the coordinate kernel: one trait, implemented for AVX-512 (8 lanes)
-//! and AVX2 with FMA (4 lanes), so the kernel is written once and compiled for each.
+//! `f64` SIMD registers for the coordinate kernel: one trait, implemented for AVX-512 (8 lanes),
+//! AVX2 with FMA (4 lanes) and [`Pair`]s of either, so the kernel is written once and compiled
+//! for each.
 //!
 //! The kernel used to be written over plain `[f64; 16]` arrays left to LLVM's vectoriser, which
 //! turned parts of it into gathers, scatters and stack traffic; explicit registers keep every
@@ -366,5 +367,138 @@ impl Lanes for Avx2 {
     #[inline(always)]
     fn bits(mask: Mask4) -> u32 {
         (unsafe { _mm256_movemask_pd(mask.0) }) as u32
+    }
+}
+
+/// Two registers used as one: twice the independent work per instruction stream, which hides
+/// the latency of the kernel's long dependency chains (square root, division, polynomial).
+#[derive(Clone, Copy, Debug)]
+pub struct Pair<V>(V, V);
+
+macro_rules! pair_binary {
+    ($trait:ident, $method:ident, $($bound:tt)*) => {
+        impl<V: $($bound)*> $trait for Pair<V> {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, other: Self) -> Self {
+                Self(self.0.$method(other.0), self.1.$method(other.1))
+            }
+        }
+    };
+}
+pair_binary!(Add, add, Lanes);
+pair_binary!(Sub, sub, Lanes);
+pair_binary!(Mul, mul, Lanes);
+pair_binary!(BitAnd, bitand, Copy + BitAnd<Output = V>);
+pair_binary!(BitOr, bitor, Copy + BitOr<Output = V>);
+pair_binary!(BitXor, bitxor, Copy + BitXor<Output = V>);
+
+impl<V: Lanes> Neg for Pair<V> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self(-self.0, -self.1)
+    }
+}
+
+impl<M: Not<Output = M>> Not for Pair<M> {
+    type Output = Self;
+    #[inline(always)]
+    fn not(self) -> Self {
+        Self(!self.0, !self.1)
+    }
+}
+
+impl<V: Lanes> Lanes for Pair<V> {
+    type Mask = Pair<V::Mask>;
+    const COUNT: usize = 2 * V::COUNT;
+
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        Self(V::splat(value), V::splat(value))
+    }
+
+    #[inline(always)]
+    fn load(values: &[f64]) -> Self {
+        Self(V::load(values), V::load(&values[V::COUNT..]))
+    }
+
+    #[inline(always)]
+    fn store(self, values: &mut [f64]) {
+        self.0.store(values);
+        self.1.store(&mut values[V::COUNT..]);
+    }
+
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        Self(self.0.mul_add(b.0, c.0), self.1.mul_add(b.1, c.1))
+    }
+
+    #[inline(always)]
+    fn divide(self, by: Self) -> Self {
+        Self(self.0.divide(by.0), self.1.divide(by.1))
+    }
+
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Self(self.0.sqrt(), self.1.sqrt())
+    }
+
+    #[inline(always)]
+    fn inverse_sqrt(self) -> Self {
+        Self(self.0.inverse_sqrt(), self.1.inverse_sqrt())
+    }
+
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Self(self.0.abs(), self.1.abs())
+    }
+
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        Self(self.0.min(other.0), self.1.min(other.1))
+    }
+
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        Self(self.0.max(other.0), self.1.max(other.1))
+    }
+
+    #[inline(always)]
+    fn lt(self, other: Self) -> Self::Mask {
+        Pair(self.0.lt(other.0), self.1.lt(other.1))
+    }
+
+    #[inline(always)]
+    fn gt(self, other: Self) -> Self::Mask {
+        Pair(self.0.gt(other.0), self.1.gt(other.1))
+    }
+
+    #[inline(always)]
+    fn le(self, other: Self) -> Self::Mask {
+        Pair(self.0.le(other.0), self.1.le(other.1))
+    }
+
+    #[inline(always)]
+    fn is_finite(self) -> Self::Mask {
+        Pair(self.0.is_finite(), self.1.is_finite())
+    }
+
+    #[inline(always)]
+    fn select(mask: Self::Mask, yes: Self, no: Self) -> Self {
+        Self(
+            V::select(mask.0, yes.0, no.0),
+            V::select(mask.1, yes.1, no.1),
+        )
+    }
+
+    #[inline(always)]
+    fn flip_sign(self, mask: Self::Mask) -> Self {
+        Self(self.0.flip_sign(mask.0), self.1.flip_sign(mask.1))
+    }
+
+    #[inline(always)]
+    fn bits(mask: Self::Mask) -> u32 {
+        V::bits(mask.0) | V::bits(mask.1) << V::COUNT
     }
 }

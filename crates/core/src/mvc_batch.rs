@@ -9,12 +9,14 @@
 #[cfg(target_arch = "x86_64")]
 use crate::fast_atan::angle_over_sine;
 #[cfg(target_arch = "x86_64")]
-use crate::lanes::{Avx2, Avx512, Lanes};
+use crate::lanes::{Avx2, Avx512, Lanes, Pair};
 use crate::mvc::{HullMvc, HullSide, MvcScratch};
 use glam::DVec3;
 
-/// Points per block: the unit of the blocked weight layouts of [`crate::Coordinates`].
-pub const BLOCK: usize = 16;
+/// Points per block: the unit of the blocked weight layouts of [`crate::Coordinates`], and the
+/// kernel's step on AVX-512 (four registers per value: measured 1.6x faster than one, which left
+/// the kernel waiting on its dependency chains). At most 32, the bits of a lane mask.
+pub const BLOCK: usize = 32;
 
 /// One value per point of a block, aligned so that SIMD loads and stores of it never split a
 /// cache line (which made the kernel a third slower).
@@ -57,7 +59,7 @@ pub struct BatchScratch {
 /// One spilled register, aligned so that its loads and stores never split a cache line.
 #[derive(Clone, Copy, Debug)]
 #[repr(align(64))]
-struct Register([f64; 8]);
+struct Register([f64; BLOCK]);
 
 /// A SIMD kernel for one block: `(lanes left for the scalar path, lanes outside the hull)`.
 /// Unsafe to call on a CPU without the kernel's features; [`kernels`] only lists those it has.
@@ -101,7 +103,7 @@ impl HullMvc {
         // SAFETY: `kernels` lists only kernels whose features this CPU has.
         let (mut scalar_bits, outside_bits) =
             kernel.map_or((u32::MAX, 0), |k| unsafe { k(self, xs, scratch, rows) });
-        let used = (1u32 << count) - 1;
+        let used = ((1u64 << count) - 1) as u32;
         scalar_bits &= used;
         let mut outside_bits = outside_bits & used & !scalar_bits;
         scratch.row.resize(self.columns().len(), 0.0);
@@ -128,7 +130,7 @@ fn weights_block_avx512(
     scratch: &mut BatchScratch,
     rows: &mut [BlockRow<f64>],
 ) -> (u32, u32) {
-    weights_block_with::<Avx512>(mvc, xs, scratch, rows)
+    weights_block_with::<Pair<Pair<Avx512>>>(mvc, xs, scratch, rows)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -139,7 +141,7 @@ fn weights_block_avx2(
     scratch: &mut BatchScratch,
     rows: &mut [BlockRow<f64>],
 ) -> (u32, u32) {
-    weights_block_with::<Avx2>(mvc, xs, scratch, rows)
+    weights_block_with::<Pair<Avx2>>(mvc, xs, scratch, rows)
 }
 
 /// Where each quantity of one step lives in [`BatchScratch::registers`]: `h` corners, `e`
@@ -255,7 +257,7 @@ fn weights_block_with<V: Lanes>(
 ) -> (u32, u32) {
     let (h, e, t) = (mvc.corners.len(), mvc.edges.len(), mvc.triangles.len());
     let at = Registers::new(h, e, t);
-    scratch.registers.resize(at.len, Register([0.0; 8]));
+    scratch.registers.resize(at.len, Register([0.0; BLOCK]));
     let r = &mut scratch.registers[..at.len];
     let (mut scalar_bits, mut outside_bits) = (0, 0);
     for step in 0..BLOCK / V::COUNT {
@@ -393,11 +395,8 @@ mod tests {
                     assert!((a - b).abs() < 1e-12 * a.abs().max(1.0), "{x}: {a} vs {b}");
                 }
             }
-            assert_eq!(
-                outside_bits >> block.len(),
-                0,
-                "padding lanes are not reported"
-            );
+            let padding = u32::MAX.checked_shl(block.len() as u32).unwrap_or(0);
+            assert_eq!(outside_bits & padding, 0, "padding lanes are not reported");
         }
         assert!(inside > 0 && outside > 0);
     }
