@@ -37,8 +37,10 @@ pub struct Coordinates {
     hull_weights: Vec<BlockRow<f64>>,
     /// Partition-1 cell of each vertex, or [`NO_CELL`].
     cells: Vec<u32>,
-    /// The cell's corners (control-point indices) and barycentric weights.
-    cell_points: Vec<[u32; 4]>,
+    /// The corners (control-point indices) of each partition-1 cell slot, so that a vertex
+    /// stores its cell id only: eq. 2 runs every frame and reads 12 bytes less per vertex.
+    cell_corners: Vec<[u32; 4]>,
+    /// Barycentric weights in the vertex's cell.
     cell_weights: Vec<[f64; 4]>,
     outside: Vec<bool>,
     /// The weights again for eq. 2 in `f32` (the per-frame GPU path), so that its kernel reads
@@ -50,7 +52,6 @@ pub struct Coordinates {
 /// The mutable state of [`CHUNK`] consecutive vertices, one parallel work item.
 struct ChunkMut<'a> {
     cells: &'a mut [u32],
-    cell_points: &'a mut [[u32; 4]],
     cell_weights: &'a mut [[f64; 4]],
     outside: &'a mut [bool],
     hull_weights: &'a mut [BlockRow<f64>],
@@ -72,11 +73,12 @@ impl Coordinates {
             hull_columns: hull.columns().to_vec(),
             hull_weights: filled_vec(blocks * h, BlockRow::splat(0.0)),
             cells: filled_vec(n, NO_CELL),
-            cell_points: filled_vec(n, [0; 4]),
+            cell_corners: Vec::new(),
             cell_weights: filled_vec(n, [0.0; 4]),
             outside: filled_vec(n, false),
             render_weights: filled_vec(blocks * (h + 4), BlockRow::splat(0.0)),
         };
+        coordinates.cell_corners = cell_corners(partition);
         let start = partition.any_cell();
         coordinates
             .chunks_mut()
@@ -94,7 +96,7 @@ impl Coordinates {
                         *o = bits >> l & 1 == 1;
                     }
                 }
-                chunk.relocate(h, xs, partition, start, |_| true);
+                chunk.relocate(h, xs, partition, start, |_| true, true);
             });
         coordinates
     }
@@ -107,12 +109,13 @@ impl Coordinates {
         partition: &Partition,
         stale: impl Fn(u32) -> bool + Sync,
     ) {
+        self.cell_corners = cell_corners(partition);
         let start = partition.any_cell();
         let h = self.hull_columns.len();
         self.chunks_mut()
             .into_par_iter()
             .zip(vertices.par_chunks(CHUNK))
-            .for_each(|(mut chunk, xs)| chunk.relocate(h, xs, partition, start, &stale));
+            .for_each(|(mut chunk, xs)| chunk.relocate(h, xs, partition, start, &stale, false));
     }
 
     /// The state split into [`CHUNK`]s of vertices.
@@ -121,24 +124,17 @@ impl Coordinates {
         let blocks = CHUNK / BLOCK;
         self.cells
             .chunks_mut(CHUNK)
-            .zip(self.cell_points.chunks_mut(CHUNK))
             .zip(self.cell_weights.chunks_mut(CHUNK))
             .zip(self.outside.chunks_mut(CHUNK))
             .zip(self.hull_weights.chunks_mut(blocks * h.max(1)))
             .zip(self.render_weights.chunks_mut(blocks * (h + 4)))
             .map(
-                |(
-                    ((((cells, cell_points), cell_weights), outside), hull_weights),
+                |((((cells, cell_weights), outside), hull_weights), render_weights)| ChunkMut {
+                    cells,
+                    cell_weights,
+                    outside,
+                    hull_weights,
                     render_weights,
-                )| {
-                    ChunkMut {
-                        cells,
-                        cell_points,
-                        cell_weights,
-                        outside,
-                        hull_weights,
-                        render_weights,
-                    }
                 },
             )
             .collect()
@@ -152,8 +148,8 @@ impl Coordinates {
             }
         };
         self.hull_columns.iter_mut().for_each(shift);
-        self.cell_points
-            .par_iter_mut()
+        self.cell_corners
+            .iter_mut()
             .for_each(|c| c.iter_mut().for_each(shift));
         self.point_count -= 1;
     }
@@ -193,6 +189,14 @@ impl Coordinates {
         }
     }
 
+    /// The corners of cell `cell` (any valid point for [`NO_CELL`], whose weights are 0).
+    fn corners_of(&self, cell: u32) -> [u32; 4] {
+        self.cell_corners
+            .get(cell as usize)
+            .copied()
+            .unwrap_or([0; 4])
+    }
+
     /// The hull weights of `vertex`, one per hull column.
     fn hull_row(&self, vertex: usize) -> impl Iterator<Item = f64> + '_ {
         let h = self.hull_columns.len();
@@ -210,7 +214,8 @@ impl Coordinates {
             row[column as usize] += scale * w;
         }
         if self.cells[vertex] != NO_CELL {
-            for (&point, &w) in self.cell_points[vertex]
+            for (&point, &w) in self
+                .corners_of(self.cells[vertex])
                 .iter()
                 .zip(&self.cell_weights[vertex])
             {
@@ -242,7 +247,7 @@ impl Coordinates {
                 let cell: f64 = if self.cells[v] == NO_CELL {
                     0.0
                 } else {
-                    self.cell_points[v]
+                    self.corners_of(self.cells[v])
                         .iter()
                         .zip(&self.cell_weights[v])
                         .filter(|(p, _)| **p as usize == point)
@@ -277,7 +282,8 @@ impl Coordinates {
                         .zip(self.hull_row(v))
                         .map(|(&q, w)| q * w)
                         .sum();
-                    let cell: DVec3 = self.cell_points[v]
+                    let cell: DVec3 = self
+                        .corners_of(self.cells[v])
                         .iter()
                         .zip(&self.cell_weights[v])
                         .map(|(&c, &w)| deformed_points[c as usize] * w)
@@ -298,14 +304,14 @@ impl Coordinates {
             .collect();
         out.par_chunks_mut(CHUNK)
             .zip(self.render_weights.par_chunks(CHUNK / BLOCK * (h + 4)))
-            .zip(self.cell_points.par_chunks(CHUNK))
-            .for_each(|((out, rows), cell_points)| {
-                for ((out, rows), cell_points) in out
+            .zip(self.cells.par_chunks(CHUNK))
+            .for_each(|((out, rows), cells)| {
+                for ((out, rows), cells) in out
                     .chunks_mut(BLOCK)
                     .zip(rows.chunks(h + 4))
-                    .zip(cell_points.chunks(BLOCK))
+                    .zip(cells.chunks(BLOCK))
                 {
-                    deform_block(rows, cell_points, &hull_points, &points, out);
+                    deform_block(rows, cells, &self.cell_corners, &hull_points, &points, out);
                 }
             });
     }
@@ -315,11 +321,18 @@ impl Coordinates {
         self.hull_columns.capacity() * 4
             + self.hull_weights.capacity() * 8 * BLOCK
             + self.cells.capacity() * 4
-            + self.cell_points.capacity() * 16
+            + self.cell_corners.capacity() * 16
             + self.cell_weights.capacity() * 32
             + self.outside.capacity()
             + self.render_weights.capacity() * 4 * BLOCK
     }
+}
+
+/// The corners of every cell slot of `partition` (zeros for free slots).
+fn cell_corners(partition: &Partition) -> Vec<[u32; 4]> {
+    (0..partition.slot_count() as u32)
+        .map(|id| partition.cell(id).unwrap_or([0; 4]))
+        .collect()
 }
 
 /// Up to [`BLOCK`] points as rows of x, y and z, padded with copies of the first.
@@ -336,8 +349,10 @@ fn block_points(xs: &[DVec3]) -> BlockPoints {
 
 impl ChunkMut<'_> {
     /// The cell part of the chunk's vertices (`xs`) for which `stale(cell)` holds, walking from
-    /// the previous vertex's cell (file order is spatially coherent), then the chunk's
-    /// [`Coordinates::render_weights`] if anything changed.
+    /// the previous vertex's cell (file order is spatially coherent), then the
+    /// [`Coordinates::render_weights`] of the blocks that changed: all rows where a vertex
+    /// gained or lost its cell (its hull weights change scale), else only the cell rows.
+    /// `fresh`: the render weights are not written yet, so every block is.
     fn relocate(
         &mut self,
         h: usize,
@@ -345,35 +360,42 @@ impl ChunkMut<'_> {
         partition: &Partition,
         start: Option<u32>,
         stale: impl Fn(u32) -> bool,
+        fresh: bool,
     ) {
+        const { assert!(CHUNK / BLOCK <= 64) };
         let mut previous = start;
-        let mut changed = false;
+        let (mut changed, mut rescaled) = if fresh { (u64::MAX, u64::MAX) } else { (0, 0) };
         for (i, &x) in xs.iter().enumerate() {
-            if !stale(self.cells[i]) {
+            let old = self.cells[i];
+            if !stale(old) {
                 continue;
             }
-            changed = true;
             match previous {
                 Some(from) if !self.outside[i] => {
                     let found = partition.locate(x, from);
                     previous = Some(found.cell);
                     self.cells[i] = found.cell;
-                    self.cell_points[i] = partition.cell(found.cell).unwrap_or([0; 4]);
                     self.cell_weights[i] = found.weights;
                 }
                 _ => {
                     self.cells[i] = NO_CELL;
-                    self.cell_points[i] = [0; 4];
                     self.cell_weights[i] = [0.0; 4];
                 }
             }
+            let block = 1 << (i / BLOCK);
+            changed |= block;
+            if (old == NO_CELL) != (self.cells[i] == NO_CELL) {
+                rescaled |= block;
+            }
         }
-        if changed {
-            self.fill_render_weights(h);
+        if changed != 0 {
+            self.fill_render_weights(h, changed, rescaled);
         }
     }
 
-    fn fill_render_weights(&mut self, h: usize) {
+    /// Writes the render weights of the blocks in the `changed` bit set, hull rows too for the
+    /// blocks in `rescaled`.
+    fn fill_render_weights(&mut self, h: usize, changed: u64, rescaled: u64) {
         let blocks = self
             .render_weights
             .chunks_mut(h + 4)
@@ -383,7 +405,10 @@ impl ChunkMut<'_> {
                     .chunks(BLOCK)
                     .zip(self.cell_weights.chunks(BLOCK)),
             );
-        for ((render, hull), (cells, cell_weights)) in blocks {
+        for (b, ((render, hull), (cells, cell_weights))) in blocks.enumerate() {
+            if changed >> b & 1 == 0 {
+                continue;
+            }
             let mut hull_scale = [1.0; BLOCK];
             let mut cell_scale = [0.0; BLOCK];
             for (l, &cell) in cells.iter().enumerate() {
@@ -391,12 +416,15 @@ impl ChunkMut<'_> {
                     (hull_scale[l], cell_scale[l]) = (0.5, 0.5);
                 }
             }
-            for (render, hull) in render.iter_mut().zip(hull) {
-                for l in 0..BLOCK {
-                    render[l] = (hull[l] * hull_scale[l]) as f32;
+            let (hull_rows, cell_rows) = render.split_at_mut(h);
+            if rescaled >> b & 1 == 1 {
+                for (render, hull) in hull_rows.iter_mut().zip(hull) {
+                    for l in 0..BLOCK {
+                        render[l] = (hull[l] * hull_scale[l]) as f32;
+                    }
                 }
             }
-            for (c, render) in render[h..].iter_mut().enumerate() {
+            for (c, render) in cell_rows.iter_mut().enumerate() {
                 for (l, w) in cell_weights.iter().enumerate() {
                     render[l] = (w[c] * cell_scale[l]) as f32;
                 }
@@ -410,7 +438,8 @@ impl ChunkMut<'_> {
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn deform_block(
     rows: &[BlockRow<f32>],
-    cell_points: &[[u32; 4]],
+    cells: &[u32],
+    cell_corners: &[[u32; 4]],
     hull_points: &[Vec3],
     points: &[Vec3],
     out: &mut [Vec3],
@@ -424,7 +453,8 @@ fn deform_block(
             sum[2][l] += row[l] * q.z;
         }
     }
-    for (l, (o, corners)) in out.iter_mut().zip(cell_points).enumerate() {
+    for (l, (o, &cell)) in out.iter_mut().zip(cells).enumerate() {
+        let corners = cell_corners.get(cell as usize).unwrap_or(&[0; 4]);
         let mut p = Vec3::new(sum[0][l], sum[1][l], sum[2][l]);
         for (row, &c) in cell_rows.iter().zip(corners) {
             p += points[c as usize] * row[l];
@@ -480,26 +510,40 @@ mod tests {
 
     #[test]
     fn f32_deformation_matches_f64_inside_outside_and_after_relocating() {
-        let mut rng = fastrand::Rng::with_seed(5);
-        let mut random = || DVec3::new(rng.f64(), rng.f64(), rng.f64());
-        let mut points: Vec<DVec3> = (0..10).map(|_| random() * 2.0 - 1.0).collect();
-        points.push(DVec3::splat(0.01));
-        let hull = ConvexHull::new(&points).unwrap();
-        let mut partition = Partition::build(&points, &hull, &hull.interior_points());
-        let mvc = HullMvc::new(&hull, &points);
-        // Not a multiple of the block size, some vertices outside the hull.
-        let vertices: Vec<DVec3> = (0..CHUNK + 37).map(|_| random() * 2.2 - 1.1).collect();
-        let mut coordinates = Coordinates::compute(&vertices, &points, &mvc, &partition);
-        assert!(coordinates.outside_count() > 0);
-        let targets: Vec<DVec3> = points.iter().map(|&p| p * 1.5 + random() * 0.3).collect();
-        assert_f32_path_matches(&coordinates, &targets);
+        // Without an interior point the first insertion rescales every hull weight.
+        for first_interior in [false, true] {
+            let mut rng = fastrand::Rng::with_seed(5);
+            let mut random = || DVec3::new(rng.f64(), rng.f64(), rng.f64());
+            let mut points: Vec<DVec3> = (0..10).map(|_| random() * 2.0 - 1.0).collect();
+            points.push(DVec3::splat(0.01));
+            if first_interior {
+                let hull = ConvexHull::new(&points).unwrap();
+                points = (0..points.len())
+                    .filter(|&i| hull.is_vertex[i])
+                    .map(|i| points[i])
+                    .collect();
+            }
+            let mut hull = ConvexHull::new(&points).unwrap();
+            let mut partition = Partition::build(&points, &hull, &hull.interior_points());
+            assert_eq!(partition.is_hull(), first_interior);
+            let mvc = HullMvc::new(&hull, &points);
+            // Not a multiple of the block size, some vertices outside the hull.
+            let vertices: Vec<DVec3> = (0..CHUNK + 37).map(|_| random() * 2.2 - 1.1).collect();
+            let mut coordinates = Coordinates::compute(&vertices, &points, &mvc, &partition);
+            assert!(coordinates.outside_count() > 0);
+            let targets: Vec<DVec3> = points.iter().map(|&p| p * 1.5 + random() * 0.3).collect();
+            assert_f32_path_matches(&coordinates, &targets);
 
-        points.push(DVec3::new(0.05, -0.02, 0.03));
-        let change = partition.insert(&points, &hull, points.len() as u32 - 1);
-        coordinates.add_point();
-        coordinates.relocate(&vertices, &partition, |cell| change.removed.contains(&cell));
-        let mut targets = targets;
-        targets.push(DVec3::new(0.3, 0.1, -0.2));
-        assert_f32_path_matches(&coordinates, &targets);
+            points.push(DVec3::new(0.05, -0.02, 0.03));
+            hull.is_vertex.push(false);
+            let change = partition.insert(&points, &hull, points.len() as u32 - 1);
+            coordinates.add_point();
+            coordinates.relocate(&vertices, &partition, |cell| {
+                cell == NO_CELL && first_interior || change.removed.contains(&cell)
+            });
+            let mut targets = targets;
+            targets.push(DVec3::new(0.3, 0.1, -0.2));
+            assert_f32_path_matches(&coordinates, &targets);
+        }
     }
 }

@@ -8,6 +8,7 @@ use crate::hull::{ConvexHull, validate_points};
 use crate::mvc::{HullMvc, MvcScratch};
 use crate::partition::{CellChange, Partition};
 use glam::DVec3;
+use rayon::prelude::*;
 use std::time::Instant;
 
 /// Kind of a control point, which decides what it influences.
@@ -180,9 +181,12 @@ impl Deformer {
                 split[cell as usize]
             }
         };
-        let vertices: Vec<u32> = (0..self.rest_vertices.len())
-            .filter(|&v| !self.coordinates.is_outside(v) && stale(self.coordinates.cells()[v]))
-            .map(|v| v as u32)
+        let vertices: Vec<u32> = (0..self.rest_vertices.len() as u32)
+            .into_par_iter()
+            .filter(|&v| {
+                let v = v as usize;
+                !self.coordinates.is_outside(v) && stale(self.coordinates.cells()[v])
+            })
             .collect();
         self.coordinates.add_point();
         self.coordinates
