@@ -350,9 +350,9 @@ fn block_points(xs: &[DVec3]) -> BlockPoints {
 impl ChunkMut<'_> {
     /// The cell part of the chunk's vertices (`xs`) for which `stale(cell)` holds, walking from
     /// the previous vertex's cell (file order is spatially coherent), then the
-    /// [`Coordinates::render_weights`] of the blocks that changed: all rows where a vertex
-    /// gained or lost its cell (its hull weights change scale), else only the cell rows.
-    /// `fresh`: the render weights are not written yet, so every block is.
+    /// [`Coordinates::render_weights`] of the blocks that changed. Where a vertex gained or lost
+    /// its cell its hull rows are scaled by ½ or 2 in place (exact in `f32`, and cheaper than
+    /// reading the `f64` weights again); `fresh`: nothing is written yet, so all rows are.
     fn relocate(
         &mut self,
         h: usize,
@@ -364,7 +364,9 @@ impl ChunkMut<'_> {
     ) {
         const { assert!(CHUNK / BLOCK <= 64) };
         let mut previous = start;
-        let (mut changed, mut rescaled) = if fresh { (u64::MAX, u64::MAX) } else { (0, 0) };
+        let mut changed = if fresh { u64::MAX } else { 0 };
+        let mut rescaled = 0;
+        let mut factors = [1.0f32; CHUNK];
         for (i, &x) in xs.iter().enumerate() {
             let old = self.cells[i];
             if !stale(old) {
@@ -386,16 +388,24 @@ impl ChunkMut<'_> {
             changed |= block;
             if (old == NO_CELL) != (self.cells[i] == NO_CELL) {
                 rescaled |= block;
+                factors[i] = if old == NO_CELL { 0.5 } else { 2.0 };
             }
         }
         if changed != 0 {
-            self.fill_render_weights(h, changed, rescaled);
+            self.fill_render_weights(h, changed, rescaled, fresh, &factors);
         }
     }
 
-    /// Writes the render weights of the blocks in the `changed` bit set, hull rows too for the
-    /// blocks in `rescaled`.
-    fn fill_render_weights(&mut self, h: usize, changed: u64, rescaled: u64) {
+    /// Writes the cell rows of the blocks in the `changed` bit set and the hull rows of all
+    /// blocks (`fresh`) or scales those of the blocks in `rescaled` by the vertices' `factors`.
+    fn fill_render_weights(
+        &mut self,
+        h: usize,
+        changed: u64,
+        rescaled: u64,
+        fresh: bool,
+        factors: &[f32; CHUNK],
+    ) {
         let blocks = self
             .render_weights
             .chunks_mut(h + 4)
@@ -404,8 +414,9 @@ impl ChunkMut<'_> {
                 self.cells
                     .chunks(BLOCK)
                     .zip(self.cell_weights.chunks(BLOCK)),
-            );
-        for (b, ((render, hull), (cells, cell_weights))) in blocks.enumerate() {
+            )
+            .zip(factors.chunks(BLOCK));
+        for (b, (((render, hull), (cells, cell_weights)), factors)) in blocks.enumerate() {
             if changed >> b & 1 == 0 {
                 continue;
             }
@@ -417,10 +428,16 @@ impl ChunkMut<'_> {
                 }
             }
             let (hull_rows, cell_rows) = render.split_at_mut(h);
-            if rescaled >> b & 1 == 1 {
+            if fresh {
                 for (render, hull) in hull_rows.iter_mut().zip(hull) {
                     for l in 0..BLOCK {
                         render[l] = (hull[l] * hull_scale[l]) as f32;
+                    }
+                }
+            } else if rescaled >> b & 1 == 1 {
+                for render in hull_rows.iter_mut() {
+                    for (w, &f) in render.iter_mut().zip(factors) {
+                        *w *= f;
                     }
                 }
             }
@@ -543,6 +560,12 @@ mod tests {
             });
             let mut targets = targets;
             targets.push(DVec3::new(0.3, 0.1, -0.2));
+            assert_f32_path_matches(&coordinates, &targets);
+
+            // Back to no interior point (as after deleting them): every cell is lost.
+            let hull_only = Partition::build(&points, &hull, &[]);
+            coordinates.relocate(&vertices, &hull_only, |_| true);
+            assert!(coordinates.cells().iter().all(|&c| c == NO_CELL));
             assert_f32_path_matches(&coordinates, &targets);
         }
     }

@@ -195,15 +195,21 @@ impl Partition {
         };
         for _ in 0..self.cells.len() + 4 {
             let weights = self.frames[current as usize].barycentric(x);
-            let (k, &lowest) = weights
-                .iter()
-                .enumerate()
-                .min_by(|a, b| a.1.total_cmp(b.1))
-                .unwrap_or((0, &0.0));
+            let (mut k, mut lowest) = (0, weights[0]);
+            for (i, &w) in weights.iter().enumerate().skip(1) {
+                if w < lowest {
+                    (k, lowest) = (i, w);
+                }
+            }
             if lowest >= -WALK_TOLERANCE {
+                // Strictly inside (most vertices) there is nothing to clamp.
                 return CellLocation {
                     cell: current,
-                    weights: clamp_to_simplex(weights),
+                    weights: if lowest >= 0.0 {
+                        weights
+                    } else {
+                        clamp_to_simplex(weights)
+                    },
                     inside: true,
                 };
             }
