@@ -8,6 +8,11 @@
 //! coordinates alone. That extension is continuous, because on a hull triangle both halves of
 //! eq. 6 equal that triangle's barycentric coordinates, and it keeps partition of unity and
 //! linear precision (the weights can be negative out there).
+//!
+//! What is stored is what eq. 2 reads every frame: the weights in `f32`, the cell of each vertex.
+//! The `f64` weights (files, analysis, tests) are recomputed on demand by the same kernels, so
+//! they are bit for bit those of the build; storing them tripled the memory written by a build,
+//! which on big meshes cost more time than computing them.
 
 use crate::huge_pages::filled_vec;
 use crate::mvc::HullMvc;
@@ -16,6 +21,7 @@ use crate::partition::Partition;
 use glam::{DVec3, Vec3};
 use multiversion::multiversion;
 use rayon::prelude::*;
+use std::sync::Arc;
 
 /// Marks a vertex whose coordinates come from the hull alone.
 pub const NO_CELL: u32 = u32::MAX;
@@ -25,129 +31,122 @@ pub const NO_CELL: u32 = u32::MAX;
 const CHUNK: usize = 2048;
 
 /// Coordinates of all mesh vertices w.r.t. all control points.
-///
-/// Weights are stored in blocks of [`BLOCK`] vertices, one row of the block's weights per
-/// column, so that the SIMD kernels read and write whole registers.
 #[derive(Clone, Debug, Default)]
 pub struct Coordinates {
+    /// The rest positions, shared with the [`crate::Deformer`], for the `f64` weights.
+    vertices: Arc<[DVec3]>,
     point_count: usize,
-    /// Control-point index of each hull weight column.
-    hull_columns: Vec<u32>,
-    /// Per block, `hull_columns.len()` rows of mean value coordinates.
-    hull_weights: Vec<BlockRow<f64>>,
+    hull: HullMvc,
+    partition: Partition,
     /// Partition-1 cell of each vertex, or [`NO_CELL`].
     cells: Vec<u32>,
     /// The corners (control-point indices) of each partition-1 cell slot, so that a vertex
-    /// stores its cell id only: eq. 2 runs every frame and reads 12 bytes less per vertex.
+    /// stores its cell id only.
     cell_corners: Vec<[u32; 4]>,
-    /// Barycentric weights in the vertex's cell.
-    cell_weights: Vec<[f64; 4]>,
     outside: Vec<bool>,
-    /// The weights again for eq. 2 in `f32` (the per-frame GPU path), so that its kernel reads
-    /// half the bytes: per block, `hull_columns.len() + 4` rows, the hull weights already
-    /// scaled by ½ (or 1 without a cell), then the cell weights scaled by ½ (0 without a cell).
+    /// Per block of [`BLOCK`] vertices, one row of the block's weights per hull column (scaled
+    /// by ½, or 1 without a cell), then four rows of cell weights (scaled by ½, 0 without a
+    /// cell): eq. 2 in `f32` reads whole registers of them.
     render_weights: Vec<BlockRow<f32>>,
 }
 
 /// The mutable state of [`CHUNK`] consecutive vertices, one parallel work item.
 struct ChunkMut<'a> {
     cells: &'a mut [u32],
-    cell_weights: &'a mut [[f64; 4]],
     outside: &'a mut [bool],
-    hull_weights: &'a mut [BlockRow<f64>],
     render_weights: &'a mut [BlockRow<f32>],
 }
 
 impl Coordinates {
     /// Computes the coordinates of `vertices` from scratch, in parallel.
     pub fn compute(
-        vertices: &[DVec3],
+        vertices: Arc<[DVec3]>,
         points: &[DVec3],
         hull: &HullMvc,
         partition: &Partition,
     ) -> Self {
         let (n, h) = (vertices.len(), hull.columns().len());
-        let blocks = n.div_ceil(BLOCK);
         let mut coordinates = Self {
+            vertices,
             point_count: points.len(),
-            hull_columns: hull.columns().to_vec(),
-            hull_weights: filled_vec(blocks * h, BlockRow::splat(0.0)),
+            hull: hull.clone(),
+            partition: Partition::default(),
             cells: filled_vec(n, NO_CELL),
             cell_corners: Vec::new(),
-            cell_weights: filled_vec(n, [0.0; 4]),
             outside: filled_vec(n, false),
-            render_weights: filled_vec(blocks * (h + 4), BlockRow::splat(0.0)),
+            render_weights: filled_vec(n.div_ceil(BLOCK) * (h + 4), BlockRow::splat(0.0)),
         };
-        coordinates.cell_corners = cell_corners(partition);
-        let start = partition.any_cell();
+        let vertices = Arc::clone(&coordinates.vertices);
         coordinates
             .chunks_mut()
             .into_par_iter()
             .zip(vertices.par_chunks(CHUNK))
-            .for_each_init(BatchScratch::default, |scratch, (mut chunk, xs)| {
-                for ((rows, outside), xs) in chunk
-                    .hull_weights
-                    .chunks_mut(h.max(1))
-                    .zip(chunk.outside.chunks_mut(BLOCK))
-                    .zip(xs.chunks(BLOCK))
-                {
-                    let bits = hull.weights_block(&block_points(xs), xs.len(), scratch, rows);
-                    for (l, o) in outside.iter_mut().enumerate() {
-                        *o = bits >> l & 1 == 1;
+            .for_each_init(
+                || (BatchScratch::default(), vec![BlockRow::splat(0.0); h]),
+                |(scratch, rows), (chunk, xs)| {
+                    let blocks = chunk
+                        .render_weights
+                        .chunks_mut(h + 4)
+                        .zip(chunk.outside.chunks_mut(BLOCK))
+                        .zip(xs.chunks(BLOCK));
+                    for ((render, outside), xs) in blocks {
+                        let bits = hull.weights_block(&block_points(xs), xs.len(), scratch, rows);
+                        for (l, o) in outside.iter_mut().enumerate() {
+                            *o = bits >> l & 1 == 1;
+                        }
+                        for (render, row) in render.iter_mut().zip(rows.iter()) {
+                            for (r, &w) in render.iter_mut().zip(row.iter()) {
+                                *r = w as f32;
+                            }
+                        }
                     }
-                }
-                chunk.relocate(h, xs, partition, start, |_| true, true);
-            });
+                },
+            );
+        coordinates.relocate(partition, |_| true);
         coordinates
     }
 
     /// Recomputes the cell part of the vertices for which `stale(cell)` holds (given their
-    /// current cell, or [`NO_CELL`]), after partition 1 changed. The hull part is kept.
-    pub fn relocate(
-        &mut self,
-        vertices: &[DVec3],
-        partition: &Partition,
-        stale: impl Fn(u32) -> bool + Sync,
-    ) {
-        self.cell_corners = cell_corners(partition);
+    /// current cell, or [`NO_CELL`]), after partition 1 changed to `partition`. The hull part is
+    /// kept.
+    pub fn relocate(&mut self, partition: &Partition, stale: impl Fn(u32) -> bool + Sync) {
+        self.partition = partition.clone();
+        self.cell_corners = (0..partition.slot_count() as u32)
+            .map(|id| partition.cell(id).unwrap_or([0; 4]))
+            .collect();
         let start = partition.any_cell();
-        let h = self.hull_columns.len();
+        let h = self.hull.columns().len();
+        let vertices = Arc::clone(&self.vertices);
         self.chunks_mut()
             .into_par_iter()
             .zip(vertices.par_chunks(CHUNK))
-            .for_each(|(mut chunk, xs)| chunk.relocate(h, xs, partition, start, &stale, false));
+            .for_each(|(mut chunk, xs)| chunk.relocate(h, xs, partition, start, &stale));
     }
 
     /// The state split into [`CHUNK`]s of vertices.
     fn chunks_mut(&mut self) -> Vec<ChunkMut<'_>> {
-        let h = self.hull_columns.len();
-        let blocks = CHUNK / BLOCK;
+        let rows = CHUNK / BLOCK * (self.hull.columns().len() + 4);
         self.cells
             .chunks_mut(CHUNK)
-            .zip(self.cell_weights.chunks_mut(CHUNK))
             .zip(self.outside.chunks_mut(CHUNK))
-            .zip(self.hull_weights.chunks_mut(blocks * h.max(1)))
-            .zip(self.render_weights.chunks_mut(blocks * (h + 4)))
-            .map(
-                |((((cells, cell_weights), outside), hull_weights), render_weights)| ChunkMut {
-                    cells,
-                    cell_weights,
-                    outside,
-                    hull_weights,
-                    render_weights,
-                },
-            )
+            .zip(self.render_weights.chunks_mut(rows))
+            .map(|((cells, outside), render_weights)| ChunkMut {
+                cells,
+                outside,
+                render_weights,
+            })
             .collect()
     }
 
-    /// Renumbers control points after point `removed` was deleted (it must not be referenced).
-    pub fn forget_point(&mut self, removed: u32) {
+    /// Renumbers control points after point `removed` was deleted (it must not be referenced):
+    /// `hull` and `partition` are the renumbered ones.
+    pub fn forget_point(&mut self, removed: u32, hull: &HullMvc) {
         let shift = |i: &mut u32| {
             if *i > removed {
                 *i -= 1;
             }
         };
-        self.hull_columns.iter_mut().for_each(shift);
+        self.hull = hull.clone();
         self.cell_corners
             .iter_mut()
             .for_each(|c| c.iter_mut().for_each(shift));
@@ -157,6 +156,11 @@ impl Coordinates {
     /// Notes that a control point was appended (it has no weight until vertices are relocated).
     pub fn add_point(&mut self) {
         self.point_count += 1;
+    }
+
+    /// The rest positions the coordinates are of.
+    pub fn vertices(&self) -> &Arc<[DVec3]> {
+        &self.vertices
     }
 
     pub fn vertex_count(&self) -> usize {
@@ -181,14 +185,6 @@ impl Coordinates {
         &self.cells
     }
 
-    fn hull_scale(&self, vertex: usize) -> f64 {
-        if self.cells[vertex] == NO_CELL {
-            1.0
-        } else {
-            0.5
-        }
-    }
-
     /// The corners of cell `cell` (any valid point for [`NO_CELL`], whose weights are 0).
     fn corners_of(&self, cell: u32) -> [u32; 4] {
         self.cell_corners
@@ -197,64 +193,101 @@ impl Coordinates {
             .unwrap_or([0; 4])
     }
 
-    /// The hull weights of `vertex`, one per hull column.
-    fn hull_row(&self, vertex: usize) -> impl Iterator<Item = f64> + '_ {
-        let h = self.hull_columns.len();
-        let block = vertex / BLOCK * h;
-        self.hull_weights[block..block + h]
-            .iter()
-            .map(move |row| row[vertex % BLOCK])
+    /// Calls `f` with the `f64` weights of every vertex of block `block`.
+    fn exact_block(
+        &self,
+        block: usize,
+        scratch: &mut BatchScratch,
+        rows: &mut [BlockRow<f64>],
+        mut f: impl FnMut(ExactTerms<'_>),
+    ) {
+        let first = block * BLOCK;
+        let xs = &self.vertices[first..(first + BLOCK).min(self.vertices.len())];
+        self.hull
+            .weights_block(&block_points(xs), xs.len(), scratch, rows);
+        for (lane, &x) in xs.iter().enumerate() {
+            let vertex = first + lane;
+            let cell = self.cells[vertex];
+            f(ExactTerms {
+                coordinates: self,
+                vertex,
+                hull_rows: rows,
+                lane,
+                cell_weights: if cell == NO_CELL {
+                    [0.0; 4]
+                } else {
+                    self.partition.weights_in(cell, x)
+                },
+            });
+        }
+    }
+
+    /// `fill(terms, outputs)` for every vertex, in parallel, `per_vertex` outputs each.
+    fn exact_rows<T: Send>(
+        &self,
+        out: &mut [T],
+        per_vertex: usize,
+        fill: impl Fn(ExactTerms<'_>, &mut [T]) + Sync,
+    ) {
+        let h = self.hull.columns().len();
+        out.par_chunks_mut(BLOCK * per_vertex.max(1))
+            .enumerate()
+            .for_each_init(
+                || (BatchScratch::default(), vec![BlockRow::splat(0.0); h]),
+                |(scratch, rows), (block, out)| {
+                    self.exact_block(block, scratch, rows, |terms| {
+                        let at = (terms.vertex - block * BLOCK) * per_vertex;
+                        fill(terms, &mut out[at..at + per_vertex]);
+                    });
+                },
+            );
     }
 
     /// The full row of vertex `vertex`: one weight per control point, in control-point order.
     pub fn row(&self, vertex: usize, row: &mut [f64]) {
         row.fill(0.0);
-        let scale = self.hull_scale(vertex);
-        for (&column, w) in self.hull_columns.iter().zip(self.hull_row(vertex)) {
-            row[column as usize] += scale * w;
-        }
-        if self.cells[vertex] != NO_CELL {
-            for (&point, &w) in self
-                .corners_of(self.cells[vertex])
-                .iter()
-                .zip(&self.cell_weights[vertex])
-            {
-                row[point as usize] += 0.5 * w;
+        let mut rows = vec![BlockRow::splat(0.0); self.hull.columns().len()];
+        let block = vertex / BLOCK;
+        self.exact_block(block, &mut BatchScratch::default(), &mut rows, |terms| {
+            if terms.vertex == vertex {
+                terms.for_each(|point, w| row[point] += w);
             }
-        }
+        });
     }
 
     /// The dense N x M matrix, row-major (rows = vertices, columns = control points).
     pub fn to_dense(&self) -> Vec<f64> {
         let m = self.point_count;
         let mut dense = vec![0.0; self.vertex_count() * m];
-        dense
-            .par_chunks_mut(m.max(1))
-            .enumerate()
-            .for_each(|(v, row)| self.row(v, row));
+        self.exact_rows(&mut dense, m, |terms, row| {
+            terms.for_each(|point, w| row[point] += w);
+        });
         dense
     }
 
-    /// The coordinate of every vertex w.r.t. control point `point` (a heatmap).
+    /// The coordinate of every vertex w.r.t. control point `point` (a heatmap), from the
+    /// `f32` weights eq. 2 draws with.
     pub fn column(&self, point: usize) -> Vec<f64> {
-        let hull_column = self.hull_columns.iter().position(|&c| c as usize == point);
+        let h = self.hull.columns().len();
+        let hull_row = self
+            .hull
+            .columns()
+            .iter()
+            .position(|&c| c as usize == point);
         (0..self.vertex_count())
             .into_par_iter()
             .map(|v| {
-                let hull = hull_column
-                    .and_then(|k| self.hull_row(v).nth(k))
-                    .map_or(0.0, |w| self.hull_scale(v) * w);
-                let cell: f64 = if self.cells[v] == NO_CELL {
-                    0.0
-                } else {
-                    self.corners_of(self.cells[v])
-                        .iter()
-                        .zip(&self.cell_weights[v])
-                        .filter(|(p, _)| **p as usize == point)
-                        .map(|(_, w)| 0.5 * w)
-                        .sum()
-                };
-                hull + cell
+                let rows = &self.render_weights[v / BLOCK * (h + 4)..][..h + 4];
+                let l = v % BLOCK;
+                let hull = hull_row.map_or(0.0, |k| rows[k][l]);
+                let cell: f32 = self
+                    .corners_of(self.cells[v])
+                    .iter()
+                    .zip(&rows[h..])
+                    .filter(|(p, _)| **p as usize == point)
+                    .map(|(_, row)| row[l])
+                    .sum();
+                f64::from(hull + cell)
             })
             .collect()
     }
@@ -266,39 +299,20 @@ impl Coordinates {
 
     /// Eq. 2 in `f64`, rounded to `P` at the end.
     fn deform_exactly<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]) {
-        let hull_points: Vec<DVec3> = self
-            .hull_columns
-            .iter()
-            .map(|&c| deformed_points[c as usize])
-            .collect();
-        out.par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(chunk, out)| {
-                let first = chunk * CHUNK;
-                for (i, o) in out.iter_mut().enumerate() {
-                    let v = first + i;
-                    let hull: DVec3 = hull_points
-                        .iter()
-                        .zip(self.hull_row(v))
-                        .map(|(&q, w)| q * w)
-                        .sum();
-                    let cell: DVec3 = self
-                        .corners_of(self.cells[v])
-                        .iter()
-                        .zip(&self.cell_weights[v])
-                        .map(|(&c, &w)| deformed_points[c as usize] * w)
-                        .sum();
-                    *o = P::from_dvec3(hull * self.hull_scale(v) + cell * 0.5);
-                }
-            });
+        self.exact_rows(out, 1, |terms, out| {
+            let mut p = DVec3::ZERO;
+            terms.for_each(|point, w| p += deformed_points[point] * w);
+            out[0] = P::from_dvec3(p);
+        });
     }
 
     /// Eq. 2 in `f32` from [`Coordinates::render_weights`].
     fn deform_f32(&self, deformed_points: &[DVec3], out: &mut [Vec3]) {
-        let h = self.hull_columns.len();
+        let h = self.hull.columns().len();
         let points: Vec<Vec3> = deformed_points.iter().map(|p| p.as_vec3()).collect();
         let hull_points: Vec<Vec3> = self
-            .hull_columns
+            .hull
+            .columns()
             .iter()
             .map(|&c| points[c as usize])
             .collect();
@@ -316,23 +330,38 @@ impl Coordinates {
             });
     }
 
-    /// Heap bytes held by the coordinates.
+    /// Heap bytes held by the coordinates (not counting the shared rest positions).
     pub fn memory_bytes(&self) -> usize {
-        self.hull_columns.capacity() * 4
-            + self.hull_weights.capacity() * 8 * BLOCK
-            + self.cells.capacity() * 4
+        self.cells.capacity() * 4
             + self.cell_corners.capacity() * 16
-            + self.cell_weights.capacity() * 32
             + self.outside.capacity()
             + self.render_weights.capacity() * 4 * BLOCK
     }
 }
 
-/// The corners of every cell slot of `partition` (zeros for free slots).
-fn cell_corners(partition: &Partition) -> Vec<[u32; 4]> {
-    (0..partition.slot_count() as u32)
-        .map(|id| partition.cell(id).unwrap_or([0; 4]))
-        .collect()
+/// One vertex's `f64` weights: the hull's mean value coordinates (lane `lane` of `hull_rows`) and
+/// the barycentric weights in its cell (0 without one), both before eq. 6 halves them.
+struct ExactTerms<'a> {
+    coordinates: &'a Coordinates,
+    vertex: usize,
+    hull_rows: &'a [BlockRow<f64>],
+    lane: usize,
+    cell_weights: [f64; 4],
+}
+
+impl ExactTerms<'_> {
+    /// Eq. 6: `add(point, weight)` per term (a point can come twice, hull and cell).
+    fn for_each(&self, mut add: impl FnMut(usize, f64)) {
+        let c = self.coordinates;
+        let cell = c.cells[self.vertex];
+        let hull_scale = if cell == NO_CELL { 1.0 } else { 0.5 };
+        for (&column, row) in c.hull.columns().iter().zip(self.hull_rows) {
+            add(column as usize, hull_scale * row[self.lane]);
+        }
+        for (&point, &w) in c.corners_of(cell).iter().zip(&self.cell_weights) {
+            add(point as usize, 0.5 * w);
+        }
+    }
 }
 
 /// Up to [`BLOCK`] points as rows of x, y and z, padded with copies of the first.
@@ -349,10 +378,8 @@ fn block_points(xs: &[DVec3]) -> BlockPoints {
 
 impl ChunkMut<'_> {
     /// The cell part of the chunk's vertices (`xs`) for which `stale(cell)` holds, walking from
-    /// the previous vertex's cell (file order is spatially coherent), then the
-    /// [`Coordinates::render_weights`] of the blocks that changed. Where a vertex gained or lost
-    /// its cell its hull rows are scaled by ½ or 2 in place (exact in `f32`, and cheaper than
-    /// reading the `f64` weights again); `fresh`: nothing is written yet, so all rows are.
+    /// the previous vertex's cell (file order is spatially coherent). Where a vertex gains or
+    /// loses its cell, its hull rows are scaled by ½ or 2 in place (exact in `f32`).
     fn relocate(
         &mut self,
         h: usize,
@@ -360,91 +387,32 @@ impl ChunkMut<'_> {
         partition: &Partition,
         start: Option<u32>,
         stale: impl Fn(u32) -> bool,
-        fresh: bool,
     ) {
-        const { assert!(CHUNK / BLOCK <= 64) };
         let mut previous = start;
-        let mut changed = if fresh { u64::MAX } else { 0 };
-        let mut rescaled = 0;
-        let mut factors = [1.0f32; CHUNK];
         for (i, &x) in xs.iter().enumerate() {
             let old = self.cells[i];
             if !stale(old) {
                 continue;
             }
-            match previous {
+            let (cell, weights) = match previous {
                 Some(from) if !self.outside[i] => {
                     let found = partition.locate(x, from);
                     previous = Some(found.cell);
-                    self.cells[i] = found.cell;
-                    self.cell_weights[i] = found.weights;
+                    (found.cell, found.weights)
                 }
-                _ => {
-                    self.cells[i] = NO_CELL;
-                    self.cell_weights[i] = [0.0; 4];
-                }
-            }
-            let block = 1 << (i / BLOCK);
-            changed |= block;
-            if (old == NO_CELL) != (self.cells[i] == NO_CELL) {
-                rescaled |= block;
-                factors[i] = if old == NO_CELL { 0.5 } else { 2.0 };
-            }
-        }
-        if changed != 0 {
-            self.fill_render_weights(h, changed, rescaled, fresh, &factors);
-        }
-    }
-
-    /// Writes the cell rows of the blocks in the `changed` bit set and the hull rows of all
-    /// blocks (`fresh`) or scales those of the blocks in `rescaled` by the vertices' `factors`.
-    fn fill_render_weights(
-        &mut self,
-        h: usize,
-        changed: u64,
-        rescaled: u64,
-        fresh: bool,
-        factors: &[f32; CHUNK],
-    ) {
-        let blocks = self
-            .render_weights
-            .chunks_mut(h + 4)
-            .zip(self.hull_weights.chunks(h.max(1)))
-            .zip(
-                self.cells
-                    .chunks(BLOCK)
-                    .zip(self.cell_weights.chunks(BLOCK)),
-            )
-            .zip(factors.chunks(BLOCK));
-        for (b, (((render, hull), (cells, cell_weights)), factors)) in blocks.enumerate() {
-            if changed >> b & 1 == 0 {
-                continue;
-            }
-            let mut hull_scale = [1.0; BLOCK];
-            let mut cell_scale = [0.0; BLOCK];
-            for (l, &cell) in cells.iter().enumerate() {
-                if cell != NO_CELL {
-                    (hull_scale[l], cell_scale[l]) = (0.5, 0.5);
+                _ => (NO_CELL, [0.0; 4]),
+            };
+            self.cells[i] = cell;
+            let rows = &mut self.render_weights[i / BLOCK * (h + 4)..][..h + 4];
+            let l = i % BLOCK;
+            if (old == NO_CELL) != (cell == NO_CELL) {
+                let factor = if old == NO_CELL { 0.5 } else { 2.0 };
+                for row in &mut rows[..h] {
+                    row[l] *= factor;
                 }
             }
-            let (hull_rows, cell_rows) = render.split_at_mut(h);
-            if fresh {
-                for (render, hull) in hull_rows.iter_mut().zip(hull) {
-                    for l in 0..BLOCK {
-                        render[l] = (hull[l] * hull_scale[l]) as f32;
-                    }
-                }
-            } else if rescaled >> b & 1 == 1 {
-                for render in hull_rows.iter_mut() {
-                    for (w, &f) in render.iter_mut().zip(factors) {
-                        *w *= f;
-                    }
-                }
-            }
-            for (c, render) in cell_rows.iter_mut().enumerate() {
-                for (l, w) in cell_weights.iter().enumerate() {
-                    render[l] = (w[c] * cell_scale[l]) as f32;
-                }
+            for (row, w) in rows[h..].iter_mut().zip(weights) {
+                row[l] = (0.5 * w) as f32;
             }
         }
     }
@@ -546,7 +514,7 @@ mod tests {
             let mvc = HullMvc::new(&hull, &points);
             // Not a multiple of the block size, some vertices outside the hull.
             let vertices: Vec<DVec3> = (0..CHUNK + 37).map(|_| random() * 2.2 - 1.1).collect();
-            let mut coordinates = Coordinates::compute(&vertices, &points, &mvc, &partition);
+            let mut coordinates = Coordinates::compute(vertices.into(), &points, &mvc, &partition);
             assert!(coordinates.outside_count() > 0);
             let targets: Vec<DVec3> = points.iter().map(|&p| p * 1.5 + random() * 0.3).collect();
             assert_f32_path_matches(&coordinates, &targets);
@@ -555,7 +523,7 @@ mod tests {
             hull.is_vertex.push(false);
             let change = partition.insert(&points, &hull, points.len() as u32 - 1);
             coordinates.add_point();
-            coordinates.relocate(&vertices, &partition, |cell| {
+            coordinates.relocate(&partition, |cell| {
                 cell == NO_CELL && first_interior || change.removed.contains(&cell)
             });
             let mut targets = targets;
@@ -564,7 +532,7 @@ mod tests {
 
             // Back to no interior point (as after deleting them): every cell is lost.
             let hull_only = Partition::build(&points, &hull, &[]);
-            coordinates.relocate(&vertices, &hull_only, |_| true);
+            coordinates.relocate(&hull_only, |_| true);
             assert!(coordinates.cells().iter().all(|&c| c == NO_CELL));
             assert_f32_path_matches(&coordinates, &targets);
         }

@@ -9,6 +9,7 @@ use crate::mvc::{HullMvc, MvcScratch};
 use crate::partition::{CellChange, Partition};
 use glam::DVec3;
 use rayon::prelude::*;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Kind of a control point, which decides what it influences.
@@ -50,7 +51,6 @@ pub struct Timings {
 /// Control points, their nested partitions and the coordinates of a mesh.
 #[derive(Clone, Debug)]
 pub struct Deformer {
-    rest_vertices: Vec<DVec3>,
     points: Vec<DVec3>,
     hull: ConvexHull,
     hull_mvc: HullMvc,
@@ -73,7 +73,7 @@ impl Deformer {
         if let Some(index) = rest_vertices.iter().position(|p| !p.is_finite()) {
             return Err(CageError::NonFiniteVertex { index });
         }
-        let rest_vertices = rest_vertices.to_vec();
+        let rest_vertices = rest_vertices.into();
         let start = Instant::now();
         let hull = ConvexHull::new(points)?;
         Ok(Self::assemble(rest_vertices, points.to_vec(), hull, start))
@@ -81,7 +81,7 @@ impl Deformer {
 
     /// Everything after the hull, which is the only step that can fail.
     fn assemble(
-        rest_vertices: Vec<DVec3>,
+        rest_vertices: Arc<[DVec3]>,
         points: Vec<DVec3>,
         hull: ConvexHull,
         start: Instant,
@@ -90,10 +90,9 @@ impl Deformer {
         let hull_mvc = HullMvc::new(&hull, &points);
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
-        let coordinates = Coordinates::compute(&rest_vertices, &points, &hull_mvc, &partition);
+        let coordinates = Coordinates::compute(rest_vertices, &points, &hull_mvc, &partition);
         let gbc_ms = elapsed_ms(start);
         let mut deformer = Self {
-            rest_vertices,
             points,
             hull,
             hull_mvc,
@@ -128,7 +127,7 @@ impl Deformer {
         let start = Instant::now();
         let hull = ConvexHull::new(&points)?;
         let removed = self.partition.cell_ids();
-        let rest_vertices = std::mem::take(&mut self.rest_vertices);
+        let rest_vertices = Arc::clone(self.coordinates.vertices());
         *self = Self::assemble(rest_vertices, points, hull, start);
         Ok(Change {
             hull_changed: true,
@@ -181,7 +180,7 @@ impl Deformer {
                 split[cell as usize]
             }
         };
-        let vertices: Vec<u32> = (0..self.rest_vertices.len() as u32)
+        let vertices: Vec<u32> = (0..self.coordinates.vertex_count() as u32)
             .into_par_iter()
             .filter(|&v| {
                 let v = v as usize;
@@ -189,8 +188,7 @@ impl Deformer {
             })
             .collect();
         self.coordinates.add_point();
-        self.coordinates
-            .relocate(&self.rest_vertices, &self.partition, stale);
+        self.coordinates.relocate(&self.partition, stale);
         Ok(self.finish_partition_edit(
             connectivity_ms,
             start,
@@ -247,9 +245,8 @@ impl Deformer {
         self.partition = Partition::build(&self.points, &self.hull, &self.hull.interior_points());
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
-        self.coordinates.forget_point(removed);
-        self.coordinates
-            .relocate(&self.rest_vertices, &self.partition, |_| true);
+        self.coordinates.forget_point(removed, &self.hull_mvc);
+        self.coordinates.relocate(&self.partition, |_| true);
         let cells = CellChange {
             removed: old_cells,
             added: self.partition.cell_ids(),
@@ -262,7 +259,7 @@ impl Deformer {
     }
 
     pub fn rest_vertices(&self) -> &[DVec3] {
-        &self.rest_vertices
+        self.coordinates.vertices()
     }
 
     pub fn point_kind(&self, index: usize) -> PointKind {
@@ -321,7 +318,8 @@ impl Deformer {
     /// The coordinates of an arbitrary point `x` (one per control point), as a mesh vertex at
     /// `x` would get them.
     pub fn coordinates_at(&self, x: DVec3) -> Vec<f64> {
-        let single = Coordinates::compute(&[x], &self.points, &self.hull_mvc, &self.partition);
+        let single =
+            Coordinates::compute(Arc::new([x]), &self.points, &self.hull_mvc, &self.partition);
         let mut row = vec![0.0; self.points.len()];
         single.row(0, &mut row);
         row
@@ -376,7 +374,7 @@ impl Deformer {
 
     /// Eq. 2, allocating the result.
     pub fn deform(&self, targets: &[DVec3], mode: HandleMode) -> Result<Vec<DVec3>, CageError> {
-        let mut out = vec![DVec3::ZERO; self.rest_vertices.len()];
+        let mut out = vec![DVec3::ZERO; self.coordinates.vertex_count()];
         self.deform_into(targets, mode, &mut out)?;
         Ok(out)
     }

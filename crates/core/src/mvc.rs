@@ -36,7 +36,7 @@ pub struct MvcScratch {
 }
 
 /// The hull prepared for evaluating mean value coordinates at many points.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct HullMvc {
     /// Control-point index of each weight column.
     columns: Vec<u32>,

@@ -19,6 +19,16 @@ pub const NO_NEIGHBOR: u32 = u32::MAX;
 /// Barycentric weights down to this (negative) value still count as inside while walking.
 const WALK_TOLERANCE: f64 = 1e-12;
 
+/// Barycentric weights as stored: clamped onto the cell where rounding left one negative, as is
+/// where the vertex is strictly inside (most vertices, so this skips the division).
+fn settle(weights: [f64; 4]) -> [f64; 4] {
+    if weights.iter().all(|&w| w >= 0.0) {
+        weights
+    } else {
+        clamp_to_simplex(weights)
+    }
+}
+
 /// The tetrahedra of partition 1. Cell ids are slots that stay valid until that cell is split,
 /// so callers can keep per-vertex cell ids across edits and recompute only what changed.
 #[derive(Clone, Debug, Default)]
@@ -202,14 +212,9 @@ impl Partition {
                 }
             }
             if lowest >= -WALK_TOLERANCE {
-                // Strictly inside (most vertices) there is nothing to clamp.
                 return CellLocation {
                     cell: current,
-                    weights: if lowest >= 0.0 {
-                        weights
-                    } else {
-                        clamp_to_simplex(weights)
-                    },
+                    weights: settle(weights),
                     inside: true,
                 };
             }
@@ -217,13 +222,18 @@ impl Partition {
             if next == NO_NEIGHBOR {
                 return CellLocation {
                     cell: current,
-                    weights: clamp_to_simplex(weights),
+                    weights: settle(weights),
                     inside: false,
                 };
             }
             current = next;
         }
         self.locate_exhaustively(x)
+    }
+
+    /// The weights [`Partition::locate`] gives `x` in cell `cell`, recomputed.
+    pub fn weights_in(&self, cell: u32, x: DVec3) -> [f64; 4] {
+        settle(self.frames[cell as usize].barycentric(x))
     }
 
     /// Fallback for a walk that rounding sent in circles: the cell `x` is least outside of.
@@ -238,7 +248,7 @@ impl Partition {
             .unwrap_or((0, [0.25; 4], 0.0));
         CellLocation {
             cell,
-            weights: clamp_to_simplex(weights),
+            weights: settle(weights),
             inside: lowest >= -WALK_TOLERANCE,
         }
     }
