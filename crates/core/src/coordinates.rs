@@ -377,9 +377,10 @@ fn block_points(xs: &[DVec3]) -> BlockPoints {
 }
 
 impl ChunkMut<'_> {
-    /// The cell part of the chunk's vertices (`xs`) for which `stale(cell)` holds, walking from
-    /// the previous vertex's cell (file order is spatially coherent). Where a vertex gains or
-    /// loses its cell, its hull rows are scaled by ½ or 2 in place (exact in `f32`).
+    /// The cell part of the chunk's vertices (`xs`) for which `stale(cell)` holds. Each block of
+    /// vertices is first tried, all lanes at once, in the cell of the previous vertex (file order
+    /// is spatially coherent); a vertex not strictly inside it walks from there. Where a vertex
+    /// gains or loses its cell, its hull rows are scaled by ½ or 2 in place (exact in `f32`).
     fn relocate(
         &mut self,
         h: usize,
@@ -389,30 +390,46 @@ impl ChunkMut<'_> {
         stale: impl Fn(u32) -> bool,
     ) {
         let mut previous = start;
-        for (i, &x) in xs.iter().enumerate() {
-            let old = self.cells[i];
-            if !stale(old) {
-                continue;
-            }
-            let (cell, weights) = match previous {
-                Some(from) if !self.outside[i] => {
-                    let found = partition.locate(x, from);
-                    previous = Some(found.cell);
-                    (found.cell, found.weights)
+        for (b, block) in xs.chunks(BLOCK).enumerate() {
+            let mut guess: Option<(u32, [BlockRow<f64>; 4])> = None;
+            for (l, &x) in block.iter().enumerate() {
+                let i = b * BLOCK + l;
+                let old = self.cells[i];
+                if !stale(old) {
+                    continue;
                 }
-                _ => (NO_CELL, [0.0; 4]),
-            };
-            self.cells[i] = cell;
-            let rows = &mut self.render_weights[i / BLOCK * (h + 4)..][..h + 4];
-            let l = i % BLOCK;
-            if (old == NO_CELL) != (cell == NO_CELL) {
-                let factor = if old == NO_CELL { 0.5 } else { 2.0 };
-                for row in &mut rows[..h] {
-                    row[l] *= factor;
+                let (cell, weights) = match previous {
+                    Some(from) if !self.outside[i] => {
+                        let (cell, w) = guess.get_or_insert_with(|| {
+                            (
+                                from,
+                                partition.barycentric_block(from, &block_points(block)),
+                            )
+                        });
+                        let weights = [w[0][l], w[1][l], w[2][l], w[3][l]];
+                        if weights.iter().all(|&w| w >= 0.0) {
+                            (*cell, weights)
+                        } else {
+                            let found = partition.locate(x, from);
+                            (found.cell, found.weights)
+                        }
+                    }
+                    _ => (NO_CELL, [0.0; 4]),
+                };
+                if cell != NO_CELL {
+                    previous = Some(cell);
                 }
-            }
-            for (row, w) in rows[h..].iter_mut().zip(weights) {
-                row[l] = (0.5 * w) as f32;
+                self.cells[i] = cell;
+                let rows = &mut self.render_weights[b * (h + 4)..][..h + 4];
+                if (old == NO_CELL) != (cell == NO_CELL) {
+                    let factor = if old == NO_CELL { 0.5 } else { 2.0 };
+                    for row in &mut rows[..h] {
+                        row[l] *= factor;
+                    }
+                }
+                for (row, w) in rows[h..].iter_mut().zip(weights) {
+                    row[l] = (0.5 * w) as f32;
+                }
             }
         }
     }

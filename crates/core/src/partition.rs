@@ -8,6 +8,7 @@
 //! no hanging vertex, no zero-volume cell.
 
 use crate::hull::ConvexHull;
+use crate::mvc_batch::{BlockPoints, BlockRow};
 use crate::predicates::orient3d;
 use crate::tetrahedron::{TetFrame, clamp_to_simplex};
 use glam::DVec3;
@@ -229,6 +230,12 @@ impl Partition {
             current = next;
         }
         self.locate_exhaustively(x)
+    }
+
+    /// The barycentric weights of a block of points in cell `cell`, bit for bit those of
+    /// [`Partition::locate`] for the points strictly inside it.
+    pub fn barycentric_block(&self, cell: u32, xs: &BlockPoints) -> [BlockRow<f64>; 4] {
+        self.frames[cell as usize].barycentric_block(xs)
     }
 
     /// The weights [`Partition::locate`] gives `x` in cell `cell`, recomputed.

@@ -1,6 +1,8 @@
 //! Barycentric coordinates in one tetrahedron: the mean value coordinates of a simplex.
 
+use crate::mvc_batch::{BLOCK, BlockPoints, BlockRow};
 use glam::{DMat3, DVec3};
+use multiversion::multiversion;
 
 /// Precomputed affine frame of a tetrahedron `[a, b, c, d]`, so that the barycentric
 /// coordinates of a point cost one matrix-vector product.
@@ -27,6 +29,32 @@ impl TetFrame {
     }
 }
 
+impl TetFrame {
+    /// [`TetFrame::barycentric`] of a block of points, across lanes, with the same operations in
+    /// the same order: bit for bit the same weights, for a fraction of the time.
+    pub fn barycentric_block(&self, xs: &BlockPoints) -> [BlockRow<f64>; 4] {
+        barycentric_block(self.origin, self.barycentric_from_offset, xs)
+    }
+}
+
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn barycentric_block(origin: DVec3, m: DMat3, xs: &BlockPoints) -> [BlockRow<f64>; 4] {
+    let mut w = [BlockRow::splat(0.0); 4];
+    for l in 0..BLOCK {
+        let (dx, dy, dz) = (
+            xs[0][l] - origin.x,
+            xs[1][l] - origin.y,
+            xs[2][l] - origin.z,
+        );
+        // `DMat3 * DVec3` as glam computes it: x_axis·dx + y_axis·dy + z_axis·dz, no fused ops.
+        let b = m.x_axis.x * dx + m.y_axis.x * dy + m.z_axis.x * dz;
+        let c = m.x_axis.y * dx + m.y_axis.y * dy + m.z_axis.y * dz;
+        let d = m.x_axis.z * dx + m.y_axis.z * dy + m.z_axis.z * dz;
+        (w[0][l], w[1][l], w[2][l], w[3][l]) = (1.0 - b - c - d, b, c, d);
+    }
+    w
+}
+
 /// Clamps tiny negative weights that rounding leaves on cell boundaries and renormalises, so a
 /// point on a shared face gets the same weights from both cells.
 pub fn clamp_to_simplex(weights: [f64; 4]) -> [f64; 4] {
@@ -38,6 +66,29 @@ pub fn clamp_to_simplex(weights: [f64; 4]) -> [f64; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn block_barycentrics_are_bit_for_bit_the_scalar_ones() {
+        let mut rng = fastrand::Rng::with_seed(3);
+        let mut random = || DVec3::new(rng.f64(), rng.f64(), rng.f64()) * 4.0 - 2.0;
+        let frame = TetFrame::new([random(), random(), random(), random()]);
+        let xs: Vec<DVec3> = (0..BLOCK).map(|_| random()).collect();
+        let mut block = [BlockRow::splat(0.0); 3];
+        for (l, x) in xs.iter().enumerate() {
+            (block[0][l], block[1][l], block[2][l]) = (x.x, x.y, x.z);
+        }
+        let rows = frame.barycentric_block(&block);
+        for (l, &x) in xs.iter().enumerate() {
+            let scalar = frame.barycentric(x);
+            for k in 0..4 {
+                assert_eq!(
+                    rows[k][l].to_bits(),
+                    scalar[k].to_bits(),
+                    "lane {l}, weight {k}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn barycentric_reproduces_the_point() {
