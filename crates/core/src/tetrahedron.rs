@@ -27,9 +27,7 @@ impl TetFrame {
         let bcd = self.barycentric_from_offset * (x - self.origin);
         [1.0 - bcd.x - bcd.y - bcd.z, bcd.x, bcd.y, bcd.z]
     }
-}
 
-impl TetFrame {
     /// [`TetFrame::barycentric`] of a block of points, across lanes, with the same operations in
     /// the same order: bit for bit the same weights, for a fraction of the time.
     pub fn barycentric_block(&self, xs: &BlockPoints) -> [BlockRow<f64>; 4] {
