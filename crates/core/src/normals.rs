@@ -1,69 +1,140 @@
 //! Area-weighted vertex normals of a deformed mesh, recomputed every frame.
 //!
-//! A gather per vertex over its incident triangles (adjacency built once) parallelises without
-//! atomics, unlike the usual scatter over triangles.
+//! Vertex orders from files (subdivision ones especially) scatter each vertex's triangles across
+//! memory, so a plain per-triangle scatter or per-vertex gather misses the cache on most accesses.
+//! `new` therefore cuts the mesh once into compact patches grown breadth-first. Each frame, each
+//! patch copies its positions into a small buffer, adds its face normals there and normalises, and
+//! one pass copies the results back into vertex order. A patch owns its vertices, so threads never
+//! share an accumulator; a triangle on a patch border is added by every patch owning a corner.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
+use multiversion::multiversion;
 use rayon::prelude::*;
+use std::sync::mpsc::{self, Receiver, Sender};
 
-/// Which triangles touch each vertex (compressed rows), built once per mesh.
+/// Vertices owned by each patch: with its halo, a patch's buffers stay in L2, and the halo (which
+/// costs extra copies and triangles) is under a tenth of the vertices on bunny-sub2.
+const PATCH_SIZE: usize = 4096;
+
+/// The patches of one mesh, built once and reused every frame.
 #[derive(Clone, Debug, Default)]
 pub struct VertexNormals {
-    offsets: Vec<u32>,
-    incident: Vec<u32>,
-    triangles: Vec<[u32; 3]>,
-    /// Unnormalised face normals, reused between frames.
-    face_normals: Vec<Vec3>,
+    /// Per patch: the vertices it owns (ascending), then its halo (their neighbours owned elsewhere).
+    patch_vertices: Vec<u32>,
+    patch_vertex_starts: Vec<usize>,
+    /// Per patch: every triangle touching a vertex it owns, as indices into its vertex list.
+    patch_triangles: Vec<[u32; 3]>,
+    patch_triangle_starts: Vec<usize>,
+    /// Where each vertex's normal is in `patch_normals`.
+    slot_of_vertex: Vec<u32>,
+    /// Normals in patch order, `PATCH_SIZE` per patch.
+    patch_normals: Vec<Vec3>,
 }
 
 impl VertexNormals {
     /// `triangles` must index below `vertex_count` (mesh readers validate this).
     pub fn new(triangles: &[[u32; 3]], vertex_count: usize) -> Self {
-        let mut offsets = vec![0u32; vertex_count + 1];
-        for t in triangles {
-            for &v in t {
-                offsets[v as usize + 1] += 1;
-            }
-        }
-        for i in 0..vertex_count {
-            offsets[i + 1] += offsets[i];
-        }
-        let mut fill = offsets.clone();
-        let mut incident = vec![0u32; offsets[vertex_count] as usize];
-        for (t, tri) in triangles.iter().enumerate() {
-            for &v in tri {
-                incident[fill[v as usize] as usize] = t as u32;
-                fill[v as usize] += 1;
-            }
-        }
-        Self {
-            offsets,
-            incident,
-            triangles: triangles.to_vec(),
-            face_normals: vec![Vec3::ZERO; triangles.len()],
-        }
+        let incidence = &Incidence::new(triangles, vertex_count);
+        // One thread grows the patches while another lists each finished patch's triangles and
+        // halo (with a one-thread pool the growth simply finishes first). The growth owns the
+        // sender, so the channel closes when it returns.
+        let (runs, received) = mpsc::channel();
+        let ((), patches) = rayon::join(
+            move || incidence.breadth_first_runs(triangles, &runs),
+            move || Self::from_runs(&received, triangles, incidence, vertex_count),
+        );
+        patches
     }
 
-    /// Unit normals of `positions`; a vertex on no (or only degenerate) triangles gets +Z.
+    /// Unit normals of `positions` into `normals` (one per vertex); a vertex on no (or only
+    /// degenerate) triangles gets +Z.
     pub fn compute(&mut self, positions: &[Vec3], normals: &mut [Vec3]) {
-        let triangles = &self.triangles;
-        self.face_normals
-            .par_iter_mut()
-            .zip(triangles.par_iter())
-            .for_each(|(n, &[a, b, c])| {
-                let (a, b, c) = (
-                    positions[a as usize],
-                    positions[b as usize],
-                    positions[c as usize],
-                );
-                *n = (b - a).cross(c - a);
+        assert_eq!(
+            normals.len(),
+            self.slot_of_vertex.len(),
+            "one normal per vertex"
+        );
+        let (vertices, vertex_starts) = (&self.patch_vertices, &self.patch_vertex_starts);
+        let (triangles, triangle_starts) = (&self.patch_triangles, &self.patch_triangle_starts);
+        self.patch_normals
+            .par_chunks_mut(PATCH_SIZE)
+            .enumerate()
+            .for_each_init(Scratch::default, |scratch, (patch, out)| {
+                let ids = &vertices[vertex_starts[patch]..vertex_starts[patch + 1]];
+                let triangles = &triangles[triangle_starts[patch]..triangle_starts[patch + 1]];
+                scratch.normals(positions, ids, triangles, out);
             });
-        let (offsets, incident, faces) = (&self.offsets, &self.incident, &self.face_normals);
-        normals.par_iter_mut().enumerate().for_each(|(v, n)| {
-            let range = offsets[v] as usize..offsets[v + 1] as usize;
-            let sum: Vec3 = incident[range].iter().map(|&t| faces[t as usize]).sum();
-            *n = sum.try_normalize().unwrap_or(Vec3::Z);
-        });
+        let patch_normals = &self.patch_normals;
+        normals
+            .par_iter_mut()
+            .zip(self.slot_of_vertex.par_iter())
+            .with_min_len(4096)
+            .for_each(|(n, &slot)| *n = patch_normals[slot as usize]);
+    }
+
+    /// Patches from runs of owned vertices: each gets the triangles touching its vertices and the
+    /// halo those reach, owned vertices first and each part ascending, so that both the copy of
+    /// positions and the copy back read runs of memory.
+    fn from_runs(
+        runs: &Receiver<Vec<u32>>,
+        triangles: &[[u32; 3]],
+        incidence: &Incidence,
+        vertex_count: usize,
+    ) -> Self {
+        let mut patches = Self {
+            // One allocation each: room for a quarter more vertices and an eighth more triangles.
+            patch_vertices: Vec::with_capacity(vertex_count + vertex_count / 4),
+            patch_vertex_starts: vec![0],
+            patch_triangles: Vec::with_capacity(triangles.len() + triangles.len() / 8),
+            patch_triangle_starts: vec![0],
+            slot_of_vertex: vec![0; vertex_count],
+            patch_normals: vec![Vec3::Z; vertex_count],
+        };
+        // The last patch that listed each vertex (and the vertex's index there) or took each
+        // triangle.
+        let mut listed_in = vec![u32::MAX; vertex_count];
+        let mut local = vec![0u32; vertex_count];
+        let mut taken_by = vec![u32::MAX; triangles.len()];
+        let (mut halo, mut taken) = (Vec::new(), Vec::new());
+        for (patch, mut owned) in runs.iter().enumerate() {
+            let id = patch as u32;
+            owned.sort_unstable();
+            for (rank, &v) in owned.iter().enumerate() {
+                listed_in[v as usize] = id;
+                local[v as usize] = rank as u32;
+                patches.slot_of_vertex[v as usize] = (patch * PATCH_SIZE + rank) as u32;
+            }
+            halo.clear();
+            taken.clear();
+            for &v in &owned {
+                for &t in incidence.triangles_of(v) {
+                    if std::mem::replace(&mut taken_by[t as usize], id) != id {
+                        let triangle = triangles[t as usize];
+                        for u in triangle {
+                            if std::mem::replace(&mut listed_in[u as usize], id) != id {
+                                halo.push(u);
+                            }
+                        }
+                        taken.push(triangle);
+                    }
+                }
+            }
+            halo.sort_unstable();
+            for (rank, &u) in halo.iter().enumerate() {
+                local[u as usize] = (owned.len() + rank) as u32;
+            }
+            patches.patch_vertices.extend_from_slice(&owned);
+            patches.patch_vertices.extend_from_slice(&halo);
+            let locals = taken.iter().map(|t| t.map(|u| local[u as usize]));
+            patches.patch_triangles.extend(locals);
+            patches
+                .patch_vertex_starts
+                .push(patches.patch_vertices.len());
+            patches
+                .patch_triangle_starts
+                .push(patches.patch_triangles.len());
+        }
+        patches
     }
 }
 
@@ -72,6 +143,135 @@ pub fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
     let mut normals = vec![Vec3::ZERO; positions.len()];
     VertexNormals::new(triangles, positions.len()).compute(positions, &mut normals);
     normals
+}
+
+/// Per-thread buffers of one patch, reused from patch to patch.
+#[derive(Default)]
+struct Scratch {
+    positions: Vec<Vec3A>,
+    sums: Vec<Vec3A>,
+}
+
+impl Scratch {
+    fn normals(
+        &mut self,
+        positions: &[Vec3],
+        ids: &[u32],
+        triangles: &[[u32; 3]],
+        out: &mut [Vec3],
+    ) {
+        self.positions.clear();
+        self.positions
+            .extend(ids.iter().map(|&v| Vec3A::from(positions[v as usize])));
+        self.sums.clear();
+        self.sums.resize(ids.len(), Vec3A::ZERO);
+        let p = &self.positions[..];
+        // As long as `p`, so that one bounds check per corner covers both.
+        let sums = &mut self.sums[..p.len()];
+        for &[a, b, c] in triangles {
+            let (a, b, c) = (a as usize, b as usize, c as usize);
+            let n = (p[b] - p[a]).cross(p[c] - p[a]);
+            sums[a] += n;
+            sums[b] += n;
+            sums[c] += n;
+        }
+        normalise(sums, out);
+    }
+}
+
+/// `try_normalize().unwrap_or(Vec3::Z)`, spelled per component so that it vectorises.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn normalise(sums: &[Vec3A], out: &mut [Vec3]) {
+    for (n, s) in out.iter_mut().zip(sums) {
+        let (x, y, z) = (s.x, s.y, s.z);
+        let rcp = 1.0 / (x * x + y * y + z * z).sqrt();
+        *n = if rcp.is_finite() && rcp > 0.0 {
+            Vec3::new(x * rcp, y * rcp, z * rcp)
+        } else {
+            Vec3::Z
+        };
+    }
+}
+
+/// Which triangles touch each vertex (compressed rows).
+struct Incidence {
+    offsets: Vec<u32>,
+    triangles: Vec<u32>,
+}
+
+impl Incidence {
+    fn new(triangles: &[[u32; 3]], vertex_count: usize) -> Self {
+        let mut offsets = vec![0u32; vertex_count + 1];
+        for &v in triangles.iter().flatten() {
+            offsets[v as usize + 1] += 1;
+        }
+        for i in 0..vertex_count {
+            offsets[i + 1] += offsets[i];
+        }
+        let mut fill = offsets.clone();
+        let mut incident = vec![0u32; offsets[vertex_count] as usize];
+        for (t, triangle) in triangles.iter().enumerate() {
+            for &v in triangle {
+                incident[fill[v as usize] as usize] = t as u32;
+                fill[v as usize] += 1;
+            }
+        }
+        Self {
+            offsets,
+            triangles: incident,
+        }
+    }
+
+    fn triangles_of(&self, v: u32) -> &[u32] {
+        &self.triangles[self.offsets[v as usize] as usize..self.offsets[v as usize + 1] as usize]
+    }
+
+    /// Sends all vertices in runs of `PATCH_SIZE`, each grown breadth-first from a vertex left on
+    /// the frontier of the run before (or the first vertex not yet placed).
+    fn breadth_first_runs(&self, triangles: &[[u32; 3]], runs: &Sender<Vec<u32>>) {
+        const PLACED: u32 = u32::MAX;
+        let vertex_count = self.offsets.len() - 1;
+        // Per vertex: the last run that queued it, or PLACED.
+        let mut state = vec![PLACED - 1; vertex_count];
+        let mut queue = Vec::new();
+        let (mut placed, mut next_unplaced, mut seed) = (0, 0, None);
+        for run in 0.. {
+            if placed == vertex_count {
+                break;
+            }
+            queue.clear();
+            queue.extend(seed);
+            let mut head = 0;
+            let mut owned = Vec::with_capacity(PATCH_SIZE);
+            while owned.len() < PATCH_SIZE && placed < vertex_count {
+                if head == queue.len() {
+                    while state[next_unplaced] == PLACED {
+                        next_unplaced += 1;
+                    }
+                    queue.push(next_unplaced as u32);
+                }
+                let v = queue[head];
+                head += 1;
+                state[v as usize] = PLACED;
+                placed += 1;
+                owned.push(v);
+                for &t in self.triangles_of(v) {
+                    for u in triangles[t as usize] {
+                        let s = &mut state[u as usize];
+                        if *s != run && *s != PLACED {
+                            *s = run;
+                            queue.push(u);
+                        }
+                    }
+                }
+            }
+            // Queued in this run but not placed: next to the run, so the next one grows from there.
+            seed = queue.get(head).copied();
+            if runs.send(owned).is_err() {
+                break;
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -94,5 +294,70 @@ mod tests {
             assert!((*n - Vec3::Z).length() < 1e-6);
         }
         assert_eq!(out[4], Vec3::Z);
+    }
+
+    /// The straightforward scatter over triangles that the patches must reproduce.
+    fn scatter_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
+        let mut sums = vec![Vec3::ZERO; positions.len()];
+        for &[a, b, c] in triangles {
+            let [pa, pb, pc] = [a, b, c].map(|v| positions[v as usize]);
+            let n = (pb - pa).cross(pc - pa);
+            for v in [a, b, c] {
+                sums[v as usize] += n;
+            }
+        }
+        sums.iter()
+            .map(|s| s.try_normalize().unwrap_or(Vec3::Z))
+            .collect()
+    }
+
+    /// A bumpy grid spanning three patches, with shuffled vertex and triangle order, a degenerate
+    /// triangle and vertices on no triangle (whose indices come third).
+    fn shuffled_grid(rng: &mut fastrand::Rng) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
+        let (columns, rows, isolated) = (130, 70, 5);
+        let vertex_count = columns * rows + isolated;
+        let mut new_index: Vec<u32> = (0..vertex_count as u32).collect();
+        rng.shuffle(&mut new_index);
+        let mut positions = vec![Vec3::ZERO; vertex_count];
+        for (i, &n) in new_index.iter().enumerate() {
+            let (x, y) = ((i % columns) as f32, (i / columns) as f32);
+            positions[n as usize] = Vec3::new(x, y, 0.2 * (x * 0.3).sin() + 0.1 * rng.f32());
+        }
+        let at = |x: usize, y: usize| new_index[y * columns + x];
+        let mut triangles = vec![[at(0, 0), at(0, 0), at(1, 1)]];
+        for y in 0..rows - 1 {
+            for x in 0..columns - 1 {
+                triangles.push([at(x, y), at(x + 1, y), at(x + 1, y + 1)]);
+                triangles.push([at(x, y), at(x + 1, y + 1), at(x, y + 1)]);
+            }
+        }
+        rng.shuffle(&mut triangles);
+        let isolated = new_index[columns * rows..].to_vec();
+        (positions, triangles, isolated)
+    }
+
+    #[test]
+    fn patches_match_a_plain_scatter_frame_after_frame() {
+        let mut rng = fastrand::Rng::with_seed(11);
+        let (rest, triangles, isolated) = shuffled_grid(&mut rng);
+        let mut normals = VertexNormals::new(&triangles, rest.len());
+        let mut out = vec![Vec3::ZERO; rest.len()];
+        for frame in 0..3 {
+            let twist = frame as f32 * 0.01;
+            let positions: Vec<Vec3> = rest
+                .iter()
+                .map(|p| Vec3::new(p.x, p.y + twist * p.x * p.z, p.z * (1.0 + twist)))
+                .collect();
+            normals.compute(&positions, &mut out);
+            let expected = scatter_normals(&positions, &triangles);
+            for (got, want) in out.iter().zip(&expected) {
+                assert!((*got - *want).abs().max_element() < 1e-5, "{got} != {want}");
+            }
+            for &v in &isolated {
+                assert_eq!(out[v as usize], Vec3::Z);
+            }
+        }
+        normals.compute(&rest, &mut out);
+        assert_eq!(vertex_normals(&rest, &triangles), out);
     }
 }
