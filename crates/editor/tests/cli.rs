@@ -123,6 +123,7 @@ fn bench_prints_the_table_1_columns() {
         "total_ms",
         "deform_ms",
         "insert_ms",
+        "insert_first_ms",
     ] {
         assert!(!row[key].is_null(), "missing {key} in {row}");
     }

@@ -45,6 +45,8 @@ pub struct BenchRow {
     pub deform_normals_ms: f64,
     /// Inserting one interior point: partition update and the coordinates it changes.
     pub insert_ms: f64,
+    /// Inserting the first interior point (partition 1 was the hull: every vertex gets a cell).
+    pub insert_first_ms: f64,
     pub coordinates_mib: f64,
 }
 
@@ -104,13 +106,11 @@ pub fn measure(model: String, mesh: &Mesh, runs: u32) -> anyhow::Result<BenchRow
         }));
     }
     let inserted = (lo + hi) * 0.5 + (hi - lo) * DVec3::new(0.03, -0.02, 0.01);
-    let mut insert_samples = Vec::new();
-    for _ in 0..runs {
-        let mut edited = deformer.clone();
-        let mut result = Ok(());
-        insert_samples.push(time_ms(|| result = edited.insert_point(inserted).map(drop)));
-        result?;
-    }
+    let insert_ms = median_insert_ms(&deformer, inserted, runs)?;
+    // The layout lists its hull points first.
+    let hull_count = points.len() - deformer.interior_count();
+    let hull_only = Deformer::new(&mesh.positions, &points[..hull_count])?;
+    let insert_first_ms = median_insert_ms(&hull_only, points[hull_count], runs)?;
     Ok(BenchRow {
         model,
         model_points: mesh.positions.len(),
@@ -122,14 +122,27 @@ pub fn measure(model: String, mesh: &Mesh, runs: u32) -> anyhow::Result<BenchRow
         total_ms,
         deform_ms: median(deform_samples),
         deform_normals_ms: median(frame_samples),
-        insert_ms: median(insert_samples),
+        insert_ms,
+        insert_first_ms,
         coordinates_mib: deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0),
     })
 }
 
+/// Median time of inserting `p` into copies of `deformer`.
+fn median_insert_ms(deformer: &Deformer, p: DVec3, runs: u32) -> anyhow::Result<f64> {
+    let mut samples = Vec::new();
+    for _ in 0..runs {
+        let mut edited = deformer.clone();
+        let mut result = Ok(());
+        samples.push(time_ms(|| result = edited.insert_point(p).map(drop)));
+        result?;
+    }
+    Ok(median(samples))
+}
+
 fn table(rows: &[BenchRow]) -> String {
     let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>11} {:>20} {:>11} {:>10}\n",
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>11} {:>20} {:>11} {:>17} {:>10}\n",
         "Model",
         "Model points",
         "|Q|",
@@ -141,11 +154,12 @@ fn table(rows: &[BenchRow]) -> String {
         "Deform (ms)",
         "Deform+normals (ms)",
         "Insert (ms)",
+        "Insert first (ms)",
         "Coords MiB"
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>11.2} {:>20.2} {:>11.2} {:>10.1}\n",
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>11.2} {:>20.2} {:>11.2} {:>17.2} {:>10.1}\n",
             r.model,
             r.model_points,
             r.q,
@@ -157,6 +171,7 @@ fn table(rows: &[BenchRow]) -> String {
             r.deform_ms,
             r.deform_normals_ms,
             r.insert_ms,
+            r.insert_first_ms,
             r.coordinates_mib
         ));
     }
