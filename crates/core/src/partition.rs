@@ -12,7 +12,6 @@ use crate::mvc_batch::{BlockPoints, BlockRow};
 use crate::predicates::orient3d;
 use crate::tetrahedron::{TetFrame, clamp_to_simplex};
 use glam::DVec3;
-use std::collections::HashMap;
 
 /// Marks a cell face on the hull boundary.
 pub const NO_NEIGHBOR: u32 = u32::MAX;
@@ -132,24 +131,20 @@ impl Partition {
         if self.is_hull() {
             new_cells.extend(hull.triangles.iter().map(|&[a, b, c]| [a, b, c, index]));
         } else {
-            for (id, cell) in self.cells() {
-                let signs: [f64; 4] = std::array::from_fn(|k| {
-                    let mut t = cell.map(|v| points[v as usize]);
-                    t[k] = p;
-                    orient3d(t[0], t[1], t[2], t[3])
-                });
-                if signs.iter().all(|&s| s >= 0.0) {
-                    change.removed.push(id);
-                    for k in 0..4 {
-                        if signs[k] > 0.0 {
-                            let mut split = cell;
-                            split[k] = index;
-                            new_cells.push(split);
-                        }
+            for (id, signs) in self.cells_containing(points, p) {
+                change.removed.push(id);
+                let cell = self.cells[id as usize].unwrap_or_default();
+                for (k, sign) in signs.into_iter().enumerate() {
+                    if sign > 0.0 {
+                        let mut split = cell;
+                        split[k] = index;
+                        new_cells.push(split);
                     }
                 }
             }
         }
+        // The faces around the cavity, seen from outside it, before its slots are reused.
+        let mut faces = self.faces_around(&change.removed);
         for &id in &change.removed {
             self.cells[id as usize] = None;
         }
@@ -170,26 +165,109 @@ impl Partition {
             };
             change.added.push(id);
         }
-        self.rebuild_neighbors();
+        self.link(&mut faces, &change.added);
         change
     }
 
-    fn rebuild_neighbors(&mut self) {
-        let mut neighbors = vec![[NO_NEIGHBOR; 4]; self.cells.len()];
-        let mut open: HashMap<[u32; 3], (u32, usize)> = HashMap::new();
-        for (id, cell) in self.cells() {
-            for k in 0..4 {
-                let mut face = [cell[(k + 1) % 4], cell[(k + 2) % 4], cell[(k + 3) % 4]];
-                face.sort_unstable();
-                if let Some((other, other_k)) = open.remove(&face) {
-                    neighbors[id as usize][k] = other;
-                    neighbors[other as usize][other_k] = id;
-                } else {
-                    open.insert(face, (id, k));
+    /// Exact orientations of `p` against the four faces of cell `id`: all non-negative when the
+    /// closed cell contains `p`, zero for the faces `p` lies on.
+    fn face_signs(&self, points: &[DVec3], id: u32, p: DVec3) -> [f64; 4] {
+        let corners = self.cells[id as usize]
+            .unwrap_or_default()
+            .map(|v| points[v as usize]);
+        std::array::from_fn(|k| {
+            let mut t = corners;
+            t[k] = p;
+            orient3d(t[0], t[1], t[2], t[3])
+        })
+    }
+
+    /// The cells whose closed tetrahedron contains `p` (strictly inside the hull, not a corner)
+    /// with their [`Partition::face_signs`], ascending by id. They are one cell, the two sharing
+    /// a face or the ring around an edge, so they are face neighbors of each other: a walk finds
+    /// one and a search through neighbors finds the rest. All cells are scanned only when
+    /// rounding made the walk end next to `p` rather than on it.
+    fn cells_containing(&self, points: &[DVec3], p: DVec3) -> Vec<(u32, [f64; 4])> {
+        let contains = |signs: &[f64; 4]| signs.iter().all(|&s| s >= 0.0);
+        let start = self.locate(p, self.any_cell().unwrap_or(0)).cell;
+        let start_signs = self.face_signs(points, start, p);
+        if !contains(&start_signs) {
+            return self
+                .cells()
+                .map(|(id, _)| (id, self.face_signs(points, id, p)))
+                .filter(|(_, signs)| contains(signs))
+                .collect();
+        }
+        let mut found = vec![(start, start_signs)];
+        let mut next = 0;
+        while let Some(&(id, signs)) = found.get(next) {
+            next += 1;
+            for (sign, neighbor) in signs.into_iter().zip(self.neighbors[id as usize]) {
+                // Only across a face `p` lies on can a neighbor contain it too.
+                if sign != 0.0 || neighbor == NO_NEIGHBOR {
+                    continue;
+                }
+                if found.iter().any(|&(seen, _)| seen == neighbor) {
+                    continue;
+                }
+                let neighbor_signs = self.face_signs(points, neighbor, p);
+                if contains(&neighbor_signs) {
+                    found.push((neighbor, neighbor_signs));
                 }
             }
         }
-        self.neighbors = neighbors;
+        found.sort_unstable_by_key(|&(id, _)| id);
+        found
+    }
+
+    /// The face opposite corner `k` of `cell`, as a key equal for both cells sharing it.
+    fn face_key(cell: [u32; 4], k: usize) -> u128 {
+        let mut face = [1, 2, 3].map(|offset| cell[(k + offset) % 4]);
+        face.sort_unstable();
+        face.iter().fold(0, |key, &v| key << 32 | u128::from(v))
+    }
+
+    /// `(face key, cell, corner)` for every face through which a cell outside `cavity` touches
+    /// one inside it; those links are cut until [`Partition::link`] remakes them.
+    fn faces_around(&mut self, cavity: &[u32]) -> Vec<(u128, u32, usize)> {
+        let mut faces = Vec::new();
+        for &id in cavity {
+            for k in 0..4 {
+                let outside = self.neighbors[id as usize][k];
+                if outside == NO_NEIGHBOR || cavity.contains(&outside) {
+                    continue;
+                }
+                let links = &mut self.neighbors[outside as usize];
+                if let Some(back) = links.iter().position(|&n| n == id) {
+                    links[back] = NO_NEIGHBOR;
+                    let cell = self.cells[id as usize].unwrap_or_default();
+                    faces.push((Self::face_key(cell, k), outside, back));
+                }
+            }
+        }
+        faces
+    }
+
+    /// Links the new cells `added` with each other and with the cells around them (`faces`,
+    /// from [`Partition::faces_around`]): a face is sorted next to its twin. Faces without one
+    /// are on the hull boundary.
+    fn link(&mut self, faces: &mut Vec<(u128, u32, usize)>, added: &[u32]) {
+        self.neighbors.resize(self.cells.len(), [NO_NEIGHBOR; 4]);
+        for &id in added {
+            let cell = self.cells[id as usize].unwrap_or_default();
+            for k in 0..4 {
+                faces.push((Self::face_key(cell, k), id, k));
+            }
+            self.neighbors[id as usize] = [NO_NEIGHBOR; 4];
+        }
+        faces.sort_unstable_by_key(|&(key, _, _)| key);
+        for pair in faces.windows(2) {
+            let [(key, id, k), (other_key, other, other_k)] = [pair[0], pair[1]];
+            if key == other_key {
+                self.neighbors[id as usize][k] = other;
+                self.neighbors[other as usize][other_k] = id;
+            }
+        }
     }
 
     /// Any live cell, to start walks from.

@@ -6,7 +6,9 @@ mod common;
 use cagefree_core::mvc::FACE_TOLERANCE_RELATIVE;
 use cagefree_core::partition::Partition;
 use cagefree_core::{Deformer, HandleMode, PointKind};
-use common::{jitter, max_abs_difference, random_points, random_vertices};
+use common::{
+    assert_neighbors_match_shared_faces, jitter, max_abs_difference, random_points, random_vertices,
+};
 use glam::{DMat3, DVec3};
 use std::collections::HashMap;
 
@@ -173,6 +175,7 @@ fn partition_1_is_conforming_and_fills_the_hull() {
         let points = random_points(&mut rng, interior);
         let deformer = Deformer::new(&[], &points).unwrap();
         let faces = face_counts(deformer.partition());
+        assert_neighbors_match_shared_faces(deformer.partition());
         let mut hull_faces: Vec<[u32; 3]> = deformer
             .hull_triangles()
             .iter()

@@ -4,7 +4,9 @@
 mod common;
 
 use cagefree_core::{CageError, ChangedVertices, Deformer};
-use common::{jitter, max_abs_difference, random_points, random_vertices};
+use common::{
+    assert_neighbors_match_shared_faces, jitter, max_abs_difference, random_points, random_vertices,
+};
 use glam::DVec3;
 
 fn assert_same_coordinates(edited: &Deformer, context: &str) {
@@ -37,6 +39,7 @@ fn seeded_random_edit_sequences_equal_rebuilds() {
                     let p = jitter(&mut rng, 0.8);
                     let before = deformer.coordinates().cells().to_vec();
                     let change = deformer.insert_point(p).unwrap();
+                    assert_neighbors_match_shared_faces(deformer.partition());
                     if let ChangedVertices::Some(changed) = &change.vertices {
                         // Only vertices in split cells changed.
                         let now = deformer.coordinates().cells();
@@ -93,6 +96,7 @@ fn insertions_on_a_cell_face_or_edge_split_every_cell_around_it() {
     assert_eq!(change.cells.removed.len(), around);
     assert_eq!(change.cells.added.len(), 2 * around);
     for edited in [&on_face, &on_edge] {
+        assert_neighbors_match_shared_faces(edited.partition());
         let volume = edited.partition().volume(edited.points());
         assert!((volume - 1.0).abs() < 1e-12);
     }

@@ -1,5 +1,6 @@
 //! Seeded random scenes shared by the core's property tests.
 
+use cagefree_core::partition::{NO_NEIGHBOR, Partition};
 use glam::DVec3;
 
 /// Eight hull points around the unit cube, jittered into general position, then `interior`
@@ -35,4 +36,27 @@ pub fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
         .zip(b)
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f64::max)
+}
+
+/// Checks every neighbor link of partition 1 against a search over all cells: across each cell
+/// face lies the one other cell with that face, or nothing on the hull boundary.
+pub fn assert_neighbors_match_shared_faces(partition: &Partition) {
+    let face = |cell: [u32; 4], k: usize| {
+        let mut face = [cell[(k + 1) % 4], cell[(k + 2) % 4], cell[(k + 3) % 4]];
+        face.sort_unstable();
+        face
+    };
+    for (id, cell) in partition.cells() {
+        for k in 0..4 {
+            let twin = partition
+                .cells()
+                .find(|&(other, c)| other != id && (0..4).any(|j| face(c, j) == face(cell, k)))
+                .map_or(NO_NEIGHBOR, |(other, _)| other);
+            assert_eq!(
+                partition.neighbors(id)[k],
+                twin,
+                "cell {id} {cell:?}, face opposite corner {k}"
+            );
+        }
+    }
 }
