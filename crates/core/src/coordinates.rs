@@ -309,12 +309,17 @@ impl Coordinates {
     /// Eq. 2 in `f32` from [`Coordinates::render_weights`].
     fn deform_f32(&self, deformed_points: &[DVec3], out: &mut [Vec3]) {
         let h = self.hull.columns().len();
-        let points: Vec<Vec3> = deformed_points.iter().map(|p| p.as_vec3()).collect();
         let hull_points: Vec<Vec3> = self
             .hull
             .columns()
             .iter()
-            .map(|&c| points[c as usize])
+            .map(|&c| deformed_points[c as usize].as_vec3())
+            .collect();
+        // The deformed corners of every cell slot, gathered once per frame rather than per vertex.
+        let cell_points: Vec<[Vec3; 4]> = self
+            .cell_corners
+            .iter()
+            .map(|corners| corners.map(|c| deformed_points[c as usize].as_vec3()))
             .collect();
         out.par_chunks_mut(CHUNK)
             .zip(self.render_weights.par_chunks(CHUNK / BLOCK * (h + 4)))
@@ -325,7 +330,7 @@ impl Coordinates {
                     .zip(rows.chunks(h + 4))
                     .zip(cells.chunks(BLOCK))
                 {
-                    deform_block(rows, cells, &self.cell_corners, &hull_points, &points, out);
+                    deform_block(rows, cells, &cell_points, &hull_points, out);
                 }
             });
     }
@@ -435,15 +440,15 @@ impl ChunkMut<'_> {
     }
 }
 
-/// Eq. 2 for one block of up to [`BLOCK`] vertices: the hull rows across the block's lanes, then
-/// the cell corners vertex by vertex.
+/// Eq. 2 for one block in `f32`: `Σ w q'` over the hull rows, then over the four cell rows.
+/// Products and sums stay unfused and in one order on every path and CPU, so a frame is bit for
+/// bit the same everywhere (golden images compare them).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn deform_block(
     rows: &[BlockRow<f32>],
     cells: &[u32],
-    cell_corners: &[[u32; 4]],
+    cell_points: &[[Vec3; 4]],
     hull_points: &[Vec3],
-    points: &[Vec3],
     out: &mut [Vec3],
 ) {
     let (hull_rows, cell_rows) = rows.split_at(hull_points.len());
@@ -455,13 +460,34 @@ fn deform_block(
             sum[2][l] += row[l] * q.z;
         }
     }
-    for (l, (o, &cell)) in out.iter_mut().zip(cells).enumerate() {
-        let corners = cell_corners.get(cell as usize).unwrap_or(&[0; 4]);
-        let mut p = Vec3::new(sum[0][l], sum[1][l], sum[2][l]);
-        for (row, &c) in cell_rows.iter().zip(corners) {
-            p += points[c as usize] * row[l];
+    // One pass over the four cell rows per cell in the block (mesh vertices in file order are
+    // spatially coherent: two or three cells per block), its lanes selected by a 0/1 factor.
+    let mut lane_cells = [cells[0]; BLOCK];
+    lane_cells[..cells.len()].copy_from_slice(cells);
+    let mut pending = u32::MAX;
+    while pending != 0 {
+        let cell = lane_cells[pending.trailing_zeros() as usize];
+        let mut in_cell = [0.0f32; BLOCK];
+        for (factor, &lane_cell) in in_cell.iter_mut().zip(&lane_cells) {
+            *factor = if lane_cell == cell { 1.0 } else { 0.0 };
         }
-        *o = p;
+        let corners = cell_points.get(cell as usize).unwrap_or(&[Vec3::ZERO; 4]);
+        for (row, q) in cell_rows.iter().zip(corners) {
+            for l in 0..BLOCK {
+                let w = row[l] * in_cell[l];
+                sum[0][l] += w * q.x;
+                sum[1][l] += w * q.y;
+                sum[2][l] += w * q.z;
+            }
+        }
+        for (l, &lane_cell) in lane_cells.iter().enumerate() {
+            if lane_cell == cell {
+                pending &= !(1 << l);
+            }
+        }
+    }
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = Vec3::new(sum[0][l], sum[1][l], sum[2][l]);
     }
 }
 
