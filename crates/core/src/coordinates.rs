@@ -102,25 +102,58 @@ impl Coordinates {
                     }
                 },
             );
-        coordinates.relocate(partition, |_| true);
+        coordinates.relocate_all(partition);
         coordinates
     }
 
     /// Recomputes the cell part of the vertices for which `stale(cell)` holds (given their
-    /// current cell, or [`NO_CELL`]), after partition 1 changed to `partition`. The hull part is
-    /// kept.
-    pub fn relocate(&mut self, partition: &Partition, stale: impl Fn(u32) -> bool + Sync) {
+    /// current cell, or [`NO_CELL`]) after partition 1 changed to `partition` by adding the cells
+    /// `new_cells`, which stale vertices are tried in first. The hull part is kept. Returns the
+    /// vertices whose coordinates changed (the stale ones inside the hull), ascending.
+    pub fn relocate(
+        &mut self,
+        partition: &Partition,
+        new_cells: &[u32],
+        stale: impl Fn(u32) -> bool + Sync,
+    ) -> Vec<u32> {
+        self.relocate_listing(partition, new_cells, stale, true)
+    }
+
+    /// [`Coordinates::relocate`] of every vertex, for a partition built anew.
+    pub fn relocate_all(&mut self, partition: &Partition) {
+        self.relocate_listing(partition, &[], |_| true, false);
+    }
+
+    fn relocate_listing(
+        &mut self,
+        partition: &Partition,
+        new_cells: &[u32],
+        stale: impl Fn(u32) -> bool + Sync,
+        list_changed: bool,
+    ) -> Vec<u32> {
         self.partition = partition.clone();
         self.cell_corners = (0..partition.slot_count() as u32)
             .map(|id| partition.cell(id).unwrap_or([0; 4]))
             .collect();
-        let start = partition.any_cell();
+        let seeds = match new_cells {
+            [] => partition.any_cell().into_iter().collect(),
+            cells => cells.to_vec(),
+        };
         let h = self.hull.columns().len();
         let vertices = Arc::clone(&self.vertices);
-        self.chunks_mut()
+        let changed: Vec<Vec<u32>> = self
+            .chunks_mut()
             .into_par_iter()
             .zip(vertices.par_chunks(CHUNK))
-            .for_each(|(mut chunk, xs)| chunk.relocate(h, xs, partition, start, &stale));
+            .enumerate()
+            .map(|(c, (mut chunk, xs))| {
+                let mut changed = Vec::new();
+                let list = list_changed.then_some((c * CHUNK, &mut changed));
+                chunk.relocate(h, xs, partition, &seeds, &stale, list);
+                changed
+            })
+            .collect();
+        changed.concat()
     }
 
     /// The state split into [`CHUNK`]s of vertices.
@@ -381,60 +414,134 @@ fn block_points(xs: &[DVec3]) -> BlockPoints {
     rows
 }
 
+/// Recently used cells remembered for the next blocks (at least; all new cells of an edit are).
+const RECENT_CELLS: usize = 4;
+
+/// Of those, how many a block is tried in (all lanes at once) before its other vertices walk: a
+/// try costs about as much as walking a few vertices one cell.
+const BLOCK_TRIES: usize = 2;
+
 impl ChunkMut<'_> {
-    /// The cell part of the chunk's vertices (`xs`) for which `stale(cell)` holds. Each block of
-    /// vertices is first tried, all lanes at once, in the cell of the previous vertex (file order
-    /// is spatially coherent); a vertex not strictly inside it walks from there. Where a vertex
-    /// gains or loses its cell, its hull rows are scaled by ½ or 2 in place (exact in `f32`).
+    /// The cell part of the chunk's vertices (`xs`) for which `stale(cell)` holds; with
+    /// `changed`, `(index of the chunk's first vertex, list)`, each one inside the hull is listed.
+    /// Each block of vertices is tried, all lanes at once, in the recently used cells, starting
+    /// with `seeds` (file order is spatially coherent, and vertices of a split cell are in the new
+    /// cells); a vertex in none of them walks from the most recent one. Where a vertex gains or
+    /// loses its cell, its hull rows are scaled by ½ or 2 in place (exact in `f32`).
     fn relocate(
         &mut self,
         h: usize,
         xs: &[DVec3],
         partition: &Partition,
-        start: Option<u32>,
+        seeds: &[u32],
         stale: impl Fn(u32) -> bool,
+        mut changed: Option<(usize, &mut Vec<u32>)>,
     ) {
-        let mut previous = start;
+        let mut recent = seeds.to_vec();
+        let capacity = seeds.len().max(RECENT_CELLS);
         for (b, block) in xs.chunks(BLOCK).enumerate() {
-            let mut guess: Option<(u32, [BlockRow<f64>; 4])> = None;
-            for (l, &x) in block.iter().enumerate() {
-                let i = b * BLOCK + l;
-                let old = self.cells[i];
-                if !stale(old) {
-                    continue;
-                }
-                let (cell, weights) = match previous {
-                    Some(from) if !self.outside[i] => {
-                        let (cell, w) = guess.get_or_insert_with(|| {
-                            (
-                                from,
-                                partition.barycentric_block(from, &block_points(block)),
-                            )
-                        });
-                        let weights = [w[0][l], w[1][l], w[2][l], w[3][l]];
-                        if weights.iter().all(|&w| w >= 0.0) {
-                            (*cell, weights)
-                        } else {
-                            let found = partition.locate(x, from);
-                            (found.cell, found.weights)
-                        }
+            let first = b * BLOCK;
+            let (mut stale_lanes, mut inside_lanes) = (0u32, 0u32);
+            for l in 0..block.len() {
+                if stale(self.cells[first + l]) {
+                    stale_lanes |= 1 << l;
+                    if !self.outside[first + l] {
+                        inside_lanes |= 1 << l;
                     }
-                    _ => (NO_CELL, [0.0; 4]),
-                };
-                if cell != NO_CELL {
-                    previous = Some(cell);
                 }
-                self.cells[i] = cell;
-                let rows = &mut self.render_weights[b * (h + 4)..][..h + 4];
+            }
+            if stale_lanes == 0 {
+                continue;
+            }
+            let mut found = [(NO_CELL, [0.0; 4]); BLOCK];
+            if !recent.is_empty() && inside_lanes != 0 {
+                locate_block(
+                    partition,
+                    block,
+                    inside_lanes,
+                    &mut recent,
+                    capacity,
+                    &mut found,
+                );
+            }
+            let (hull_rows, cell_rows) =
+                self.render_weights[b * (h + 4)..][..h + 4].split_at_mut(h);
+            let mut factor = [1.0f32; BLOCK];
+            for l in lanes(stale_lanes) {
+                let (old, (cell, weights)) = (self.cells[first + l], found[l]);
+                self.cells[first + l] = cell;
                 if (old == NO_CELL) != (cell == NO_CELL) {
-                    let factor = if old == NO_CELL { 0.5 } else { 2.0 };
-                    for row in &mut rows[..h] {
-                        row[l] *= factor;
-                    }
+                    factor[l] = if old == NO_CELL { 0.5 } else { 2.0 };
                 }
-                for (row, w) in rows[h..].iter_mut().zip(weights) {
+                for (row, w) in cell_rows.iter_mut().zip(weights) {
                     row[l] = (0.5 * w) as f32;
                 }
+            }
+            // Whole rows at once: the other lanes are multiplied by 1, exactly.
+            if factor.iter().any(|&f| f != 1.0) {
+                for row in hull_rows {
+                    for (w, f) in row.iter_mut().zip(factor) {
+                        *w *= f;
+                    }
+                }
+            }
+            if let Some((start, list)) = &mut changed {
+                list.extend(lanes(inside_lanes).map(|l| (*start + first + l) as u32));
+            }
+        }
+    }
+}
+
+/// The lanes whose bit is set, ascending.
+fn lanes(mut bits: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (bits != 0).then(|| {
+            let l = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            l
+        })
+    })
+}
+
+/// The cell and weights of each lane of `block` in `lanes` into `found`: first tried in each of
+/// the `recent` cells (bit for bit the weights [`Partition::locate`] gives a point strictly
+/// inside), the rest by walks. Cells that took a lane move to the front of `recent`, which keeps
+/// at most `capacity` of them.
+fn locate_block(
+    partition: &Partition,
+    block: &[DVec3],
+    lanes_to_find: u32,
+    recent: &mut Vec<u32>,
+    capacity: usize,
+    found: &mut [(u32, [f64; 4]); BLOCK],
+) {
+    let points = block_points(block);
+    let mut pending = lanes_to_find;
+    let mut tried = 0;
+    while pending != 0 && tried < recent.len().min(BLOCK_TRIES) {
+        let cell = recent[tried];
+        let w = partition.barycentric_block(cell, &points);
+        let before = pending;
+        for l in lanes(pending) {
+            let weights = [w[0][l], w[1][l], w[2][l], w[3][l]];
+            if weights.iter().all(|&w| w >= 0.0) {
+                found[l] = (cell, weights);
+                pending &= !(1 << l);
+            }
+        }
+        if pending != before {
+            recent[..=tried].rotate_right(1);
+        }
+        tried += 1;
+    }
+    for l in lanes(pending) {
+        let location = partition.locate(block[l], recent[0]);
+        found[l] = (location.cell, location.weights);
+        match recent.iter().position(|&c| c == location.cell) {
+            Some(at) => recent[..=at].rotate_right(1),
+            None => {
+                recent.insert(0, location.cell);
+                recent.truncate(capacity);
             }
         }
     }
@@ -566,7 +673,7 @@ mod tests {
             hull.is_vertex.push(false);
             let change = partition.insert(&points, &hull, points.len() as u32 - 1);
             coordinates.add_point();
-            coordinates.relocate(&partition, |cell| {
+            coordinates.relocate(&partition, &change.added, |cell| {
                 cell == NO_CELL && first_interior || change.removed.contains(&cell)
             });
             let mut targets = targets;
@@ -575,7 +682,7 @@ mod tests {
 
             // Back to no interior point (as after deleting them): every cell is lost.
             let hull_only = Partition::build(&points, &hull, &[]);
-            coordinates.relocate(&hull_only, |_| true);
+            coordinates.relocate_all(&hull_only);
             assert!(coordinates.cells().iter().all(|&c| c == NO_CELL));
             assert_f32_path_matches(&coordinates, &targets);
         }

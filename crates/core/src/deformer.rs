@@ -8,7 +8,6 @@ use crate::hull::{ConvexHull, validate_points};
 use crate::mvc::{HullMvc, MvcScratch};
 use crate::partition::{CellChange, Partition};
 use glam::DVec3;
-use rayon::prelude::*;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -180,15 +179,10 @@ impl Deformer {
                 split[cell as usize]
             }
         };
-        let vertices: Vec<u32> = (0..self.coordinates.vertex_count() as u32)
-            .into_par_iter()
-            .filter(|&v| {
-                let v = v as usize;
-                !self.coordinates.is_outside(v) && stale(self.coordinates.cells()[v])
-            })
-            .collect();
         self.coordinates.add_point();
-        self.coordinates.relocate(&self.partition, stale);
+        let vertices = self
+            .coordinates
+            .relocate(&self.partition, &cells.added, stale);
         Ok(self.finish_partition_edit(
             connectivity_ms,
             start,
@@ -246,7 +240,7 @@ impl Deformer {
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
         self.coordinates.forget_point(removed, &self.hull_mvc);
-        self.coordinates.relocate(&self.partition, |_| true);
+        self.coordinates.relocate_all(&self.partition);
         let cells = CellChange {
             removed: old_cells,
             added: self.partition.cell_ids(),

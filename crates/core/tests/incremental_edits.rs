@@ -38,13 +38,21 @@ fn seeded_random_edit_sequences_equal_rebuilds() {
                 0..=5 => {
                     let p = jitter(&mut rng, 0.8);
                     let before = deformer.coordinates().cells().to_vec();
+                    let rows_before = deformer.coordinates().to_dense();
                     let change = deformer.insert_point(p).unwrap();
                     assert_neighbors_match_shared_faces(deformer.partition());
                     if let ChangedVertices::Some(changed) = &change.vertices {
-                        // Only vertices in split cells changed.
+                        assert!(changed.windows(2).all(|w| w[0] < w[1]), "{context}: order");
+                        // Only vertices in split cells changed, and only those are listed.
                         let now = deformer.coordinates().cells();
+                        let rows_now = deformer.coordinates().to_dense();
                         for v in 0..before.len() {
-                            if !changed.contains(&(v as u32)) {
+                            let listed = changed.contains(&(v as u32));
+                            let row_now = &rows_now[v * (count + 1)..(v + 1) * (count + 1)];
+                            let row_before = &rows_before[v * count..(v + 1) * count];
+                            let same = row_now[..count] == *row_before && row_now[count] == 0.0;
+                            assert!(listed || same, "{context}: vertex {v} changed, not listed");
+                            if !listed {
                                 assert_eq!(before[v], now[v], "{context}: vertex {v} moved cells");
                             }
                         }
