@@ -76,14 +76,16 @@ impl Coordinates {
             outside: filled_vec(n, false),
             render_weights: filled_vec(n.div_ceil(BLOCK) * (h + 4), BlockRow::splat(0.0)),
         };
+        let seeds = coordinates.adopt(partition, &[]);
         let vertices = Arc::clone(&coordinates.vertices);
+        // Each chunk gets its cells right after its hull weights, while they are in cache.
         coordinates
             .chunks_mut()
             .into_par_iter()
             .zip(vertices.par_chunks(CHUNK))
             .for_each_init(
                 || (BatchScratch::default(), vec![BlockRow::splat(0.0); h]),
-                |(scratch, rows), (chunk, xs)| {
+                |(scratch, rows), (mut chunk, xs)| {
                     let blocks = chunk
                         .render_weights
                         .chunks_mut(h + 4)
@@ -100,10 +102,23 @@ impl Coordinates {
                             }
                         }
                     }
+                    chunk.relocate(h, xs, partition, &seeds, |_| true, None);
                 },
             );
-        coordinates.relocate_all(partition);
         coordinates
+    }
+
+    /// Takes `partition` as the current partition 1 and returns the cells to try vertices in
+    /// first: `new_cells`, or any cell.
+    fn adopt(&mut self, partition: &Partition, new_cells: &[u32]) -> Vec<u32> {
+        self.partition = partition.clone();
+        self.cell_corners = (0..partition.slot_count() as u32)
+            .map(|id| partition.cell(id).unwrap_or([0; 4]))
+            .collect();
+        match new_cells {
+            [] => partition.any_cell().into_iter().collect(),
+            cells => cells.to_vec(),
+        }
     }
 
     /// Recomputes the cell part of the vertices for which `stale(cell)` holds (given their
@@ -131,14 +146,7 @@ impl Coordinates {
         stale: impl Fn(u32) -> bool + Sync,
         list_changed: bool,
     ) -> Vec<u32> {
-        self.partition = partition.clone();
-        self.cell_corners = (0..partition.slot_count() as u32)
-            .map(|id| partition.cell(id).unwrap_or([0; 4]))
-            .collect();
-        let seeds = match new_cells {
-            [] => partition.any_cell().into_iter().collect(),
-            cells => cells.to_vec(),
-        };
+        let seeds = self.adopt(partition, new_cells);
         let h = self.hull.columns().len();
         let vertices = Arc::clone(&self.vertices);
         let changed: Vec<Vec<u32>> = self

@@ -164,8 +164,12 @@ impl HullMvc {
                 continue;
             }
             for (&corner, c) in t.iter().zip(crosses) {
-                weights[corner] += mean.dot(c) / determinant * inverse_distance[corner];
+                weights[corner] += mean.dot(c) / determinant;
             }
+        }
+        // Each corner's distance divides the sum of its terms once.
+        for (w, inverse) in weights.iter_mut().zip(inverse_distance) {
+            *w *= inverse;
         }
         let sum: f64 = weights.iter().sum();
         for w in weights.iter_mut() {

@@ -310,6 +310,11 @@ fn weights_block_with<V: Lanes>(
         for k in 0..h {
             V::splat(0.0).store(&mut r[at.weights + k].0);
         }
+        // Per triangle, its mean vector `m = Σ ± ½ θ/sin θ (u_j × u_k)` over its edges, and per
+        // corner `m · (u_j × u_k)` of the opposite edge over the determinant: the corner's
+        // weight before the division by its distance, which comes once at the end. The signs
+        // of those terms are the same in every step: they pick a negated fused product instead
+        // of costing a multiplication.
         for (f, (corners, opposite)) in mvc.triangles.iter().zip(&mvc.opposite_edges).enumerate() {
             let mut mean = [V::splat(0.0); 3];
             for &(edge, sign) in opposite {
@@ -324,18 +329,22 @@ fn weights_block_with<V: Lanes>(
             let inverse = V::load(&r[at.inverse_determinant + f].0);
             for (&corner, &(edge, sign)) in corners.iter().zip(opposite) {
                 let c: Vec3s<V> = load3(r, at.edge_cross + 3 * edge);
-                let scale =
-                    (inverse * V::splat(sign)) * V::load(&r[at.inverse_distance + corner].0);
                 let w = V::load(&r[at.weights + corner].0);
-                dot(&mean, &c)
-                    .mul_add(scale, w)
-                    .store(&mut r[at.weights + corner].0);
+                let projection = dot(&mean, &c);
+                let w = if sign > 0.0 {
+                    projection.mul_add(inverse, w)
+                } else {
+                    (-projection).mul_add(inverse, w)
+                };
+                w.store(&mut r[at.weights + corner].0);
             }
         }
 
         let mut sum = V::splat(0.0);
         for k in 0..h {
-            sum = sum + V::load(&r[at.weights + k].0);
+            let w = V::load(&r[at.weights + k].0) * V::load(&r[at.inverse_distance + k].0);
+            w.store(&mut r[at.weights + k].0);
+            sum = sum + w;
         }
         let inverse = sum.reciprocal();
         for (k, row) in rows.iter_mut().enumerate().take(h) {
