@@ -583,8 +583,11 @@ fn deform_block(
     while pending != 0 {
         let cell = lane_cells[pending.trailing_zeros() as usize];
         let mut in_cell = [0.0f32; BLOCK];
-        for (factor, &lane_cell) in in_cell.iter_mut().zip(&lane_cells) {
-            *factor = if lane_cell == cell { 1.0 } else { 0.0 };
+        for (l, (factor, &lane_cell)) in in_cell.iter_mut().zip(&lane_cells).enumerate() {
+            if lane_cell == cell {
+                *factor = 1.0;
+                pending &= !(1 << l);
+            }
         }
         let corners = cell_points.get(cell as usize).unwrap_or(&[Vec3::ZERO; 4]);
         for (row, q) in cell_rows.iter().zip(corners) {
@@ -593,11 +596,6 @@ fn deform_block(
                 sum[0][l] += w * q.x;
                 sum[1][l] += w * q.y;
                 sum[2][l] += w * q.z;
-            }
-        }
-        for (l, &lane_cell) in lane_cells.iter().enumerate() {
-            if lane_cell == cell {
-                pending &= !(1 << l);
             }
         }
     }

@@ -7,7 +7,8 @@ use cagefree_core::mvc::FACE_TOLERANCE_RELATIVE;
 use cagefree_core::partition::Partition;
 use cagefree_core::{Deformer, HandleMode, PointKind};
 use common::{
-    assert_neighbors_match_shared_faces, jitter, max_abs_difference, random_points, random_vertices,
+    assert_neighbors_match_shared_faces, cell_face, jitter, max_abs_difference, random_points,
+    random_vertices,
 };
 use glam::{DMat3, DVec3};
 use std::collections::HashMap;
@@ -17,9 +18,7 @@ fn face_counts(partition: &Partition) -> HashMap<[u32; 3], usize> {
     let mut faces = HashMap::new();
     for (_, cell) in partition.cells() {
         for k in 0..4 {
-            let mut face = [cell[(k + 1) % 4], cell[(k + 2) % 4], cell[(k + 3) % 4]];
-            face.sort_unstable();
-            *faces.entry(face).or_default() += 1;
+            *faces.entry(cell_face(cell, k)).or_default() += 1;
         }
     }
     faces

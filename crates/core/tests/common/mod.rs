@@ -38,19 +38,23 @@ pub fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The face of `cell` opposite corner `k`, its vertex indices sorted.
+pub fn cell_face(cell: [u32; 4], k: usize) -> [u32; 3] {
+    let mut face = [cell[(k + 1) % 4], cell[(k + 2) % 4], cell[(k + 3) % 4]];
+    face.sort_unstable();
+    face
+}
+
 /// Checks every neighbor link of partition 1 against a search over all cells: across each cell
 /// face lies the one other cell with that face, or nothing on the hull boundary.
 pub fn assert_neighbors_match_shared_faces(partition: &Partition) {
-    let face = |cell: [u32; 4], k: usize| {
-        let mut face = [cell[(k + 1) % 4], cell[(k + 2) % 4], cell[(k + 3) % 4]];
-        face.sort_unstable();
-        face
-    };
     for (id, cell) in partition.cells() {
         for k in 0..4 {
             let twin = partition
                 .cells()
-                .find(|&(other, c)| other != id && (0..4).any(|j| face(c, j) == face(cell, k)))
+                .find(|&(other, c)| {
+                    other != id && (0..4).any(|j| cell_face(c, j) == cell_face(cell, k))
+                })
                 .map_or(NO_NEIGHBOR, |(other, _)| other);
             assert_eq!(
                 partition.neighbors(id)[k],
