@@ -14,7 +14,7 @@
 //! they are bit for bit those of the build; storing them tripled the memory written by a build,
 //! which on big meshes cost more time than computing them.
 
-use crate::huge_pages::filled_vec;
+use crate::huge_pages::{filled_chunks, filled_vec};
 use crate::mvc::HullMvc;
 use crate::mvc_batch::{BLOCK, BatchScratch, BlockPoints, BlockRow};
 use crate::partition::Partition;
@@ -74,37 +74,42 @@ impl Coordinates {
             cells: filled_vec(n, NO_CELL),
             cell_corners: Vec::new(),
             outside: filled_vec(n, false),
-            render_weights: filled_vec(n.div_ceil(BLOCK) * (h + 4), BlockRow::splat(0.0)),
+            render_weights: Vec::new(),
         };
         let seeds = coordinates.adopt(partition, &[]);
         let vertices = Arc::clone(&coordinates.vertices);
+        let chunks = coordinates
+            .cells
+            .par_chunks_mut(CHUNK)
+            .zip(coordinates.outside.par_chunks_mut(CHUNK))
+            .zip(vertices.par_chunks(CHUNK));
         // Each chunk gets its cells right after its hull weights, while they are in cache.
-        coordinates
-            .chunks_mut()
-            .into_par_iter()
-            .zip(vertices.par_chunks(CHUNK))
-            .for_each_init(
-                || (BatchScratch::default(), vec![BlockRow::splat(0.0); h]),
-                |(scratch, rows), (mut chunk, xs)| {
-                    let blocks = chunk
-                        .render_weights
-                        .chunks_mut(h + 4)
-                        .zip(chunk.outside.chunks_mut(BLOCK))
-                        .zip(xs.chunks(BLOCK));
-                    for ((render, outside), xs) in blocks {
-                        let bits = hull.weights_block(&block_points(xs), xs.len(), scratch, rows);
-                        for (l, o) in outside.iter_mut().enumerate() {
-                            *o = bits >> l & 1 == 1;
-                        }
-                        for (render, row) in render.iter_mut().zip(rows.iter()) {
-                            for (r, &w) in render.iter_mut().zip(row.iter()) {
-                                *r = w as f32;
-                            }
-                        }
+        coordinates.render_weights = filled_chunks(
+            n.div_ceil(BLOCK) * (h + 4),
+            CHUNK / BLOCK * (h + 4),
+            BlockRow::splat(0.0),
+            chunks,
+            || (BatchScratch::default(), vec![BlockRow::splat(0.0); h]),
+            |(scratch, rows), render_weights, ((cells, outside), xs)| {
+                let blocks = render_weights
+                    .chunks_mut(h + 4)
+                    .zip(outside.chunks_mut(BLOCK))
+                    .zip(xs.chunks(BLOCK));
+                for ((render, outside), xs) in blocks {
+                    let bits = hull.weights_block(&block_points(xs), xs.len(), scratch, rows);
+                    for (l, o) in outside.iter_mut().enumerate() {
+                        *o = bits >> l & 1 == 1;
                     }
-                    chunk.relocate(h, xs, partition, &seeds, |_| true, None);
-                },
-            );
+                    round_rows(rows, render);
+                }
+                let mut chunk = ChunkMut {
+                    cells,
+                    outside,
+                    render_weights,
+                };
+                chunk.relocate(h, xs, partition, &seeds, |_| true, None);
+            },
+        );
         coordinates
     }
 
@@ -434,8 +439,7 @@ impl ChunkMut<'_> {
     /// `changed`, `(index of the chunk's first vertex, list)`, each one inside the hull is listed.
     /// Each block of vertices is tried, all lanes at once, in the recently used cells, starting
     /// with `seeds` (file order is spatially coherent, and vertices of a split cell are in the new
-    /// cells); a vertex in none of them walks from the most recent one. Where a vertex gains or
-    /// loses its cell, its hull rows are scaled by ½ or 2 in place (exact in `f32`).
+    /// cells); a vertex in none of them walks from the most recent one.
     fn relocate(
         &mut self,
         h: usize,
@@ -461,7 +465,10 @@ impl ChunkMut<'_> {
             if stale_lanes == 0 {
                 continue;
             }
-            let mut found = [(NO_CELL, [0.0; 4]); BLOCK];
+            let mut found = BlockLocation {
+                cells: [NO_CELL; BLOCK],
+                weights: [BlockRow::splat(0.0); 4],
+            };
             if !recent.is_empty() && inside_lanes != 0 {
                 locate_block(
                     partition,
@@ -472,27 +479,9 @@ impl ChunkMut<'_> {
                     &mut found,
                 );
             }
-            let (hull_rows, cell_rows) =
-                self.render_weights[b * (h + 4)..][..h + 4].split_at_mut(h);
-            let mut factor = [1.0f32; BLOCK];
-            for l in lanes(stale_lanes) {
-                let (old, (cell, weights)) = (self.cells[first + l], found[l]);
-                self.cells[first + l] = cell;
-                if (old == NO_CELL) != (cell == NO_CELL) {
-                    factor[l] = if old == NO_CELL { 0.5 } else { 2.0 };
-                }
-                for (row, w) in cell_rows.iter_mut().zip(weights) {
-                    row[l] = (0.5 * w) as f32;
-                }
-            }
-            // Whole rows at once: the other lanes are multiplied by 1, exactly.
-            if factor.iter().any(|&f| f != 1.0) {
-                for row in hull_rows {
-                    for (w, f) in row.iter_mut().zip(factor) {
-                        *w *= f;
-                    }
-                }
-            }
+            let cells = &mut self.cells[first..first + block.len()];
+            let rows = &mut self.render_weights[b * (h + 4)..][..h + 4];
+            store_block(stale_lanes, &found, cells, rows);
             if let Some((start, list)) = &mut changed {
                 list.extend(lanes(inside_lanes).map(|l| (*start + first + l) as u32));
             }
@@ -511,6 +500,13 @@ fn lanes(mut bits: u32) -> impl Iterator<Item = usize> {
     })
 }
 
+/// The cells found for one block and the barycentric weights in them, lane by lane
+/// ([`NO_CELL`] and 0 where none was looked for).
+struct BlockLocation {
+    cells: [u32; BLOCK],
+    weights: [BlockRow<f64>; 4],
+}
+
 /// The cell and weights of each lane of `block` in `lanes` into `found`: first tried in each of
 /// the `recent` cells (bit for bit the weights [`Partition::locate`] gives a point strictly
 /// inside), the rest by walks. Cells that took a lane move to the front of `recent`, which keeps
@@ -521,7 +517,7 @@ fn locate_block(
     lanes_to_find: u32,
     recent: &mut Vec<u32>,
     capacity: usize,
-    found: &mut [(u32, [f64; 4]); BLOCK],
+    found: &mut BlockLocation,
 ) {
     let points = block_points(block);
     let mut pending = lanes_to_find;
@@ -531,9 +527,11 @@ fn locate_block(
         let w = partition.barycentric_block(cell, &points);
         let before = pending;
         for l in lanes(pending) {
-            let weights = [w[0][l], w[1][l], w[2][l], w[3][l]];
-            if weights.iter().all(|&w| w >= 0.0) {
-                found[l] = (cell, weights);
+            if w.iter().all(|row| row[l] >= 0.0) {
+                found.cells[l] = cell;
+                for (to, from) in found.weights.iter_mut().zip(&w) {
+                    to[l] = from[l];
+                }
                 pending &= !(1 << l);
             }
         }
@@ -544,13 +542,57 @@ fn locate_block(
     }
     for l in lanes(pending) {
         let location = partition.locate(block[l], recent[0]);
-        found[l] = (location.cell, location.weights);
+        found.cells[l] = location.cell;
+        for (to, w) in found.weights.iter_mut().zip(location.weights) {
+            to[l] = w;
+        }
         match recent.iter().position(|&c| c == location.cell) {
             Some(at) => recent[..=at].rotate_right(1),
             None => {
                 recent.insert(0, location.cell);
                 recent.truncate(capacity);
             }
+        }
+    }
+}
+
+/// Stores `found` into the lanes `stale` of a block: its `cells` and its rows (hull rows, then
+/// the four cell rows). Where a vertex gains or loses its cell, its hull weights are scaled by ½
+/// or 2 (exact in `f32`); whole rows at once, the other lanes multiplied by 1.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn store_block(stale: u32, found: &BlockLocation, cells: &mut [u32], rows: &mut [BlockRow<f32>]) {
+    let (hull_rows, cell_rows) = rows.split_at_mut(rows.len() - 4);
+    let is_stale = |l: usize| stale >> l & 1 == 1;
+    let mut factor = [1.0f32; BLOCK];
+    for (l, (cell, factor)) in cells.iter_mut().zip(&mut factor).enumerate() {
+        let new = if is_stale(l) { found.cells[l] } else { *cell };
+        if (*cell == NO_CELL) != (new == NO_CELL) {
+            *factor = if *cell == NO_CELL { 0.5 } else { 2.0 };
+        }
+        *cell = new;
+    }
+    for (row, weights) in cell_rows.iter_mut().zip(&found.weights) {
+        for (l, (r, &w)) in row.iter_mut().zip(weights.iter()).enumerate() {
+            if is_stale(l) {
+                *r = (0.5 * w) as f32;
+            }
+        }
+    }
+    if factor.iter().any(|&f| f != 1.0) {
+        for row in hull_rows {
+            for (w, f) in row.iter_mut().zip(factor) {
+                *w *= f;
+            }
+        }
+    }
+}
+
+/// `f64` weights rounded into the `f32` rows eq. 2 reads.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn round_rows(rows: &[BlockRow<f64>], out: &mut [BlockRow<f32>]) {
+    for (out, row) in out.iter_mut().zip(rows) {
+        for (o, &w) in out.iter_mut().zip(row.iter()) {
+            *o = w as f32;
         }
     }
 }

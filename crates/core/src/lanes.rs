@@ -502,3 +502,34 @@ impl<V: Lanes> Lanes for Pair<V> {
         V::bits(mask.0) | V::bits(mask.1) << V::COUNT
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inverse_sqrt_within_two_ulps<V: Lanes>() {
+        let mut rng = fastrand::Rng::with_seed(3);
+        let mut out = [0.0; 8];
+        for _ in 0..100_000 {
+            let x = (1.0 + rng.f64()) * 2f64.powi(rng.i32(-300..300));
+            V::splat(x).inverse_sqrt().store(&mut out);
+            let exact = 1.0 / x.sqrt();
+            assert!(
+                (out[0] - exact).abs() <= 2.0 * f64::EPSILON * exact,
+                "1 / √{x}: {}",
+                out[0]
+            );
+        }
+    }
+
+    /// Each register type the CPU has (the CI machines have both).
+    #[test]
+    fn inverse_square_roots_are_within_two_ulps() {
+        if Avx2::is_available() {
+            inverse_sqrt_within_two_ulps::<Avx2>();
+        }
+        if Avx512::is_available() {
+            inverse_sqrt_within_two_ulps::<Avx512>();
+        }
+    }
+}
