@@ -36,7 +36,6 @@ pub trait Lanes:
     /// `self * b + c`, rounded once.
     fn mul_add(self, b: Self, c: Self) -> Self;
     fn divide(self, by: Self) -> Self;
-    fn sqrt(self) -> Self;
     /// `1 / √self` within a few ulp; NaN or infinite where `self` is 0 (callers mask those).
     fn inverse_sqrt(self) -> Self;
     fn abs(self) -> Self;
@@ -202,13 +201,6 @@ impl Lanes for Avx512 {
         Self(unsafe { _mm512_div_pd(self.0, by.0) })
     }
 
-    /// `x · (1 / √x)`, 0 at 0.
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        let zero = Self::splat(0.0);
-        Self::select(self.gt(zero), self * self.inverse_sqrt(), zero)
-    }
-
     /// A 14-bit estimate and two Newton steps `y += y (½ − ½ x y²)`: each squares the
     /// relative error, 2⁻¹⁴ → 2⁻²⁷ → below 2⁻⁵³.
     #[inline(always)]
@@ -308,15 +300,10 @@ impl Lanes for Avx2 {
         Self(unsafe { _mm256_div_pd(self.0, by.0) })
     }
 
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        Self(unsafe { _mm256_sqrt_pd(self.0) })
-    }
-
     /// AVX2 has no `f64` estimate, so this is the exact square root and a division.
     #[inline(always)]
     fn inverse_sqrt(self) -> Self {
-        self.sqrt().reciprocal()
+        Self(unsafe { _mm256_sqrt_pd(self.0) }).reciprocal()
     }
 
     #[inline(always)]
@@ -437,11 +424,6 @@ impl<V: Lanes> Lanes for Pair<V> {
     #[inline(always)]
     fn divide(self, by: Self) -> Self {
         Self(self.0.divide(by.0), self.1.divide(by.1))
-    }
-
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        Self(self.0.sqrt(), self.1.sqrt())
     }
 
     #[inline(always)]

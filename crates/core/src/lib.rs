@@ -4,13 +4,13 @@
 //! control points, two nested convex partitions of their hull, generalized barycentric
 //! coordinates per mesh vertex (eq. 6) and the deformation `p' = Σ q'_i α_i(p)` (eq. 2).
 
+#[cfg(target_arch = "x86_64")]
+mod angle_over_sine;
 pub mod atomic_file;
 pub mod bvh;
 pub mod coordinates;
 pub mod deformer;
 pub mod error;
-#[cfg(target_arch = "x86_64")]
-mod fast_atan;
 pub mod handles;
 mod huge_pages;
 pub mod hull;

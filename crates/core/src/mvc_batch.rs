@@ -3,11 +3,11 @@
 //! the face tolerance of a hull plane also take the scalar path, which owns the special cases.
 //!
 //! Divisions and square roots are the slowest instructions, so each point costs one division
-//! per edge (inside [`angle_over_sine`]), one per pair of triangles and one for the
-//! normalisation; on AVX-512 the square roots are Newton-refined estimates.
+//! per pair of triangles and one for the normalisation, and an inverse square root per corner
+//! and per edge (inside [`angle_over_sine`]); on AVX-512 those are Newton-refined estimates.
 
 #[cfg(target_arch = "x86_64")]
-use crate::fast_atan::angle_over_sine;
+use crate::angle_over_sine::angle_over_sine;
 #[cfg(target_arch = "x86_64")]
 use crate::lanes::{Avx2, Avx512, Lanes, Pair};
 use crate::mvc::{HullMvc, HullSide, MvcScratch};
@@ -289,7 +289,7 @@ fn weights_block_with<V: Lanes>(
             let a: Vec3s<V> = load3(r, at.to_corner + 3 * j);
             let b: Vec3s<V> = load3(r, at.to_corner + 3 * k);
             let c = cross(&a, &b);
-            let s = angle_over_sine(dot(&c, &c).sqrt(), dot(&a, &b)) * V::splat(0.5);
+            let s = angle_over_sine(dot(&a, &b), dot(&c, &c)) * V::splat(0.5);
             store3(r, at.edge_cross + 3 * i, c);
             store3(r, at.edge_mean_term + 3 * i, scale(c, s));
         }

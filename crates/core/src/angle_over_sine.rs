@@ -1,0 +1,107 @@
+//! `θ / sin θ` for the angle `θ ∈ [0, π)` between two unit vectors, from its cosine and its
+//! squared sine, on [`Lanes`], with no division and no branch, accurate to a few ulp: the
+//! standard library's `atan2` is a scalar call and dominated the cost of mean value coordinates.
+//!
+//! `g(x) = acos(x) / √(1 − x²)` is analytic on `(−1, 1]`, so on `x = |cos θ| ∈ [0, 1]` one
+//! polynomial ([`G`]) gives `θ / sin θ = g(cos θ)` for `θ <= π/2`. Beyond, `θ = π − acos |cos θ|`,
+//! so `θ / sin θ = π / sin θ − g(|cos θ|)`, where `1 / sin θ` is an inverse square root. This
+//! replaced an arctangent with octant folding, a range reduction and a division, 40% of the cost
+//! of each edge of the coordinate kernel.
+
+use crate::lanes::Lanes;
+use std::f64::consts::PI;
+
+/// `g(x) ≈ Σ G[k] xᵏ` on `[0, 1]`, lowest degree first: a Chebyshev fit of degree 19, within
+/// 3.2e-16 relatively, 2.3 ulp once evaluated in `f64`.
+const G: [f64; 20] = [
+    1.5707963267948963,
+    -0.9999999999997452,
+    0.7853981633633549,
+    -0.6666666648465484,
+    0.5890485708743766,
+    -0.5333324314776472,
+    0.49086329904939113,
+    -0.4570551994586855,
+    0.4289767141594498,
+    -0.40383850954678,
+    0.3774498925800644,
+    -0.34322535010870775,
+    0.29389239651696497,
+    -0.22711836100160737,
+    0.15106226539241085,
+    -0.08222641957298824,
+    0.034604054741103105,
+    -0.010445714945910622,
+    0.0019979827793729183,
+    -0.00018101529276480014,
+];
+
+/// `θ / sin θ` from `cosine = cos θ` and `sine_squared = sin² θ`; 1 at `θ = 0`. Not finite at
+/// `θ = π`, where the point is on an edge, a case callers leave to the scalar path.
+#[inline(always)]
+pub fn angle_over_sine<V: Lanes>(cosine: V, sine_squared: V) -> V {
+    let x = cosine.abs();
+    let z = x * x;
+    // g(x) = E(x²) + x O(x²): two independent chains of Horner's scheme, half as long as one.
+    let (mut even, mut odd) = (V::splat(G[18]), V::splat(G[19]));
+    for k in (0..9).rev() {
+        even = even.mul_add(z, V::splat(G[2 * k]));
+        odd = odd.mul_add(z, V::splat(G[2 * k + 1]));
+    }
+    let g = odd.mul_add(x, even);
+    // Not finite where the sine is 0, a lane only an obtuse angle would select.
+    let obtuse = V::splat(PI).mul_add(sine_squared.inverse_sqrt(), -g);
+    V::select(cosine.lt(V::splat(0.0)), obtuse, g)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lanes::{Avx2, Avx512};
+
+    fn angle_over_sine_scalar<V: Lanes>(cosine: f64, sine_squared: f64) -> f64 {
+        let mut out = [0.0; 8];
+        angle_over_sine(V::splat(cosine), V::splat(sine_squared)).store(&mut out);
+        out[0]
+    }
+
+    fn matches_the_standard_library<V: Lanes>() {
+        let mut rng = fastrand::Rng::with_seed(9);
+        let mut worst: f64 = 0.0;
+        for i in 0..400_000 {
+            let angle = match i % 4 {
+                0 | 1 => rng.f64() * PI,
+                // Near 0, π/2 and π, where the two branches and the limits meet.
+                2 => 10f64.powf(-16.0 * rng.f64()),
+                _ => PI / 2.0 + (rng.f64() - 0.5) * 10f64.powf(-16.0 * rng.f64()),
+            };
+            let (sine, cosine) = angle.sin_cos();
+            let expected = if sine > 0.0 {
+                sine.atan2(cosine) / sine
+            } else {
+                1.0
+            };
+            let error = (angle_over_sine_scalar::<V>(cosine, sine * sine) - expected).abs();
+            worst = worst.max(error / expected);
+        }
+        assert!(worst < 8.0 * f64::EPSILON, "relative error {worst}");
+        assert_eq!(angle_over_sine_scalar::<V>(1.0, 0.0), 1.0);
+        let right = angle_over_sine_scalar::<V>(0.0, 1.0);
+        assert!((right - PI / 2.0).abs() < 2.0 * f64::EPSILON, "{right}");
+        let near_pi = PI - 1e-6;
+        let (sine, cosine) = near_pi.sin_cos();
+        let got = angle_over_sine_scalar::<V>(cosine, sine * sine);
+        assert!((got / (near_pi / sine) - 1.0).abs() < 1e-9, "{got}");
+    }
+
+    /// Each register type the CPU has (the CI machines have both).
+    #[test]
+    fn matches_the_standard_library_to_a_few_ulps() {
+        if Avx2::is_available() {
+            matches_the_standard_library::<Avx2>();
+        }
+        if Avx512::is_available() {
+            matches_the_standard_library::<Avx512>();
+        }
+    }
+}
