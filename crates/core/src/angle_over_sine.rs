@@ -57,7 +57,7 @@ pub fn angle_over_sine<V: Lanes>(cosine: V, sine_squared: V) -> V {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lanes::{Avx2, Avx512};
+    use crate::lanes::check_each_register_type;
 
     fn angle_over_sine_scalar<V: Lanes>(cosine: f64, sine_squared: f64) -> f64 {
         let mut out = [0.0; 8];
@@ -94,14 +94,8 @@ mod tests {
         assert!((got / (near_pi / sine) - 1.0).abs() < 1e-9, "{got}");
     }
 
-    /// Each register type the CPU has (the CI machines have both).
     #[test]
     fn matches_the_standard_library_to_a_few_ulps() {
-        if Avx2::is_available() {
-            matches_the_standard_library::<Avx2>();
-        }
-        if Avx512::is_available() {
-            matches_the_standard_library::<Avx512>();
-        }
+        check_each_register_type!(matches_the_standard_library);
     }
 }

@@ -485,6 +485,22 @@ impl<V: Lanes> Lanes for Pair<V> {
     }
 }
 
+/// Runs the generic check `$check::<V>()` for each register type `V` this CPU has (the CI
+/// machines have both).
+#[cfg(test)]
+macro_rules! check_each_register_type {
+    ($check:ident) => {
+        if $crate::lanes::Avx2::is_available() {
+            $check::<$crate::lanes::Avx2>();
+        }
+        if $crate::lanes::Avx512::is_available() {
+            $check::<$crate::lanes::Avx512>();
+        }
+    };
+}
+#[cfg(test)]
+pub(crate) use check_each_register_type;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -504,14 +520,8 @@ mod tests {
         }
     }
 
-    /// Each register type the CPU has (the CI machines have both).
     #[test]
     fn inverse_square_roots_are_within_two_ulps() {
-        if Avx2::is_available() {
-            inverse_sqrt_within_two_ulps::<Avx2>();
-        }
-        if Avx512::is_available() {
-            inverse_sqrt_within_two_ulps::<Avx512>();
-        }
+        check_each_register_type!(inverse_sqrt_within_two_ulps);
     }
 }
