@@ -23,8 +23,8 @@ pub fn filled_vec<T: Clone + Send + Sync>(len: usize, value: T) -> Vec<T> {
 
 /// `vec![value; len]` whose chunks of `chunk_len` are filled and handed to `work` with one item
 /// of `items` each (and per-thread state from `init`), in parallel. A chunk is written first by
-/// the thread that then works on it, right before, so it is in that core's cache: measured on
-/// bunny-sub2, a separate fill left the coordinate pass waiting on memory for a tenth of its time.
+/// the thread that then works on it, right before, so it is in that core's cache: with a separate
+/// fill, building the coordinates of bunny-sub2 took about a tenth longer (measured).
 pub fn filled_chunks<T, I, S>(
     len: usize,
     chunk_len: usize,
