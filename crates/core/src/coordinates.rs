@@ -507,10 +507,17 @@ struct BlockLocation {
     weights: [BlockRow<f64>; 4],
 }
 
+/// Lanes that must still be pending after a walk for the cell it found to be tried on them all
+/// at once. A try computes all lanes of the block, so one lane is left to walk; 2 and 3 measured
+/// alike on bunny-sub2.
+const LANES_FOR_A_TRY: u32 = 2;
+
 /// The cell and weights of each lane of `block` in `lanes` into `found`: first tried in each of
 /// the `recent` cells (bit for bit the weights [`Partition::locate`] gives a point strictly
-/// inside), the rest by walks. Cells that took a lane move to the front of `recent`, which keeps
-/// at most `capacity` of them.
+/// inside), the rest by walks. After each walk, the cell it found is tried on the lanes still
+/// pending: a block whose vertices lie in several cells (subdivision meshes list theirs out of
+/// spatial order) then walks about once per cell instead of once per vertex. Cells that took a
+/// lane move to the front of `recent`, which keeps at most `capacity` of them.
 fn locate_block(
     partition: &Partition,
     block: &[DVec3],
@@ -523,24 +530,14 @@ fn locate_block(
     let mut pending = lanes_to_find;
     let mut tried = 0;
     while pending != 0 && tried < recent.len().min(BLOCK_TRIES) {
-        let cell = recent[tried];
-        let w = partition.barycentric_block(cell, &points);
-        let before = pending;
-        for l in lanes(pending) {
-            if w.iter().all(|row| row[l] >= 0.0) {
-                found.cells[l] = cell;
-                for (to, from) in found.weights.iter_mut().zip(&w) {
-                    to[l] = from[l];
-                }
-                pending &= !(1 << l);
-            }
-        }
-        if pending != before {
+        if take_lanes_inside(partition, recent[tried], &points, &mut pending, found) {
             recent[..=tried].rotate_right(1);
         }
         tried += 1;
     }
-    for l in lanes(pending) {
+    while pending != 0 {
+        let l = pending.trailing_zeros() as usize;
+        pending &= !(1 << l);
         let location = partition.locate(block[l], recent[0]);
         found.cells[l] = location.cell;
         for (to, w) in found.weights.iter_mut().zip(location.weights) {
@@ -553,7 +550,33 @@ fn locate_block(
                 recent.truncate(capacity);
             }
         }
+        if pending.count_ones() >= LANES_FOR_A_TRY {
+            take_lanes_inside(partition, location.cell, &points, &mut pending, found);
+        }
     }
+}
+
+/// Tries `cell` on all lanes of `pending` at once and moves those inside it into `found`;
+/// returns whether there were any.
+fn take_lanes_inside(
+    partition: &Partition,
+    cell: u32,
+    points: &BlockPoints,
+    pending: &mut u32,
+    found: &mut BlockLocation,
+) -> bool {
+    let w = partition.barycentric_block(cell, points);
+    let before = *pending;
+    for l in lanes(before) {
+        if w.iter().all(|row| row[l] >= 0.0) {
+            found.cells[l] = cell;
+            for (to, from) in found.weights.iter_mut().zip(&w) {
+                to[l] = from[l];
+            }
+            *pending &= !(1 << l);
+        }
+    }
+    *pending != before
 }
 
 /// Stores `found` into the lanes `stale` of a block: its `cells` and its rows (hull rows, then
