@@ -14,6 +14,7 @@ pub mod error;
 pub mod handles;
 mod huge_pages;
 pub mod hull;
+mod incidence;
 pub mod io;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
@@ -26,6 +27,7 @@ pub mod partition;
 pub mod predicates;
 pub mod ray;
 pub mod tetrahedron;
+pub mod vertex_order;
 
 pub use coordinates::Coordinates;
 pub use deformer::{Change, ChangedVertices, Deformer, PointKind, Timings};

@@ -7,6 +7,7 @@
 //! one pass copies the results back into vertex order. A patch owns its vertices, so threads never
 //! share an accumulator; a triangle on a patch border is added by every patch owning a corner.
 
+use crate::incidence::Incidence;
 use glam::{Vec3, Vec3A};
 use multiversion::multiversion;
 use rayon::prelude::*;
@@ -193,44 +194,12 @@ fn normalise(sums: &[Vec3A], out: &mut [Vec3]) {
     }
 }
 
-/// Which triangles touch each vertex (compressed rows).
-struct Incidence {
-    offsets: Vec<u32>,
-    triangles: Vec<u32>,
-}
-
 impl Incidence {
-    fn new(triangles: &[[u32; 3]], vertex_count: usize) -> Self {
-        let mut offsets = vec![0u32; vertex_count + 1];
-        for &v in triangles.iter().flatten() {
-            offsets[v as usize + 1] += 1;
-        }
-        for i in 0..vertex_count {
-            offsets[i + 1] += offsets[i];
-        }
-        let mut fill = offsets.clone();
-        let mut incident = vec![0u32; offsets[vertex_count] as usize];
-        for (t, triangle) in triangles.iter().enumerate() {
-            for &v in triangle {
-                incident[fill[v as usize] as usize] = t as u32;
-                fill[v as usize] += 1;
-            }
-        }
-        Self {
-            offsets,
-            triangles: incident,
-        }
-    }
-
-    fn triangles_of(&self, v: u32) -> &[u32] {
-        &self.triangles[self.offsets[v as usize] as usize..self.offsets[v as usize + 1] as usize]
-    }
-
     /// Sends all vertices in runs of `PATCH_SIZE`, each grown breadth-first from a vertex left on
     /// the frontier of the run before (or the first vertex not yet placed).
     fn breadth_first_runs(&self, triangles: &[[u32; 3]], runs: &Sender<Vec<u32>>) {
         const PLACED: u32 = u32::MAX;
-        let vertex_count = self.offsets.len() - 1;
+        let vertex_count = self.vertex_count();
         // Per vertex: the last run that queued it, or PLACED.
         let mut state = vec![PLACED - 1; vertex_count];
         let mut queue = Vec::new();
