@@ -47,7 +47,7 @@ fn eq2(document: &Document) -> Vec<DVec3> {
 
 fn assert_shape_is_eq2(app: &EditorApp) {
     let expected = eq2(app.editor().document());
-    let shown = &app.editor().solver().shape().positions;
+    let shown = app.editor().solver().shape().positions_in_file_order();
     assert_eq!(shown.len(), expected.len());
     for (shown, expected) in shown.iter().zip(&expected) {
         assert!(
@@ -134,7 +134,12 @@ fn click_inserts_drag_deforms_delete_and_undo_redo_restore_exact_states() {
         "it stays under the cursor"
     );
     assert_shape_is_eq2(harness.state());
-    let shape = &harness.state().editor().solver().shape().positions;
+    let shape = harness
+        .state()
+        .editor()
+        .solver()
+        .shape()
+        .positions_in_file_order();
     let rest_shape = eq2(&inserted);
     let moved_vertices = shape
         .iter()

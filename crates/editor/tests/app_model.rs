@@ -56,8 +56,12 @@ fn check_invariants(editor: &Editor, full: bool) {
         .current(document)
         .expect("a settled editor has the deformer of its document");
     assert_eq!(deformer.points(), document.rest_points().as_slice());
-    assert_eq!(deformer.rest_vertices(), document.mesh.positions.as_slice());
-    let shape = &editor.solver().shape().positions;
+    let order = editor.solver().shape().vertex_order().unwrap();
+    assert_eq!(
+        order.restore(deformer.rest_vertices()),
+        document.mesh.positions
+    );
+    let shape = editor.solver().shape().positions_in_file_order();
     assert_eq!(shape.len(), document.mesh.vertex_count());
     if !full {
         return;
@@ -124,7 +128,7 @@ fn random_actions_keep_invariants_and_undo_is_exact() {
     let mut counts = [0usize; 9];
     for step in 0..2500 {
         let before = editor.document().clone();
-        let shape_before = editor.solver().shape().positions.clone();
+        let shape_before = editor.solver().shape().positions_in_file_order();
         let action = rng.usize(0..100);
         match action {
             0..=19 => {
@@ -135,7 +139,7 @@ fn random_actions_keep_invariants_and_undo_is_exact() {
                 if editor.document().points.len() == before.points.len() + 1 {
                     let (lo, hi) = before.mesh.bounds().unwrap();
                     let tolerance = 1e-4 * lo.distance(hi);
-                    let after = &editor.solver().shape().positions;
+                    let after = editor.solver().shape().positions_in_file_order();
                     if after.len() == shape_before.len() {
                         for (a, b) in after.iter().zip(&shape_before) {
                             assert!(a.distance(*b) as f64 <= tolerance, "step {step}: jump");
@@ -274,13 +278,19 @@ fn inserting_while_deformed_bakes_the_pose_and_undo_restores_it() {
     editor.end_gesture();
     editor.poll();
     let posed = editor.document().clone();
-    let shape = editor.solver().shape().positions.clone();
+    let shape = editor.solver().shape().positions_in_file_order();
     let (lo, hi) = rest.mesh.bounds().unwrap();
     editor.insert_point(0.5 * (lo + hi));
     let baked = editor.document();
     assert!(!baked.is_deformed(), "the pose became the rest pose");
     assert_eq!(baked.points[7].rest, posed.points[7].deformed);
-    for (a, b) in editor.solver().shape().positions.iter().zip(&shape) {
+    for (a, b) in editor
+        .solver()
+        .shape()
+        .positions_in_file_order()
+        .iter()
+        .zip(&shape)
+    {
         assert!(a.distance(*b) < 1e-5, "no jump: {a} vs {b}");
     }
     editor.undo();

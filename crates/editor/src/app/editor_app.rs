@@ -269,12 +269,11 @@ impl EditorApp {
             .editor
             .selection()
             .ok_or_else(|| anyhow::anyhow!("select a control point first"))?;
-        let deformer = self
+        let column = self
             .editor
             .solver()
-            .current(self.editor.document())
+            .column_in_file_order(self.editor.document(), point)
             .ok_or_else(|| anyhow::anyhow!("the coordinates are still being computed"))?;
-        let column = deformer.coordinates().column(point);
         let max = column.iter().copied().fold(0.0_f64, f64::max);
         let scale = if max > 0.0 { 1.0 / max } else { 1.0 };
         let colors: Vec<[u8; 3]> = column

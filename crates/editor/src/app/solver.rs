@@ -7,12 +7,17 @@
 //! frame); anything else (a hull change, a deletion, a bake, an undo) goes to a worker thread.
 //! A result is used only while it still matches the document; one that arrives for a state
 //! that has changed meanwhile is never shown, only reused as the starting point of the next job.
+//!
+//! The deformer, the hierarchy and the shape on screen number the vertices breadth-first
+//! ([`VertexOrder`]), not as the file does: every per-frame pass then reads neighbours from
+//! nearby memory. What leaves the solver for the document or a file is in file order.
 
 use std::sync::Arc;
 
 use cagefree_core::bvh::Bvh;
 use cagefree_core::normals::VertexNormals;
 use cagefree_core::ray::Ray;
+use cagefree_core::vertex_order::VertexOrder;
 use cagefree_core::{CageError, Deformer, Mesh};
 use glam::{DVec3, Vec3};
 
@@ -22,8 +27,13 @@ use super::document::Document;
 /// A deformer for one rest state, with the ray-casting hierarchy over its mesh.
 #[derive(Debug)]
 pub struct Solved {
+    /// The document's mesh, in file order.
     pub mesh: Arc<Mesh>,
     pub rest: Vec<DVec3>,
+    /// How `local` numbers the vertices of `mesh`.
+    pub order: Arc<VertexOrder>,
+    /// `mesh` in `order`: what the deformer and the hierarchy are built on.
+    pub local: Arc<Mesh>,
     pub deformer: Deformer,
     pub bvh: Bvh,
 }
@@ -41,11 +51,15 @@ impl Solved {
 
     /// Builds everything from scratch.
     pub fn build(mesh: Arc<Mesh>, rest: Vec<DVec3>) -> Result<Self, CageError> {
-        let deformer = Deformer::new(&mesh.positions, &rest)?;
-        let bvh = Bvh::build(&mesh.positions, &mesh.triangles);
+        let order = VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count());
+        let local = order.mesh(&mesh);
+        let deformer = Deformer::new(&local.positions, &rest)?;
+        let bvh = Bvh::build(&local.positions, &local.triangles);
         Ok(Self {
             mesh,
             rest,
+            order: Arc::new(order),
+            local: Arc::new(local),
             deformer,
             bvh,
         })
@@ -65,13 +79,17 @@ fn solve(base: Option<Solved>, mesh: Arc<Mesh>, rest: Vec<DVec3>) -> Result<Solv
         if base.mesh.triangles != mesh.triangles {
             return Solved::build(mesh, rest).map_err(|e| (e, Some(Box::new(base))));
         }
-        // A bake: same triangles, new rest positions. The hierarchy only needs new boxes.
-        return match Deformer::new(&mesh.positions, &rest) {
+        // A bake: same triangles, new rest positions. The order still fits, and the hierarchy
+        // only needs new boxes.
+        let local = base.order.mesh(&mesh);
+        return match Deformer::new(&local.positions, &rest) {
             Ok(deformer) => {
-                base.bvh.refit(&mesh.positions, &mesh.triangles);
+                base.bvh.refit(&local.positions, &local.triangles);
                 Ok(Solved {
                     mesh,
                     rest,
+                    order: base.order,
+                    local: Arc::new(local),
                     deformer,
                     bvh: base.bvh,
                 })
@@ -84,7 +102,7 @@ fn solve(base: Option<Solved>, mesh: Arc<Mesh>, rest: Vec<DVec3>) -> Result<Solv
     } else if let Some(index) = removed_index(&base.rest, &rest) {
         base.deformer.remove_point(index)
     } else {
-        Deformer::new(&mesh.positions, &rest).map(|deformer| {
+        Deformer::new(&base.local.positions, &rest).map(|deformer| {
             base.deformer = deformer;
             cagefree_core::Change {
                 hull_changed: true,
@@ -124,7 +142,7 @@ struct PoseKey {
 }
 
 /// The deformed mesh as drawn: f32 positions and normals, with counters the viewport compares
-/// to know what to upload.
+/// to know what to upload. Vertices are in the solver's order (see the module documentation).
 #[derive(Debug, Default)]
 pub struct Shape {
     pub positions: Vec<Vec3>,
@@ -136,7 +154,23 @@ pub struct Shape {
     pub vertices_revision: u64,
     /// The rest mesh the topology was taken from.
     mesh: Option<Arc<Mesh>>,
+    order: Option<Arc<VertexOrder>>,
     vertex_normals: VertexNormals,
+}
+
+impl Shape {
+    /// How the shape numbers the vertices of the rest mesh (`None` before the first shape).
+    pub fn vertex_order(&self) -> Option<&VertexOrder> {
+        self.order.as_deref()
+    }
+
+    /// The positions drawn, in the file's vertex order.
+    pub fn positions_in_file_order(&self) -> Vec<Vec3> {
+        match &self.order {
+            Some(order) => order.restore(&self.positions),
+            None => self.positions.clone(),
+        }
+    }
 }
 
 #[derive(Debug)]
@@ -328,17 +362,18 @@ impl Solver {
             .as_ref()
             .is_some_and(|mesh| Arc::ptr_eq(mesh, &solved.mesh))
         {
-            let vertex_count = solved.mesh.vertex_count();
-            if shape.triangles.as_slice() != solved.mesh.triangles.as_slice()
+            let vertex_count = solved.local.vertex_count();
+            if shape.triangles.as_slice() != solved.local.triangles.as_slice()
                 || shape.positions.len() != vertex_count
             {
-                shape.triangles = Arc::new(solved.mesh.triangles.clone());
-                shape.vertex_normals = VertexNormals::new(&solved.mesh.triangles, vertex_count);
+                shape.triangles = Arc::new(solved.local.triangles.clone());
+                shape.vertex_normals = VertexNormals::new(&solved.local.triangles, vertex_count);
                 shape.positions = vec![Vec3::ZERO; vertex_count];
                 shape.normals = vec![Vec3::Z; vertex_count];
                 shape.topology_revision += 1;
             }
             shape.mesh = Some(Arc::clone(&solved.mesh));
+            shape.order = Some(Arc::clone(&solved.order));
         }
         // The points match the deformer (checked by `current`), so this cannot fail.
         if solved
@@ -355,11 +390,25 @@ impl Solver {
         self.last_pose_ms = start.elapsed().as_secs_f64() * 1e3;
     }
 
-    /// Eq. 2 in full precision for the document's pose: the mesh a bake or an export gets.
+    /// Eq. 2 in full precision for the document's pose, in file order: the mesh a bake or an
+    /// export gets.
     pub fn deformed_vertices(&self, document: &Document) -> Option<Vec<DVec3>> {
-        self.current(document)?
+        let solved = self.solved.as_ref().filter(|s| s.matches(document))?;
+        let deformed = solved
+            .deformer
             .deform(&document.deformed_points(), document.mode)
-            .ok()
+            .ok()?;
+        Some(solved.order.restore(&deformed))
+    }
+
+    /// Each vertex's coordinate for control point `point`, in file order (for exports).
+    pub fn column_in_file_order(&self, document: &Document, point: usize) -> Option<Vec<f64>> {
+        let solved = self.solved.as_ref().filter(|s| s.matches(document))?;
+        (point < solved.rest.len()).then(|| {
+            solved
+                .order
+                .restore(&solved.deformer.coordinates().column(point))
+        })
     }
 
     /// Every hit of `ray` with the shape on screen, nearest first. Refits the hierarchy to the
@@ -374,12 +423,12 @@ impl Solver {
                 .extend(self.shape.positions.iter().map(|p| p.as_dvec3()));
             solved
                 .bvh
-                .refit(&self.picking_positions, &solved.mesh.triangles);
+                .refit(&self.picking_positions, &solved.local.triangles);
             self.picking_revision = Some(self.shape.vertices_revision);
         }
         solved
             .bvh
-            .hits(&self.picking_positions, &solved.mesh.triangles, ray)
+            .hits(&self.picking_positions, &solved.local.triangles, ray)
     }
 }
 

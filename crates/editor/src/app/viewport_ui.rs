@@ -136,6 +136,7 @@ impl Viewport {
             if key.point >= deformer.points().len() {
                 return None;
             }
+            // In the deformer's vertex order, which is the shape's.
             let values: Vec<f32> = deformer
                 .coordinates()
                 .column(key.point)
