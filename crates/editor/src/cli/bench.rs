@@ -1,12 +1,14 @@
 //! `cagefree bench`: Table 1 of the paper reproduced, plus the per-frame costs of the editor.
 //!
 //! Every mesh gets the same seeded layout (8 points around its bounding box, 6 interior); each
-//! figure is the median of several runs.
+//! figure is the median of several runs. The mesh is first renumbered as the editor does
+//! ([`VertexOrder`]), so the per-frame figures are the editor's.
 
 use crate::default_model::{TEAPOT_NAME, teapot};
 use cagefree_core::io::read_mesh;
 use cagefree_core::layout::benchmark_points;
 use cagefree_core::normals::VertexNormals;
+use cagefree_core::vertex_order::VertexOrder;
 use cagefree_core::{Deformer, HandleMode, Mesh};
 use glam::{DVec3, Vec3};
 use serde::Serialize;
@@ -62,6 +64,7 @@ fn time_ms(f: impl FnOnce()) -> f64 {
 }
 
 pub fn measure(model: String, mesh: &Mesh, runs: u32) -> anyhow::Result<BenchRow> {
+    let mesh = &VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count()).mesh(mesh);
     let (lo, hi) = mesh
         .bounds()
         .ok_or_else(|| anyhow::anyhow!("{model}: the mesh has no vertices"))?;
