@@ -6,16 +6,18 @@
 //! patch copies its positions into a small buffer, adds its face normals there and normalises, and
 //! one pass copies the results back into vertex order. A patch owns its vertices, so threads never
 //! share an accumulator; a triangle on a patch border is added by every patch owning a corner.
+//! A mesh numbered by [`VertexOrder`](crate::vertex_order::VertexOrder) has these patches as runs
+//! of consecutive vertices: each patch then writes its normals in place, with no copy back.
 
 use crate::incidence::Incidence;
 use glam::{Vec3, Vec3A};
 use multiversion::multiversion;
 use rayon::prelude::*;
-use std::sync::mpsc::{self, Receiver, Sender};
+use std::sync::mpsc::{self, Receiver};
 
 /// Vertices owned by each patch: with its halo, a patch's buffers stay in L2, and the halo (which
 /// costs extra copies and triangles) is under a tenth of the vertices on bunny-sub2.
-const PATCH_SIZE: usize = 4096;
+pub(crate) const PATCH_SIZE: usize = 4096;
 
 /// The patches of one mesh, built once and reused every frame.
 #[derive(Clone, Debug, Default)]
@@ -26,7 +28,9 @@ pub struct VertexNormals {
     /// Per patch: every triangle touching a vertex it owns, as indices into its vertex list.
     patch_triangles: Vec<[u32; 3]>,
     patch_triangle_starts: Vec<usize>,
-    /// Where each vertex's normal is in `patch_normals`.
+    vertex_count: usize,
+    /// Where each vertex's normal is in `patch_normals`; both empty where every patch owns the
+    /// run of vertices it writes (then a vertex's slot is the vertex itself).
     slot_of_vertex: Vec<u32>,
     /// Normals in patch order, `PATCH_SIZE` per patch.
     patch_normals: Vec<Vec3>,
@@ -41,7 +45,9 @@ impl VertexNormals {
         // sender, so the channel closes when it returns.
         let (runs, received) = mpsc::channel();
         let ((), patches) = rayon::join(
-            move || incidence.breadth_first_runs(triangles, &runs),
+            move || {
+                incidence.breadth_first_runs(triangles, PATCH_SIZE, |run| runs.send(run).is_ok());
+            },
             move || Self::from_runs(&received, triangles, incidence, vertex_count),
         );
         patches
@@ -50,21 +56,26 @@ impl VertexNormals {
     /// Unit normals of `positions` into `normals` (one per vertex); a vertex on no (or only
     /// degenerate) triangles gets +Z.
     pub fn compute(&mut self, positions: &[Vec3], normals: &mut [Vec3]) {
-        assert_eq!(
-            normals.len(),
-            self.slot_of_vertex.len(),
-            "one normal per vertex"
-        );
+        assert_eq!(normals.len(), self.vertex_count, "one normal per vertex");
         let (vertices, vertex_starts) = (&self.patch_vertices, &self.patch_vertex_starts);
         let (triangles, triangle_starts) = (&self.patch_triangles, &self.patch_triangle_starts);
-        self.patch_normals
-            .par_chunks_mut(PATCH_SIZE)
-            .enumerate()
-            .for_each_init(Scratch::default, |scratch, (patch, out)| {
+        let in_place = self.slot_of_vertex.is_empty();
+        let out = if in_place {
+            &mut *normals
+        } else {
+            &mut self.patch_normals
+        };
+        out.par_chunks_mut(PATCH_SIZE).enumerate().for_each_init(
+            Scratch::default,
+            |scratch, (patch, out)| {
                 let ids = &vertices[vertex_starts[patch]..vertex_starts[patch + 1]];
                 let triangles = &triangles[triangle_starts[patch]..triangle_starts[patch + 1]];
                 scratch.normals(positions, ids, triangles, out);
-            });
+            },
+        );
+        if in_place {
+            return;
+        }
         let patch_normals = &self.patch_normals;
         normals
             .par_iter_mut()
@@ -88,6 +99,7 @@ impl VertexNormals {
             patch_vertex_starts: vec![0],
             patch_triangles: Vec::with_capacity(triangles.len() + triangles.len() / 8),
             patch_triangle_starts: vec![0],
+            vertex_count,
             slot_of_vertex: vec![0; vertex_count],
             patch_normals: vec![Vec3::Z; vertex_count],
         };
@@ -134,6 +146,13 @@ impl VertexNormals {
             patches
                 .patch_triangle_starts
                 .push(patches.patch_triangles.len());
+        }
+        let in_place = (0..)
+            .zip(&patches.slot_of_vertex)
+            .all(|(v, &slot)| v == slot);
+        if in_place {
+            patches.slot_of_vertex = Vec::new();
+            patches.patch_normals = Vec::new();
         }
         patches
     }
@@ -191,55 +210,6 @@ fn normalise(sums: &[Vec3A], out: &mut [Vec3]) {
         } else {
             Vec3::Z
         };
-    }
-}
-
-impl Incidence {
-    /// Sends all vertices in runs of `PATCH_SIZE`, each grown breadth-first from a vertex left on
-    /// the frontier of the run before (or the first vertex not yet placed).
-    fn breadth_first_runs(&self, triangles: &[[u32; 3]], runs: &Sender<Vec<u32>>) {
-        const PLACED: u32 = u32::MAX;
-        let vertex_count = self.vertex_count();
-        // Per vertex: the last run that queued it, or PLACED.
-        let mut state = vec![PLACED - 1; vertex_count];
-        let mut queue = Vec::new();
-        let (mut placed, mut next_unplaced, mut seed) = (0, 0, None);
-        for run in 0.. {
-            if placed == vertex_count {
-                break;
-            }
-            queue.clear();
-            queue.extend(seed);
-            let mut head = 0;
-            let mut owned = Vec::with_capacity(PATCH_SIZE);
-            while owned.len() < PATCH_SIZE && placed < vertex_count {
-                if head == queue.len() {
-                    while state[next_unplaced] == PLACED {
-                        next_unplaced += 1;
-                    }
-                    queue.push(next_unplaced as u32);
-                }
-                let v = queue[head];
-                head += 1;
-                state[v as usize] = PLACED;
-                placed += 1;
-                owned.push(v);
-                for &t in self.triangles_of(v) {
-                    for u in triangles[t as usize] {
-                        let s = &mut state[u as usize];
-                        if *s != run && *s != PLACED {
-                            *s = run;
-                            queue.push(u);
-                        }
-                    }
-                }
-            }
-            // Queued in this run but not placed: next to the run, so the next one grows from there.
-            seed = queue.get(head).copied();
-            if runs.send(owned).is_err() {
-                break;
-            }
-        }
     }
 }
 
@@ -306,10 +276,34 @@ mod tests {
     }
 
     #[test]
+    fn a_mesh_in_vertex_order_gets_its_normals_in_place_and_the_same() {
+        let mut rng = fastrand::Rng::with_seed(12);
+        let (positions, triangles, _) = shuffled_grid(&mut rng);
+        let order = crate::vertex_order::VertexOrder::breadth_first(&triangles, positions.len());
+        let local = order.mesh(&crate::Mesh {
+            positions: positions.iter().map(|p| p.as_dvec3()).collect(),
+            triangles: triangles.clone(),
+        });
+        let mut normals = VertexNormals::new(&local.triangles, positions.len());
+        assert!(normals.slot_of_vertex.is_empty(), "each patch is a run");
+        let local_positions = order.apply(&positions);
+        let mut out = vec![Vec3::ZERO; positions.len()];
+        normals.compute(&local_positions, &mut out);
+        let expected = scatter_normals(&local_positions, &local.triangles);
+        for (got, want) in out.iter().zip(&expected) {
+            assert!((*got - *want).abs().max_element() < 1e-5, "{got} != {want}");
+        }
+    }
+
+    #[test]
     fn patches_match_a_plain_scatter_frame_after_frame() {
         let mut rng = fastrand::Rng::with_seed(11);
         let (rest, triangles, isolated) = shuffled_grid(&mut rng);
         let mut normals = VertexNormals::new(&triangles, rest.len());
+        assert!(
+            !normals.slot_of_vertex.is_empty(),
+            "shuffled, patches are not runs"
+        );
         let mut out = vec![Vec3::ZERO; rest.len()];
         for frame in 0..3 {
             let twist = frame as f32 * 0.01;

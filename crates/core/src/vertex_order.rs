@@ -9,6 +9,7 @@
 
 use crate::incidence::Incidence;
 use crate::mesh::Mesh;
+use crate::normals::PATCH_SIZE;
 
 /// A renumbering of a mesh's vertices, with the way back to the file's numbering.
 #[derive(Clone, Debug, PartialEq)]
@@ -18,30 +19,18 @@ pub struct VertexOrder {
 }
 
 impl VertexOrder {
-    /// Breadth-first over the triangles, from vertex 0 and then from the first vertex not reached
-    /// yet, so every connected part is one run (a vertex on no triangle is a run of its own).
-    /// `triangles` must index below `vertex_count` (mesh readers validate this).
+    /// Compact runs of vertices, each grown breadth-first over the triangles from the frontier of
+    /// the run before, one after the other. The runs are the patches of
+    /// [`VertexNormals`](crate::normals::VertexNormals): on a mesh renumbered this way each patch
+    /// is a run of consecutive vertices, whose normals it writes in place. `triangles` must index
+    /// below `vertex_count` (mesh readers validate this).
     pub fn breadth_first(triangles: &[[u32; 3]], vertex_count: usize) -> Self {
         let incidence = Incidence::new(triangles, vertex_count);
-        let mut reached = vec![false; vertex_count];
         let mut file_index = Vec::with_capacity(vertex_count);
-        for seed in 0..vertex_count {
-            if std::mem::replace(&mut reached[seed], true) {
-                continue;
-            }
-            let mut head = file_index.len();
-            file_index.push(seed as u32);
-            while let Some(&v) = file_index.get(head) {
-                head += 1;
-                for &t in incidence.triangles_of(v) {
-                    for u in triangles[t as usize] {
-                        if !std::mem::replace(&mut reached[u as usize], true) {
-                            file_index.push(u);
-                        }
-                    }
-                }
-            }
-        }
+        incidence.breadth_first_runs(triangles, PATCH_SIZE, |run| {
+            file_index.extend(run);
+            true
+        });
         Self { file_index }
     }
 
@@ -151,8 +140,7 @@ mod tests {
         let mesh = shuffled_grid(200, 150, &mut rng);
         let order = VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count());
         let (before, after) = (mean_edge_span(&mesh), mean_edge_span(&order.mesh(&mesh)));
-        // Shuffled, corners are about a third of the vertex count apart; breadth-first, about a
-        // front's width (a few hundred on this grid).
+        // On this grid of 30,003 vertices: about 10,000 shuffled, about 140 in runs.
         assert!(after * 20.0 < before, "{before} -> {after}");
     }
 }
