@@ -101,7 +101,7 @@ impl VertexNormals {
             patch_triangle_starts: vec![0],
             vertex_count,
             slot_of_vertex: vec![0; vertex_count],
-            patch_normals: vec![Vec3::Z; vertex_count],
+            patch_normals: Vec::new(),
         };
         // The last patch that listed each vertex (and the vertex's index there) or took each
         // triangle.
@@ -152,7 +152,8 @@ impl VertexNormals {
             .all(|(v, &slot)| v == slot);
         if in_place {
             patches.slot_of_vertex = Vec::new();
-            patches.patch_normals = Vec::new();
+        } else {
+            patches.patch_normals = vec![Vec3::Z; vertex_count];
         }
         patches
     }

@@ -60,10 +60,8 @@ impl VertexOrder {
     /// `mesh` renumbered: its positions in this order, and its triangles (in their own order)
     /// on the new vertex indices.
     pub fn mesh(&self, mesh: &Mesh) -> Mesh {
-        let mut new_index = vec![0u32; self.vertex_count()];
-        for (new, &f) in self.file_index.iter().enumerate() {
-            new_index[f as usize] = new as u32;
-        }
+        let numbers: Vec<u32> = (0..self.vertex_count() as u32).collect();
+        let new_index = self.restore(&numbers);
         Mesh {
             positions: self.apply(&mesh.positions),
             triangles: mesh

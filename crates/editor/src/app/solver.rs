@@ -30,10 +30,10 @@ pub struct Solved {
     /// The document's mesh, in file order.
     pub mesh: Arc<Mesh>,
     pub rest: Vec<DVec3>,
-    /// How `local` numbers the vertices of `mesh`.
+    /// How the deformer, the hierarchy and `triangles` number the vertices of `mesh`.
     pub order: Arc<VertexOrder>,
-    /// `mesh` in `order`: what the deformer and the hierarchy are built on.
-    pub local: Arc<Mesh>,
+    /// The triangles of `mesh` on the vertex numbers of `order` (shared with the shape).
+    pub triangles: Arc<Vec<[u32; 3]>>,
     pub deformer: Deformer,
     pub bvh: Bvh,
 }
@@ -59,7 +59,7 @@ impl Solved {
             mesh,
             rest,
             order: Arc::new(order),
-            local: Arc::new(local),
+            triangles: Arc::new(local.triangles),
             deformer,
             bvh,
         })
@@ -79,17 +79,17 @@ fn solve(base: Option<Solved>, mesh: Arc<Mesh>, rest: Vec<DVec3>) -> Result<Solv
         if base.mesh.triangles != mesh.triangles {
             return Solved::build(mesh, rest).map_err(|e| (e, Some(Box::new(base))));
         }
-        // A bake: same triangles, new rest positions. The order still fits, and the hierarchy
-        // only needs new boxes.
-        let local = base.order.mesh(&mesh);
-        return match Deformer::new(&local.positions, &rest) {
+        // A bake: same triangles, new rest positions. The order and its triangles still fit,
+        // and the hierarchy only needs new boxes.
+        let positions = base.order.apply(&mesh.positions);
+        return match Deformer::new(&positions, &rest) {
             Ok(deformer) => {
-                base.bvh.refit(&local.positions, &local.triangles);
+                base.bvh.refit(&positions, &base.triangles);
                 Ok(Solved {
                     mesh,
                     rest,
                     order: base.order,
-                    local: Arc::new(local),
+                    triangles: base.triangles,
                     deformer,
                     bvh: base.bvh,
                 })
@@ -102,7 +102,7 @@ fn solve(base: Option<Solved>, mesh: Arc<Mesh>, rest: Vec<DVec3>) -> Result<Solv
     } else if let Some(index) = removed_index(&base.rest, &rest) {
         base.deformer.remove_point(index)
     } else {
-        Deformer::new(&base.local.positions, &rest).map(|deformer| {
+        Deformer::new(base.deformer.rest_vertices(), &rest).map(|deformer| {
             base.deformer = deformer;
             cagefree_core::Change {
                 hull_changed: true,
@@ -212,10 +212,11 @@ pub struct Solver {
 impl Solver {
     /// The deformer, if it is the one for `document`.
     pub fn current(&self, document: &Document) -> Option<&Deformer> {
-        self.solved
-            .as_ref()
-            .filter(|s| s.matches(document))
-            .map(|s| &s.deformer)
+        self.solved_for(document).map(|s| &s.deformer)
+    }
+
+    fn solved_for(&self, document: &Document) -> Option<&Solved> {
+        self.solved.as_ref().filter(|s| s.matches(document))
     }
 
     /// Changes whenever a different deformer is installed, e.g. to refresh a heatmap.
@@ -362,12 +363,10 @@ impl Solver {
             .as_ref()
             .is_some_and(|mesh| Arc::ptr_eq(mesh, &solved.mesh))
         {
-            let vertex_count = solved.local.vertex_count();
-            if shape.triangles.as_slice() != solved.local.triangles.as_slice()
-                || shape.positions.len() != vertex_count
-            {
-                shape.triangles = Arc::new(solved.local.triangles.clone());
-                shape.vertex_normals = VertexNormals::new(&solved.local.triangles, vertex_count);
+            let vertex_count = solved.mesh.vertex_count();
+            if shape.triangles != solved.triangles || shape.positions.len() != vertex_count {
+                shape.triangles = Arc::clone(&solved.triangles);
+                shape.vertex_normals = VertexNormals::new(&solved.triangles, vertex_count);
                 shape.positions = vec![Vec3::ZERO; vertex_count];
                 shape.normals = vec![Vec3::Z; vertex_count];
                 shape.topology_revision += 1;
@@ -393,7 +392,7 @@ impl Solver {
     /// Eq. 2 in full precision for the document's pose, in file order: the mesh a bake or an
     /// export gets.
     pub fn deformed_vertices(&self, document: &Document) -> Option<Vec<DVec3>> {
-        let solved = self.solved.as_ref().filter(|s| s.matches(document))?;
+        let solved = self.solved_for(document)?;
         let deformed = solved
             .deformer
             .deform(&document.deformed_points(), document.mode)
@@ -403,7 +402,7 @@ impl Solver {
 
     /// Each vertex's coordinate for control point `point`, in file order (for exports).
     pub fn column_in_file_order(&self, document: &Document, point: usize) -> Option<Vec<f64>> {
-        let solved = self.solved.as_ref().filter(|s| s.matches(document))?;
+        let solved = self.solved_for(document)?;
         (point < solved.rest.len()).then(|| {
             solved
                 .order
@@ -421,14 +420,12 @@ impl Solver {
             self.picking_positions.clear();
             self.picking_positions
                 .extend(self.shape.positions.iter().map(|p| p.as_dvec3()));
-            solved
-                .bvh
-                .refit(&self.picking_positions, &solved.local.triangles);
+            solved.bvh.refit(&self.picking_positions, &solved.triangles);
             self.picking_revision = Some(self.shape.vertices_revision);
         }
         solved
             .bvh
-            .hits(&self.picking_positions, &solved.local.triangles, ray)
+            .hits(&self.picking_positions, &solved.triangles, ray)
     }
 }
 
