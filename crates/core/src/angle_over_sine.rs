@@ -36,22 +36,43 @@ const G: [f64; 20] = [
     -0.00018101529276480014,
 ];
 
+/// The same for `f32` lanes: a fit of degree 9, within 1.2e-8 relatively, so that the rounding
+/// of an `f32` evaluation (a few ulp) dominates; degree 19 would double the cost for nothing.
+const G_SINGLE: [f64; 10] = [
+    1.570796251296997,
+    -0.9999963045120239,
+    0.7852702736854553,
+    -0.6649302840232849,
+    0.5767775774002075,
+    -0.48164376616477966,
+    0.3501061201095581,
+    -0.19377920031547546,
+    0.06875595450401306,
+    -0.011356712318956852,
+];
+
 /// `θ / sin θ` from `cosine = cos θ` and `sine_squared = sin² θ`; 1 at `θ = 0`. Not finite at
 /// `θ = π`, where the point is on an edge, a case callers leave to the scalar path.
 #[inline(always)]
 pub fn angle_over_sine<V: Lanes>(cosine: V, sine_squared: V) -> V {
+    let g: &[f64] = if V::EPSILON > 1e-10 { &G_SINGLE } else { &G };
     let x = cosine.abs();
     let z = x * x;
     // g(x) = E(x²) + x O(x²): two independent chains of Horner's scheme, half as long as one.
-    let (mut even, mut odd) = (V::splat(G[18]), V::splat(G[19]));
-    for k in (0..9).rev() {
-        even = even.mul_add(z, V::splat(G[2 * k]));
-        odd = odd.mul_add(z, V::splat(G[2 * k + 1]));
-    }
+    let even = horner(g.iter().step_by(2), z);
+    let odd = horner(g.iter().skip(1).step_by(2), z);
     let g = odd.mul_add(x, even);
     // Not finite where the sine is 0, a lane only an obtuse angle would select.
     let obtuse = V::splat(PI).mul_add(sine_squared.inverse_sqrt(), -g);
     V::select(cosine.lt(V::splat(0.0)), obtuse, g)
+}
+
+/// `Σ cₖ zᵏ` for the coefficients `cₖ`, lowest degree first.
+#[inline(always)]
+fn horner<'a, V: Lanes>(coefficients: impl DoubleEndedIterator<Item = &'a f64>, z: V) -> V {
+    let mut highest_first = coefficients.rev();
+    let last = V::splat(highest_first.next().copied().unwrap_or(0.0));
+    highest_first.fold(last, |sum, &c| sum.mul_add(z, V::splat(c)))
 }
 
 #[cfg(test)]
@@ -60,9 +81,9 @@ mod tests {
     use crate::lanes::check_each_register_type;
 
     fn angle_over_sine_scalar<V: Lanes>(cosine: f64, sine_squared: f64) -> f64 {
-        let mut out = [0.0; 8];
+        let mut out = [V::Element::default(); 16];
         angle_over_sine(V::splat(cosine), V::splat(sine_squared)).store(&mut out);
-        out[0]
+        out[0].into()
     }
 
     fn matches_the_standard_library<V: Lanes>() {
@@ -84,14 +105,17 @@ mod tests {
             let error = (angle_over_sine_scalar::<V>(cosine, sine * sine) - expected).abs();
             worst = worst.max(error / expected);
         }
-        assert!(worst < 8.0 * f64::EPSILON, "relative error {worst}");
+        assert!(worst < 8.0 * V::EPSILON, "relative error {worst}");
         assert_eq!(angle_over_sine_scalar::<V>(1.0, 0.0), 1.0);
         let right = angle_over_sine_scalar::<V>(0.0, 1.0);
-        assert!((right - PI / 2.0).abs() < 2.0 * f64::EPSILON, "{right}");
+        assert!((right - PI / 2.0).abs() < 2.0 * V::EPSILON, "{right}");
         let near_pi = PI - 1e-6;
         let (sine, cosine) = near_pi.sin_cos();
         let got = angle_over_sine_scalar::<V>(cosine, sine * sine);
-        assert!((got / (near_pi / sine) - 1.0).abs() < 1e-9, "{got}");
+        assert!(
+            (got / (near_pi / sine) - 1.0).abs() < 8.0 * V::EPSILON,
+            "{got}"
+        );
     }
 
     #[test]

@@ -10,13 +10,14 @@
 //! linear precision (the weights can be negative out there).
 //!
 //! What is stored is what eq. 2 reads every frame: the weights in `f32`, the cell of each vertex.
-//! The `f64` weights (files, analysis, tests) are recomputed on demand by the same kernels, so
-//! they are bit for bit those of the build; storing them tripled the memory written by a build,
-//! which on big meshes cost more time than computing them.
+//! The hull part is computed in `f32` where the CPU can ([`HullMvc::weights_block_f32`], within
+//! 2.5e-7 of the `f64` weights). The `f64` weights (files, analysis, tests) are recomputed on
+//! demand by the `f64` kernels: storing them tripled the memory written by a build, which on big
+//! meshes cost more time than computing them.
 
 use crate::huge_pages::{filled_chunks, filled_vec};
 use crate::mvc::HullMvc;
-use crate::mvc_batch::{BLOCK, BatchScratch, BlockPoints, BlockRow};
+use crate::mvc_batch::{BLOCK, BatchScratch, BlockPoints, BlockRow, lanes};
 use crate::partition::Partition;
 use glam::{DVec3, Vec3};
 use multiversion::multiversion;
@@ -89,18 +90,18 @@ impl Coordinates {
             CHUNK / BLOCK * (h + 4),
             BlockRow::splat(0.0),
             chunks,
-            || (BatchScratch::default(), vec![BlockRow::splat(0.0); h]),
-            |(scratch, rows), render_weights, ((cells, outside), xs)| {
+            BatchScratch::default,
+            |scratch, render_weights, ((cells, outside), xs)| {
                 let blocks = render_weights
                     .chunks_mut(h + 4)
                     .zip(outside.chunks_mut(BLOCK))
                     .zip(xs.chunks(BLOCK));
                 for ((render, outside), xs) in blocks {
-                    let bits = hull.weights_block(&block_points(xs), xs.len(), scratch, rows);
+                    let points = block_points(xs);
+                    let bits = hull.weights_block_f32(&points, xs.len(), scratch, &mut render[..h]);
                     for (l, o) in outside.iter_mut().enumerate() {
                         *o = bits >> l & 1 == 1;
                     }
-                    round_rows(rows, render);
                 }
                 let mut chunk = ChunkMut {
                     cells,
@@ -489,17 +490,6 @@ impl ChunkMut<'_> {
     }
 }
 
-/// The lanes whose bit is set, ascending.
-fn lanes(mut bits: u32) -> impl Iterator<Item = usize> {
-    std::iter::from_fn(move || {
-        (bits != 0).then(|| {
-            let l = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            l
-        })
-    })
-}
-
 /// The cells found for one block and the barycentric weights in them, lane by lane
 /// ([`NO_CELL`] and 0 where none was looked for).
 struct BlockLocation {
@@ -606,16 +596,6 @@ fn store_block(stale: u32, found: &BlockLocation, cells: &mut [u32], rows: &mut 
             for (w, f) in row.iter_mut().zip(factor) {
                 *w *= f;
             }
-        }
-    }
-}
-
-/// `f64` weights rounded into the `f32` rows eq. 2 reads.
-#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn round_rows(rows: &[BlockRow<f64>], out: &mut [BlockRow<f32>]) {
-    for (out, row) in out.iter_mut().zip(rows) {
-        for (o, &w) in out.iter_mut().zip(row.iter()) {
-            *o = w as f32;
         }
     }
 }

@@ -1,6 +1,6 @@
-//! `f64` SIMD registers for the coordinate kernel: one trait, implemented for AVX-512 (8 lanes),
-//! AVX2 with FMA (4 lanes) and [`Pair`]s of either, so the kernel is written once and compiled
-//! for each.
+//! SIMD registers for the coordinate kernel: one trait, implemented in `f64` for AVX-512 (8
+//! lanes) and AVX2 with FMA (4 lanes), in `f32` for AVX-512 (16 lanes), and for [`Pair`]s of any
+//! of them, so the kernel is written once and compiled for each.
 //!
 //! The kernel used to be written over plain `[f64; 16]` arrays left to LLVM's vectoriser, which
 //! turned parts of it into gathers, scatters and stack traffic; explicit registers keep every
@@ -9,16 +9,20 @@
 //! steps on the multiply-add units instead.
 //!
 //! A value of these types may only exist inside a function compiled with its target features,
-//! entered after checking them at run time ([`Avx512::is_available`], [`Avx2::is_available`]):
+//! entered after checking them at run time ([`Avx512::is_available`], which covers
+//! [`Avx512Single`] too, and [`Avx2::is_available`]):
 //! that is what makes the `unsafe` intrinsic calls below sound.
 
 use std::arch::x86_64::*;
 use std::ops::{Add, BitAnd, BitOr, BitXor, Mul, Neg, Not, Sub};
 
-/// Element-wise `f64` arithmetic on one register.
+/// Element-wise arithmetic on one register of `f64` or `f32` lanes. Constants come in as `f64`
+/// and are rounded to the lane type.
 pub trait Lanes:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
 {
+    /// What one lane holds in memory.
+    type Element: Copy + Default + Into<f64>;
     /// Per lane all bits set (true) or clear (false).
     type Mask: Copy
         + BitAnd<Output = Self::Mask>
@@ -27,12 +31,18 @@ pub trait Lanes:
         + Not<Output = Self::Mask>;
 
     const COUNT: usize;
+    /// The lane type's machine epsilon, which sets how accurate the kernel's approximations
+    /// need to be.
+    const EPSILON: f64;
 
     fn splat(value: f64) -> Self;
     /// The first [`Lanes::COUNT`] values of `values`.
-    fn load(values: &[f64]) -> Self;
+    fn load(values: &[Self::Element]) -> Self;
     /// Into the first [`Lanes::COUNT`] values of `values`.
-    fn store(self, values: &mut [f64]);
+    fn store(self, values: &mut [Self::Element]);
+    /// `minuend − subtrahends[l]` per lane, subtracted in `f64` and then rounded: the small
+    /// difference of two large coordinates keeps the precision of the lane type.
+    fn difference(minuend: f64, subtrahends: &[f64]) -> Self;
     /// `self * b + c`, rounded once.
     fn mul_add(self, b: Self, c: Self) -> Self;
     fn divide(self, by: Self) -> Self;
@@ -64,6 +74,15 @@ pub struct Avx512(__m512d);
 /// The 8 lane flags of an AVX-512 comparison.
 #[derive(Clone, Copy, Debug)]
 pub struct Mask8(__mmask8);
+
+/// One AVX-512 register of 16 `f32` lanes: half the precision, twice the lanes per instruction
+/// and shorter approximations, for weights that are stored in `f32` anyway.
+#[derive(Clone, Copy, Debug)]
+pub struct Avx512Single(__m512);
+
+/// The 16 lane flags of an AVX-512 `f32` comparison.
+#[derive(Clone, Copy, Debug)]
+pub struct Mask16(__mmask16);
 
 /// One AVX2 register of 4 lanes.
 #[derive(Clone, Copy, Debug)]
@@ -102,6 +121,9 @@ macro_rules! binary {
 binary!(Avx512, Add, add, _mm512_add_pd);
 binary!(Avx512, Sub, sub, _mm512_sub_pd);
 binary!(Avx512, Mul, mul, _mm512_mul_pd);
+binary!(Avx512Single, Add, add, _mm512_add_ps);
+binary!(Avx512Single, Sub, sub, _mm512_sub_ps);
+binary!(Avx512Single, Mul, mul, _mm512_mul_ps);
 binary!(Avx2, Add, add, _mm256_add_pd);
 binary!(Avx2, Sub, sub, _mm256_sub_pd);
 binary!(Avx2, Mul, mul, _mm256_mul_pd);
@@ -117,6 +139,14 @@ impl Neg for Avx512 {
     }
 }
 
+impl Neg for Avx512Single {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        self.flip_sign(Mask16(0xffff))
+    }
+}
+
 impl Neg for Avx2 {
     type Output = Self;
     #[inline(always)]
@@ -126,37 +156,44 @@ impl Neg for Avx2 {
     }
 }
 
-impl BitAnd for Mask8 {
-    type Output = Self;
-    #[inline(always)]
-    fn bitand(self, other: Self) -> Self {
-        Self(self.0 & other.0)
-    }
-}
+/// The bitwise operators of an AVX-512 mask, one bit per lane.
+macro_rules! integer_mask {
+    ($ty:ident) => {
+        impl BitAnd for $ty {
+            type Output = Self;
+            #[inline(always)]
+            fn bitand(self, other: Self) -> Self {
+                Self(self.0 & other.0)
+            }
+        }
 
-impl BitOr for Mask8 {
-    type Output = Self;
-    #[inline(always)]
-    fn bitor(self, other: Self) -> Self {
-        Self(self.0 | other.0)
-    }
-}
+        impl BitOr for $ty {
+            type Output = Self;
+            #[inline(always)]
+            fn bitor(self, other: Self) -> Self {
+                Self(self.0 | other.0)
+            }
+        }
 
-impl BitXor for Mask8 {
-    type Output = Self;
-    #[inline(always)]
-    fn bitxor(self, other: Self) -> Self {
-        Self(self.0 ^ other.0)
-    }
-}
+        impl BitXor for $ty {
+            type Output = Self;
+            #[inline(always)]
+            fn bitxor(self, other: Self) -> Self {
+                Self(self.0 ^ other.0)
+            }
+        }
 
-impl Not for Mask8 {
-    type Output = Self;
-    #[inline(always)]
-    fn not(self) -> Self {
-        Self(!self.0)
-    }
+        impl Not for $ty {
+            type Output = Self;
+            #[inline(always)]
+            fn not(self) -> Self {
+                Self(!self.0)
+            }
+        }
+    };
 }
+integer_mask!(Mask8);
+integer_mask!(Mask16);
 
 impl Not for Mask4 {
     type Output = Self;
@@ -167,12 +204,14 @@ impl Not for Mask4 {
     }
 }
 
-// SAFETY (every `unsafe` block below): a value of `Avx512` or `Avx2` exists only inside
+// SAFETY (every `unsafe` block below): a value of `Avx512`, `Avx512Single` or `Avx2` exists only inside
 // functions compiled with, and entered after detecting, that type's features; loads and stores
 // index checked slices.
 impl Lanes for Avx512 {
+    type Element = f64;
     type Mask = Mask8;
     const COUNT: usize = 8;
+    const EPSILON: f64 = f64::EPSILON;
 
     #[inline(always)]
     fn splat(value: f64) -> Self {
@@ -189,6 +228,11 @@ impl Lanes for Avx512 {
     fn store(self, values: &mut [f64]) {
         let values = &mut values[..Self::COUNT];
         unsafe { _mm512_storeu_pd(values.as_mut_ptr(), self.0) }
+    }
+
+    #[inline(always)]
+    fn difference(minuend: f64, subtrahends: &[f64]) -> Self {
+        Self::splat(minuend) - Self::load(subtrahends)
     }
 
     #[inline(always)]
@@ -281,9 +325,125 @@ impl Lanes for Avx512 {
     }
 }
 
+impl Lanes for Avx512Single {
+    type Element = f32;
+    type Mask = Mask16;
+    const COUNT: usize = 16;
+    const EPSILON: f64 = f32::EPSILON as f64;
+
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        Self(unsafe { _mm512_set1_ps(value as f32) })
+    }
+
+    #[inline(always)]
+    fn load(values: &[f32]) -> Self {
+        let values = &values[..Self::COUNT];
+        Self(unsafe { _mm512_loadu_ps(values.as_ptr()) })
+    }
+
+    #[inline(always)]
+    fn store(self, values: &mut [f32]) {
+        let values = &mut values[..Self::COUNT];
+        unsafe { _mm512_storeu_ps(values.as_mut_ptr(), self.0) }
+    }
+
+    #[inline(always)]
+    fn difference(minuend: f64, subtrahends: &[f64]) -> Self {
+        let low = Avx512::difference(minuend, subtrahends);
+        let high = Avx512::difference(minuend, &subtrahends[Avx512::COUNT..]);
+        Self(unsafe {
+            let low = _mm512_castps256_ps512(_mm512_cvtpd_ps(low.0));
+            let high = _mm256_castps_pd(_mm512_cvtpd_ps(high.0));
+            _mm512_castpd_ps(_mm512_insertf64x4::<1>(_mm512_castps_pd(low), high))
+        })
+    }
+
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        Self(unsafe { _mm512_fmadd_ps(self.0, b.0, c.0) })
+    }
+
+    #[inline(always)]
+    fn divide(self, by: Self) -> Self {
+        Self(unsafe { _mm512_div_ps(self.0, by.0) })
+    }
+
+    /// The 14-bit estimate and one Newton step: 2⁻¹⁴ → 2⁻²⁷, below `f32`'s 2⁻²⁴.
+    #[inline(always)]
+    fn reciprocal(self) -> Self {
+        let y = Self(unsafe { _mm512_rcp14_ps(self.0) });
+        y.mul_add((-self).mul_add(y, Self::splat(1.0)), y)
+    }
+
+    /// The 14-bit estimate and one Newton step, as for [`Avx512Single::reciprocal`].
+    #[inline(always)]
+    fn inverse_sqrt(self) -> Self {
+        let y = Self(unsafe { _mm512_rsqrt14_ps(self.0) });
+        let e = (-(self * Self::splat(0.5) * y)).mul_add(y, Self::splat(0.5));
+        y.mul_add(e, y)
+    }
+
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Self(unsafe { _mm512_abs_ps(self.0) })
+    }
+
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        Self(unsafe { _mm512_min_ps(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        Self(unsafe { _mm512_max_ps(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn lt(self, other: Self) -> Mask16 {
+        Mask16(unsafe { _mm512_cmp_ps_mask::<_CMP_LT_OQ>(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn gt(self, other: Self) -> Mask16 {
+        Mask16(unsafe { _mm512_cmp_ps_mask::<_CMP_GT_OQ>(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn le(self, other: Self) -> Mask16 {
+        Mask16(unsafe { _mm512_cmp_ps_mask::<_CMP_LE_OQ>(self.0, other.0) })
+    }
+
+    #[inline(always)]
+    fn is_finite(self) -> Mask16 {
+        self.abs().lt(Self::splat(f64::INFINITY))
+    }
+
+    #[inline(always)]
+    fn select(mask: Mask16, yes: Self, no: Self) -> Self {
+        Self(unsafe { _mm512_mask_blend_ps(mask.0, no.0, yes.0) })
+    }
+
+    #[inline(always)]
+    fn flip_sign(self, mask: Mask16) -> Self {
+        Self(unsafe {
+            let bits = _mm512_castps_si512(self.0);
+            let sign = _mm512_set1_epi32(i32::MIN);
+            _mm512_castsi512_ps(_mm512_mask_xor_epi32(bits, mask.0, bits, sign))
+        })
+    }
+
+    #[inline(always)]
+    fn bits(mask: Mask16) -> u32 {
+        u32::from(mask.0)
+    }
+}
+
 impl Lanes for Avx2 {
+    type Element = f64;
     type Mask = Mask4;
     const COUNT: usize = 4;
+    const EPSILON: f64 = f64::EPSILON;
 
     #[inline(always)]
     fn splat(value: f64) -> Self {
@@ -300,6 +460,11 @@ impl Lanes for Avx2 {
     fn store(self, values: &mut [f64]) {
         let values = &mut values[..Self::COUNT];
         unsafe { _mm256_storeu_pd(values.as_mut_ptr(), self.0) }
+    }
+
+    #[inline(always)]
+    fn difference(minuend: f64, subtrahends: &[f64]) -> Self {
+        Self::splat(minuend) - Self::load(subtrahends)
     }
 
     #[inline(always)]
@@ -409,8 +574,10 @@ impl<M: Not<Output = M>> Not for Pair<M> {
 }
 
 impl<V: Lanes> Lanes for Pair<V> {
+    type Element = V::Element;
     type Mask = Pair<V::Mask>;
     const COUNT: usize = 2 * V::COUNT;
+    const EPSILON: f64 = V::EPSILON;
 
     #[inline(always)]
     fn splat(value: f64) -> Self {
@@ -418,14 +585,22 @@ impl<V: Lanes> Lanes for Pair<V> {
     }
 
     #[inline(always)]
-    fn load(values: &[f64]) -> Self {
+    fn load(values: &[V::Element]) -> Self {
         Self(V::load(values), V::load(&values[V::COUNT..]))
     }
 
     #[inline(always)]
-    fn store(self, values: &mut [f64]) {
+    fn store(self, values: &mut [V::Element]) {
         self.0.store(values);
         self.1.store(&mut values[V::COUNT..]);
+    }
+
+    #[inline(always)]
+    fn difference(minuend: f64, subtrahends: &[f64]) -> Self {
+        Self(
+            V::difference(minuend, subtrahends),
+            V::difference(minuend, &subtrahends[V::COUNT..]),
+        )
     }
 
     #[inline(always)]
@@ -507,6 +682,7 @@ macro_rules! check_each_register_type {
         }
         if $crate::lanes::Avx512::is_available() {
             $check::<$crate::lanes::Avx512>();
+            $check::<$crate::lanes::Avx512Single>();
         }
     };
 }
@@ -521,16 +697,17 @@ mod tests {
     /// where `signed`.
     fn within_two_ulps<V: Lanes>(estimate: fn(V) -> V, exact: fn(f64) -> f64, signed: bool) {
         let mut rng = fastrand::Rng::with_seed(3);
-        let mut out = [0.0; 8];
+        let mut out = [V::Element::default(); 16];
         for _ in 0..100_000 {
             let sign = if signed && rng.bool() { -1.0 } else { 1.0 };
-            let x = sign * (1.0 + rng.f64()) * 2f64.powi(rng.i32(-300..300));
+            let x = sign * (1.0 + rng.f64()) * 2f64.powi(rng.i32(-100..100));
+            V::splat(x).store(&mut out);
+            let x: f64 = out[0].into();
             estimate(V::splat(x)).store(&mut out);
-            let exact = exact(x);
+            let (got, exact): (f64, f64) = (out[0].into(), exact(x));
             assert!(
-                (out[0] - exact).abs() <= 2.0 * f64::EPSILON * exact.abs(),
-                "{x}: {} instead of {exact}",
-                out[0]
+                (got - exact).abs() <= 2.0 * V::EPSILON * exact.abs(),
+                "{x}: {got} instead of {exact}"
             );
         }
     }

@@ -50,6 +50,8 @@ pub struct HullMvc {
     pub(crate) opposite_edges: Vec<[(usize, f64); 3]>,
     /// Outward unit normal and plane offset (`n · x = offset`) of each triangle.
     pub(crate) planes: Vec<(DVec3, f64)>,
+    /// Of the corners' bounding box, the scale of every distance tolerance.
+    diagonal: f64,
     tolerance: f64,
 }
 
@@ -101,6 +103,7 @@ impl HullMvc {
             triangles,
             opposite_edges,
             planes,
+            diagonal: lo.distance(hi),
             tolerance: lo.distance(hi) * FACE_TOLERANCE_RELATIVE,
         }
     }
@@ -108,6 +111,11 @@ impl HullMvc {
     /// Control-point index of each weight column (the hull vertices, ascending).
     pub fn columns(&self) -> &[u32] {
         &self.columns
+    }
+
+    /// The diagonal of the hull's bounding box.
+    pub fn diagonal(&self) -> f64 {
+        self.diagonal
     }
 
     /// The distance below which a point counts as on a hull triangle.

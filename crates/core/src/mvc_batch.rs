@@ -2,6 +2,13 @@
 //! AVX-512 or AVX2 with FMA, chosen at run time, and the scalar path elsewhere. Points within
 //! the face tolerance of a hull plane also take the scalar path, which owns the special cases.
 //!
+//! Eq. 2 reads the weights in `f32`, so [`HullMvc::weights_block_f32`] computes them in `f32`
+//! lanes where AVX-512 has them: twice the lanes per instruction, and shorter approximations.
+//! `f32` loses digits near a hull plane, where the determinants vanish, and outside the hull,
+//! where the terms of the triangles seen from behind cancel those seen from the front. So points
+//! outside or closer than [`SINGLE_PRECISION_FACE_DISTANCE`] to a plane get the `f64` weights,
+//! rounded.
+//!
 //! Divisions and square roots are the slowest instructions, so each point costs one division
 //! per pair of triangles and one for the normalisation, and an inverse square root per corner
 //! and per edge (inside [`angle_over_sine`]); on AVX-512 those are Newton-refined estimates.
@@ -9,7 +16,7 @@
 #[cfg(target_arch = "x86_64")]
 use crate::angle_over_sine::angle_over_sine;
 #[cfg(target_arch = "x86_64")]
-use crate::lanes::{Avx2, Avx512, Lanes, Pair};
+use crate::lanes::{Avx2, Avx512, Avx512Single, Lanes, Pair};
 use crate::mvc::{HullMvc, HullSide, MvcScratch};
 use glam::DVec3;
 
@@ -46,37 +53,76 @@ impl<T> std::ops::DerefMut for BlockRow<T> {
 /// One block of points, as x, y and z rows.
 pub type BlockPoints = [BlockRow<f64>; 3];
 
-/// Per-thread buffers of the block kernel.
+/// Distance to a hull plane, relative to the hull's diagonal, below which the `f32` kernel
+/// leaves a point inside the hull to the `f64` one. The `f32` weights stay within 2.5e-7 of
+/// the `f64` ones beyond it (tested), and still were at a hundredth of it; nearer, the heights
+/// above the planes lose their digits.
+pub const SINGLE_PRECISION_FACE_DISTANCE: f64 = 1e-5;
+
+/// Per-thread buffers of the block kernels.
 #[derive(Clone, Debug, Default)]
 pub struct BatchScratch {
     scalar: MvcScratch,
     row: Vec<f64>,
-    /// The kernel's registers, spilled: see [`Registers`].
+    /// The `f64` weights of a block with lanes the `f32` kernel leaves to them.
+    exact_rows: Vec<BlockRow<f64>>,
+    /// The kernels' registers, spilled: see [`Registers`].
     #[cfg(target_arch = "x86_64")]
-    registers: Vec<Register>,
+    registers: Vec<Register<f64>>,
+    #[cfg(target_arch = "x86_64")]
+    single_registers: Vec<Register<f32>>,
 }
 
 /// One spilled register, aligned so that its loads and stores never split a cache line.
 #[derive(Clone, Copy, Debug)]
 #[repr(align(64))]
-struct Register([f64; BLOCK]);
+struct Register<T>([T; BLOCK]);
 
-/// A SIMD kernel for one block: `(lanes left for the scalar path, lanes outside the hull)`.
-/// Unsafe to call on a CPU without the kernel's features; [`kernels`] only lists those it has.
-type Kernel =
-    unsafe fn(&HullMvc, &BlockPoints, &mut BatchScratch, &mut [BlockRow<f64>]) -> (u32, u32);
+/// A SIMD kernel for one block, in lanes of `T`: `(lanes nearer than the given distance to a
+/// hull plane or otherwise left to a more precise path, lanes outside the hull)`. Unsafe to
+/// call on a CPU without the kernel's features; [`kernels`] and [`single_kernel`] only give
+/// those it has.
+type Kernel<T> =
+    unsafe fn(&HullMvc, &BlockPoints, &mut Vec<Register<T>>, f64, &mut [BlockRow<T>]) -> (u32, u32);
 
-/// The kernels this CPU runs, fastest first.
+/// The `f64` kernels this CPU runs, fastest first.
 #[cfg(target_arch = "x86_64")]
-fn kernels() -> impl Iterator<Item = Kernel> {
-    let avx512 = Avx512::is_available().then_some(weights_block_avx512 as Kernel);
-    let avx2 = Avx2::is_available().then_some(weights_block_avx2 as Kernel);
+fn kernels() -> impl Iterator<Item = Kernel<f64>> {
+    let avx512 = Avx512::is_available().then_some(weights_block_avx512 as Kernel<f64>);
+    let avx2 = Avx2::is_available().then_some(weights_block_avx2 as Kernel<f64>);
     avx512.into_iter().chain(avx2)
 }
 
 #[cfg(not(target_arch = "x86_64"))]
-fn kernels() -> impl Iterator<Item = Kernel> {
+fn kernels() -> impl Iterator<Item = Kernel<f64>> {
     std::iter::empty()
+}
+
+/// The `f32` kernel, where this CPU runs one.
+#[cfg(target_arch = "x86_64")]
+fn single_kernel() -> Option<Kernel<f32>> {
+    Avx512::is_available().then_some(weights_block_avx512_single as Kernel<f32>)
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn single_kernel() -> Option<Kernel<f32>> {
+    None
+}
+
+/// The lanes whose bit is set, ascending.
+pub(crate) fn lanes(mut bits: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (bits != 0).then(|| {
+            let l = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            l
+        })
+    })
+}
+
+/// A bit per lane of the first `count` points of a block.
+fn used_lanes(count: usize) -> u32 {
+    ((1u64 << count) - 1) as u32
 }
 
 impl HullMvc {
@@ -92,18 +138,69 @@ impl HullMvc {
         self.weights_block_using(kernels().next(), xs, count, scratch, rows)
     }
 
+    /// [`HullMvc::weights_block`] rounded to `f32`, for eq. 2: computed in `f32` where the CPU
+    /// has the kernel and the point is inside, within 2.5e-7 of the `f64` weights; returns a bit
+    /// per point outside.
+    pub fn weights_block_f32(
+        &self,
+        xs: &BlockPoints,
+        count: usize,
+        scratch: &mut BatchScratch,
+        rows: &mut [BlockRow<f32>],
+    ) -> u32 {
+        self.weights_block_f32_using(single_kernel(), xs, count, scratch, rows)
+    }
+
+    fn weights_block_f32_using(
+        &self,
+        kernel: Option<Kernel<f32>>,
+        xs: &BlockPoints,
+        count: usize,
+        scratch: &mut BatchScratch,
+        rows: &mut [BlockRow<f32>],
+    ) -> u32 {
+        let near = self.diagonal() * SINGLE_PRECISION_FACE_DISTANCE;
+        #[cfg(target_arch = "x86_64")]
+        let registers = &mut scratch.single_registers;
+        #[cfg(not(target_arch = "x86_64"))]
+        let registers = &mut Vec::new();
+        // SAFETY: `single_kernel` gives only a kernel whose features this CPU has.
+        let (near_bits, outside_bits) = kernel.map_or((u32::MAX, 0), |k| unsafe {
+            k(self, xs, registers, near, rows)
+        });
+        let exact_lanes = (near_bits | outside_bits) & used_lanes(count);
+        if exact_lanes == 0 {
+            return 0;
+        }
+        let mut exact = std::mem::take(&mut scratch.exact_rows);
+        exact.resize(self.columns().len(), BlockRow::splat(0.0));
+        let exact_outside = self.weights_block(xs, count, scratch, &mut exact);
+        for (row, exact) in rows.iter_mut().zip(&exact) {
+            for l in lanes(exact_lanes) {
+                row[l] = exact[l] as f32;
+            }
+        }
+        scratch.exact_rows = exact;
+        exact_outside & exact_lanes
+    }
+
     fn weights_block_using(
         &self,
-        kernel: Option<Kernel>,
+        kernel: Option<Kernel<f64>>,
         xs: &BlockPoints,
         count: usize,
         scratch: &mut BatchScratch,
         rows: &mut [BlockRow<f64>],
     ) -> u32 {
+        #[cfg(target_arch = "x86_64")]
+        let registers = &mut scratch.registers;
+        #[cfg(not(target_arch = "x86_64"))]
+        let registers = &mut Vec::new();
         // SAFETY: `kernels` lists only kernels whose features this CPU has.
-        let (mut scalar_bits, outside_bits) =
-            kernel.map_or((u32::MAX, 0), |k| unsafe { k(self, xs, scratch, rows) });
-        let used = ((1u64 << count) - 1) as u32;
+        let (mut scalar_bits, outside_bits) = kernel.map_or((u32::MAX, 0), |k| unsafe {
+            k(self, xs, registers, self.tolerance(), rows)
+        });
+        let used = used_lanes(count);
         scalar_bits &= used;
         let mut outside_bits = outside_bits & used & !scalar_bits;
         scratch.row.resize(self.columns().len(), 0.0);
@@ -127,10 +224,24 @@ impl HullMvc {
 fn weights_block_avx512(
     mvc: &HullMvc,
     xs: &BlockPoints,
-    scratch: &mut BatchScratch,
+    registers: &mut Vec<Register<f64>>,
+    near: f64,
     rows: &mut [BlockRow<f64>],
 ) -> (u32, u32) {
-    weights_block_with::<Pair<Pair<Avx512>>>(mvc, xs, scratch, rows)
+    weights_block_with::<Pair<Pair<Avx512>>>(mvc, xs, registers, near, rows)
+}
+
+/// Two registers per value, 32 lanes: one step per block.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+fn weights_block_avx512_single(
+    mvc: &HullMvc,
+    xs: &BlockPoints,
+    registers: &mut Vec<Register<f32>>,
+    near: f64,
+    rows: &mut [BlockRow<f32>],
+) -> (u32, u32) {
+    weights_block_with::<Pair<Avx512Single>>(mvc, xs, registers, near, rows)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -138,10 +249,11 @@ fn weights_block_avx512(
 fn weights_block_avx2(
     mvc: &HullMvc,
     xs: &BlockPoints,
-    scratch: &mut BatchScratch,
+    registers: &mut Vec<Register<f64>>,
+    near: f64,
     rows: &mut [BlockRow<f64>],
 ) -> (u32, u32) {
-    weights_block_with::<Pair<Avx2>>(mvc, xs, scratch, rows)
+    weights_block_with::<Pair<Avx2>>(mvc, xs, registers, near, rows)
 }
 
 /// Where each quantity of one step lives in [`BatchScratch::registers`]: `h` corners, `e`
@@ -203,7 +315,7 @@ fn cross<V: Lanes>(a: &Vec3s<V>, b: &Vec3s<V>) -> Vec3s<V> {
 
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn load3<V: Lanes>(registers: &[Register], at: usize) -> Vec3s<V> {
+fn load3<V: Lanes>(registers: &[Register<V::Element>], at: usize) -> Vec3s<V> {
     [
         V::load(&registers[at].0),
         V::load(&registers[at + 1].0),
@@ -213,7 +325,7 @@ fn load3<V: Lanes>(registers: &[Register], at: usize) -> Vec3s<V> {
 
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn store3<V: Lanes>(registers: &mut [Register], at: usize, [x, y, z]: Vec3s<V>) {
+fn store3<V: Lanes>(registers: &mut [Register<V::Element>], at: usize, [x, y, z]: Vec3s<V>) {
     x.store(&mut registers[at].0);
     y.store(&mut registers[at + 1].0);
     z.store(&mut registers[at + 2].0);
@@ -228,58 +340,45 @@ fn scale<V: Lanes>([x, y, z]: Vec3s<V>, s: V) -> Vec3s<V> {
 /// `det(u_0, u_1, u_2)` of triangle `f`, from the cross product of its edge opposite corner 0.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn determinant<V: Lanes>(mvc: &HullMvc, at: &Registers, r: &[Register], f: usize) -> V {
+fn determinant<V: Lanes>(mvc: &HullMvc, at: &Registers, r: &[Register<V::Element>], f: usize) -> V {
     let (e0, s0) = mvc.opposite_edges[f][0];
     let u: Vec3s<V> = load3(r, at.to_corner + 3 * mvc.triangles[f][0]);
     dot(&u, &load3(r, at.edge_cross + 3 * e0)) * V::splat(s0)
 }
 
-/// The lanes `step` of a block's points.
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-fn load_points<V: Lanes>(xs: &BlockPoints, step: usize) -> Vec3s<V> {
-    let lanes = step * V::COUNT..(step + 1) * V::COUNT;
-    [
-        V::load(&xs[0][lanes.clone()]),
-        V::load(&xs[1][lanes.clone()]),
-        V::load(&xs[2][lanes]),
-    ]
-}
-
-/// The block in steps of `V::COUNT` lanes; see [`HullMvc::weights_block`].
+/// The block in steps of `V::COUNT` lanes; see [`HullMvc::weights_block`] and [`Kernel`].
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn weights_block_with<V: Lanes>(
     mvc: &HullMvc,
     xs: &BlockPoints,
-    scratch: &mut BatchScratch,
-    rows: &mut [BlockRow<f64>],
+    registers: &mut Vec<Register<V::Element>>,
+    near: f64,
+    rows: &mut [BlockRow<V::Element>],
 ) -> (u32, u32) {
     let (h, e, t) = (mvc.corners.len(), mvc.edges.len(), mvc.triangles.len());
     let at = Registers::new(h, e, t);
-    scratch.registers.resize(at.len, Register([0.0; BLOCK]));
-    let r = &mut scratch.registers[..at.len];
+    registers.resize(at.len, Register([V::Element::default(); BLOCK]));
+    let r = &mut registers[..at.len];
     let (mut scalar_bits, mut outside_bits) = (0, 0);
     for step in 0..BLOCK / V::COUNT {
         let lanes = step * V::COUNT..(step + 1) * V::COUNT;
-        let x: Vec3s<V> = load_points(xs, step);
-
         let mut nearest = V::splat(f64::INFINITY);
         let mut farthest_out = V::splat(f64::NEG_INFINITY);
-        for &(n, offset) in &mvc.planes {
-            let n = [V::splat(n.x), V::splat(n.y), V::splat(n.z)];
-            let d = dot(&x, &n) - V::splat(offset);
-            nearest = nearest.min(d.abs());
-            farthest_out = farthest_out.max(d);
-        }
-        let tolerance = V::splat(mvc.tolerance());
-
         for (k, c) in mvc.corners.iter().enumerate() {
             let d = [
-                V::splat(c.x) - x[0],
-                V::splat(c.y) - x[1],
-                V::splat(c.z) - x[2],
+                V::difference(c.x, &xs[0][lanes.clone()]),
+                V::difference(c.y, &xs[1][lanes.clone()]),
+                V::difference(c.z, &xs[2][lanes.clone()]),
             ];
+            // `x` is `n · (x − c)` above the plane of each triangle with `c` as first corner:
+            // measured from a corner, the distance keeps its digits far from the origin.
+            let anchored = mvc.planes.iter().zip(&mvc.triangles);
+            for (&(n, _), _) in anchored.filter(|(_, corners)| corners[0] == k) {
+                let height = -dot(&d, &[V::splat(n.x), V::splat(n.y), V::splat(n.z)]);
+                nearest = nearest.min(height.abs());
+                farthest_out = farthest_out.max(height);
+            }
             let inverse = dot(&d, &d).inverse_sqrt();
             inverse.store(&mut r[at.inverse_distance + k].0);
             store3(r, at.to_corner + 3 * k, scale(d, inverse));
@@ -350,9 +449,9 @@ fn weights_block_with<V: Lanes>(
         for (k, row) in rows.iter_mut().enumerate().take(h) {
             (V::load(&r[at.weights + k].0) * inverse).store(&mut row[lanes.clone()]);
         }
-        let scalar = nearest.le(tolerance) | !inverse.is_finite();
+        let scalar = nearest.le(V::splat(near)) | !inverse.is_finite();
         scalar_bits |= V::bits(scalar) << lanes.start;
-        outside_bits |= V::bits(farthest_out.gt(tolerance)) << lanes.start;
+        outside_bits |= V::bits(farthest_out.gt(V::splat(mvc.tolerance()))) << lanes.start;
     }
     (scalar_bits, outside_bits)
 }
@@ -408,5 +507,63 @@ mod tests {
             assert_eq!(outside_bits & padding, 0, "padding lanes are not reported");
         }
         assert!(inside > 0 && outside > 0);
+    }
+
+    #[test]
+    fn single_precision_weights_are_within_a_few_f32_ulps_everywhere() {
+        let mut rng = fastrand::Rng::with_seed(22);
+        let mut random = || DVec3::new(rng.f64(), rng.f64(), rng.f64());
+        // Far from the origin, where `f32` coordinates alone would lose the shape.
+        let origin = DVec3::new(1e4, -3e3, 2e3);
+        let points: Vec<DVec3> = (0..12).map(|_| origin + random() * 2.0 - 1.0).collect();
+        let hull = ConvexHull::new(&points).unwrap();
+        let mvc = HullMvc::new(&hull, &points);
+        let mut xs: Vec<DVec3> = (0..4000).map(|_| origin + random() * 2.4 - 1.2).collect();
+        // On every hull triangle, at distances from 1e-12 to 0.1 diagonals on both sides, and
+        // at its corners and edges.
+        for (t, &(n, _)) in hull.triangles.iter().zip(&mvc.planes) {
+            let [a, b, c] = t.map(|i| points[i as usize]);
+            for k in 1..=12 {
+                for side in [-1.0, 1.0] {
+                    let w = [
+                        random(),
+                        DVec3::new(1.0, 0.0, 0.0),
+                        DVec3::new(0.5, 0.5, 0.0),
+                    ][k % 3];
+                    let w = w / (w.x + w.y + w.z);
+                    let on_face = a * w.x + b * w.y + c * w.z;
+                    xs.push(on_face + n * side * mvc.diagonal() * 1.5 * 10f64.powi(-(k as i32)));
+                }
+            }
+        }
+        let h = mvc.columns().len();
+        let mut scratch = BatchScratch::default();
+        let mut scalar_scratch = MvcScratch::default();
+        let mut exact = vec![0.0; h];
+        for kernel in [single_kernel(), None] {
+            let mut worst: f64 = 0.0;
+            for block in xs.chunks(BLOCK) {
+                let mut points = [BlockRow::splat(0.0); 3];
+                for (l, p) in block.iter().enumerate() {
+                    (points[0][l], points[1][l], points[2][l]) = (p.x, p.y, p.z);
+                }
+                let mut rows = vec![BlockRow::splat(f32::NAN); h];
+                let outside_bits = mvc.weights_block_f32_using(
+                    kernel,
+                    &points,
+                    block.len(),
+                    &mut scratch,
+                    &mut rows,
+                );
+                for (l, &x) in block.iter().enumerate() {
+                    let side = mvc.weights(x, &mut scalar_scratch, &mut exact);
+                    assert_eq!(outside_bits >> l & 1 == 1, side == HullSide::Outside, "{x}");
+                    for (a, b) in exact.iter().zip(&rows) {
+                        worst = worst.max((a - f64::from(b[l])).abs());
+                    }
+                }
+            }
+            assert!(worst < 2.5e-7, "{worst}");
+        }
     }
 }
