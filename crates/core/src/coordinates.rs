@@ -19,7 +19,7 @@ use crate::huge_pages::{filled_chunks, filled_vec};
 use crate::mvc::HullMvc;
 use crate::mvc_batch::{BLOCK, BatchScratch, BlockPoints, BlockRow, lanes};
 use crate::partition::Partition;
-use glam::{DVec3, Vec3};
+use glam::{BVec4A, DVec3, DVec4, Vec3, Vec4};
 use multiversion::multiversion;
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -584,17 +584,21 @@ fn store_block(stale: u32, found: &BlockLocation, cells: &mut [u32], rows: &mut 
         }
         *cell = new;
     }
+    // Four lanes per register, explicitly: plain loops over the lanes of each row became
+    // gathers and scatters across the rows, which cost several times more (measured).
+    let quads = |bits: u32| (0..BLOCK / 4).map(move |q| bits >> (4 * q));
     for (row, weights) in cell_rows.iter_mut().zip(&found.weights) {
-        for (l, (r, &w)) in row.iter_mut().zip(weights.iter()).enumerate() {
-            if is_stale(l) {
-                *r = (0.5 * w) as f32;
-            }
+        let lanes = row.chunks_exact_mut(4).zip(weights.chunks_exact(4));
+        for ((row, weights), bits) in lanes.zip(quads(stale)) {
+            let stale = BVec4A::new(bits & 1 != 0, bits & 2 != 0, bits & 4 != 0, bits & 8 != 0);
+            let new = DVec4::from_slice(weights).as_vec4() * 0.5;
+            Vec4::select(stale, new, Vec4::from_slice(row)).write_to_slice(row);
         }
     }
     if factor.iter().any(|&f| f != 1.0) {
         for row in hull_rows {
-            for (w, f) in row.iter_mut().zip(factor) {
-                *w *= f;
+            for (w, f) in row.chunks_exact_mut(4).zip(factor.chunks_exact(4)) {
+                (Vec4::from_slice(w) * Vec4::from_slice(f)).write_to_slice(w);
             }
         }
     }

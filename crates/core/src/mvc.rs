@@ -50,6 +50,9 @@ pub struct HullMvc {
     pub(crate) opposite_edges: Vec<[(usize, f64); 3]>,
     /// Outward unit normal and plane offset (`n · x = offset`) of each triangle.
     pub(crate) planes: Vec<(DVec3, f64)>,
+    /// Per corner, the outward normals of the triangles that have it as their first corner:
+    /// a height above each plane measured from a corner keeps its digits far from the origin.
+    pub(crate) normals_at_corner: Vec<Vec<DVec3>>,
     /// Of the corners' bounding box, the scale of every distance tolerance.
     diagonal: f64,
     tolerance: f64,
@@ -92,6 +95,10 @@ impl HullMvc {
                 (n, n.dot(corners[a]))
             })
             .collect();
+        let mut normals_at_corner = vec![Vec::new(); corners.len()];
+        for (t, &(n, _)) in triangles.iter().zip(&planes) {
+            normals_at_corner[t[0]].push(n);
+        }
         let (lo, hi) = corners.iter().fold(
             (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
             |(lo, hi), &p| (lo.min(p), hi.max(p)),
@@ -103,6 +110,7 @@ impl HullMvc {
             triangles,
             opposite_edges,
             planes,
+            normals_at_corner,
             diagonal: lo.distance(hi),
             tolerance: lo.distance(hi) * FACE_TOLERANCE_RELATIVE,
         }

@@ -371,10 +371,8 @@ fn weights_block_with<V: Lanes>(
                 V::difference(c.y, &xs[1][lanes.clone()]),
                 V::difference(c.z, &xs[2][lanes.clone()]),
             ];
-            // `x` is `n · (x − c)` above the plane of each triangle with `c` as first corner:
-            // measured from a corner, the distance keeps its digits far from the origin.
-            let anchored = mvc.planes.iter().zip(&mvc.triangles);
-            for (&(n, _), _) in anchored.filter(|(_, corners)| corners[0] == k) {
+            // `x` is `n · (x − c)` above the plane of each triangle with `c` as first corner.
+            for n in &mvc.normals_at_corner[k] {
                 let height = -dot(&d, &[V::splat(n.x), V::splat(n.y), V::splat(n.z)]);
                 nearest = nearest.min(height.abs());
                 farthest_out = farthest_out.max(height);
