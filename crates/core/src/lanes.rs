@@ -45,6 +45,8 @@ pub trait Lanes:
     fn difference(minuend: f64, subtrahends: &[f64]) -> Self;
     /// `self * b + c`, rounded once.
     fn mul_add(self, b: Self, c: Self) -> Self;
+    /// `c − self * b`, rounded once.
+    fn neg_mul_add(self, b: Self, c: Self) -> Self;
     fn divide(self, by: Self) -> Self;
     /// `1 / √self` within a few ulp; NaN or infinite where `self` is 0 (callers mask those).
     fn inverse_sqrt(self) -> Self;
@@ -241,6 +243,11 @@ impl Lanes for Avx512 {
     }
 
     #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        Self(unsafe { _mm512_fnmadd_pd(self.0, b.0, c.0) })
+    }
+
+    #[inline(always)]
     fn divide(self, by: Self) -> Self {
         Self(unsafe { _mm512_div_pd(self.0, by.0) })
     }
@@ -365,6 +372,11 @@ impl Lanes for Avx512Single {
     }
 
     #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        Self(unsafe { _mm512_fnmadd_ps(self.0, b.0, c.0) })
+    }
+
+    #[inline(always)]
     fn divide(self, by: Self) -> Self {
         Self(unsafe { _mm512_div_ps(self.0, by.0) })
     }
@@ -470,6 +482,11 @@ impl Lanes for Avx2 {
     #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {
         Self(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
+    }
+
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        Self(unsafe { _mm256_fnmadd_pd(self.0, b.0, c.0) })
     }
 
     #[inline(always)]
@@ -606,6 +623,11 @@ impl<V: Lanes> Lanes for Pair<V> {
     #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {
         Self(self.0.mul_add(b.0, c.0), self.1.mul_add(b.1, c.1))
+    }
+
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        Self(self.0.neg_mul_add(b.0, c.0), self.1.neg_mul_add(b.1, c.1))
     }
 
     #[inline(always)]

@@ -66,11 +66,10 @@ pub struct BatchScratch {
     row: Vec<f64>,
     /// The `f64` weights of a block with lanes the `f32` kernel leaves to them.
     exact_rows: Vec<BlockRow<f64>>,
-    /// The kernels' registers, spilled: see [`Registers`].
     #[cfg(target_arch = "x86_64")]
-    registers: Vec<Register<f64>>,
+    registers: RegisterFile<f64>,
     #[cfg(target_arch = "x86_64")]
-    single_registers: Vec<Register<f32>>,
+    single_registers: RegisterFile<f32>,
 }
 
 /// One spilled register, aligned so that its loads and stores never split a cache line.
@@ -83,7 +82,7 @@ struct Register<T>([T; BLOCK]);
 /// call on a CPU without the kernel's features; [`kernels`] and [`single_kernel`] only give
 /// those it has.
 type Kernel<T> =
-    unsafe fn(&HullMvc, &BlockPoints, &mut Vec<Register<T>>, f64, &mut [BlockRow<T>]) -> (u32, u32);
+    unsafe fn(&HullMvc, &BlockPoints, &mut RegisterFile<T>, f64, &mut [BlockRow<T>]) -> (u32, u32);
 
 /// The `f64` kernels this CPU runs, fastest first.
 #[cfg(target_arch = "x86_64")]
@@ -163,7 +162,7 @@ impl HullMvc {
         #[cfg(target_arch = "x86_64")]
         let registers = &mut scratch.single_registers;
         #[cfg(not(target_arch = "x86_64"))]
-        let registers = &mut Vec::new();
+        let registers = &mut RegisterFile::default();
         // SAFETY: `single_kernel` gives only a kernel whose features this CPU has.
         let (near_bits, outside_bits) = kernel.map_or((u32::MAX, 0), |k| unsafe {
             k(self, xs, registers, near, rows)
@@ -195,7 +194,7 @@ impl HullMvc {
         #[cfg(target_arch = "x86_64")]
         let registers = &mut scratch.registers;
         #[cfg(not(target_arch = "x86_64"))]
-        let registers = &mut Vec::new();
+        let registers = &mut RegisterFile::default();
         // SAFETY: `kernels` lists only kernels whose features this CPU has.
         let (mut scalar_bits, outside_bits) = kernel.map_or((u32::MAX, 0), |k| unsafe {
             k(self, xs, registers, self.tolerance(), rows)
@@ -224,7 +223,7 @@ impl HullMvc {
 fn weights_block_avx512(
     mvc: &HullMvc,
     xs: &BlockPoints,
-    registers: &mut Vec<Register<f64>>,
+    registers: &mut RegisterFile<f64>,
     near: f64,
     rows: &mut [BlockRow<f64>],
 ) -> (u32, u32) {
@@ -237,7 +236,7 @@ fn weights_block_avx512(
 fn weights_block_avx512_single(
     mvc: &HullMvc,
     xs: &BlockPoints,
-    registers: &mut Vec<Register<f32>>,
+    registers: &mut RegisterFile<f32>,
     near: f64,
     rows: &mut [BlockRow<f32>],
 ) -> (u32, u32) {
@@ -249,47 +248,38 @@ fn weights_block_avx512_single(
 fn weights_block_avx2(
     mvc: &HullMvc,
     xs: &BlockPoints,
-    registers: &mut Vec<Register<f64>>,
+    registers: &mut RegisterFile<f64>,
     near: f64,
     rows: &mut [BlockRow<f64>],
 ) -> (u32, u32) {
     weights_block_with::<Pair<Avx2>>(mvc, xs, registers, near, rows)
 }
 
-/// Where each quantity of one step lives in [`BatchScratch::registers`]: `h` corners, `e`
-/// edges and `t` triangles.
-#[cfg(target_arch = "x86_64")]
-struct Registers {
-    /// Unit vectors to the corners, 3 per corner.
-    to_corner: usize,
-    inverse_distance: usize,
-    /// `u_j × u_k` per edge, 3 each.
-    edge_cross: usize,
-    /// `½ θ/sin θ` times the edge's cross product, 3 each.
-    edge_mean_term: usize,
-    inverse_determinant: usize,
-    weights: usize,
-    len: usize,
+/// The values of one step of a kernel, for `h` corners, `e` edges and `t` triangles: far more
+/// than the CPU has registers, so they live in memory (in L1), typed so that each access is
+/// one bounds check.
+#[derive(Clone, Debug, Default)]
+struct RegisterFile<T> {
+    /// Unit vectors to the corners.
+    to_corner: Vec<[Register<T>; 3]>,
+    inverse_distance: Vec<Register<T>>,
+    /// `u_j × u_k` per edge `(j, k)`.
+    edge_cross: Vec<[Register<T>; 3]>,
+    /// `θ/sin θ` times the edge's cross product.
+    edge_mean_term: Vec<[Register<T>; 3]>,
+    inverse_determinant: Vec<Register<T>>,
+    weights: Vec<Register<T>>,
 }
 
-#[cfg(target_arch = "x86_64")]
-impl Registers {
-    fn new(h: usize, e: usize, t: usize) -> Self {
-        let to_corner = 0;
-        let inverse_distance = to_corner + 3 * h;
-        let edge_cross = inverse_distance + h;
-        let edge_mean_term = edge_cross + 3 * e;
-        let inverse_determinant = edge_mean_term + 3 * e;
-        let weights = inverse_determinant + t;
-        Self {
-            to_corner,
-            inverse_distance,
-            edge_cross,
-            edge_mean_term,
-            inverse_determinant,
-            weights,
-            len: weights + h,
-        }
+impl<T: Copy + Default> RegisterFile<T> {
+    fn resize(&mut self, h: usize, e: usize, t: usize) {
+        let zero = Register([T::default(); BLOCK]);
+        self.to_corner.resize(h, [zero; 3]);
+        self.inverse_distance.resize(h, zero);
+        self.edge_cross.resize(e, [zero; 3]);
+        self.edge_mean_term.resize(e, [zero; 3]);
+        self.inverse_determinant.resize(t, zero);
+        self.weights.resize(h, zero);
     }
 }
 
@@ -315,20 +305,16 @@ fn cross<V: Lanes>(a: &Vec3s<V>, b: &Vec3s<V>) -> Vec3s<V> {
 
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn load3<V: Lanes>(registers: &[Register<V::Element>], at: usize) -> Vec3s<V> {
-    [
-        V::load(&registers[at].0),
-        V::load(&registers[at + 1].0),
-        V::load(&registers[at + 2].0),
-    ]
+fn load3<V: Lanes>([x, y, z]: &[Register<V::Element>; 3]) -> Vec3s<V> {
+    [V::load(&x.0), V::load(&y.0), V::load(&z.0)]
 }
 
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn store3<V: Lanes>(registers: &mut [Register<V::Element>], at: usize, [x, y, z]: Vec3s<V>) {
-    x.store(&mut registers[at].0);
-    y.store(&mut registers[at + 1].0);
-    z.store(&mut registers[at + 2].0);
+fn store3<V: Lanes>(to: &mut [Register<V::Element>; 3], [x, y, z]: Vec3s<V>) {
+    x.store(&mut to[0].0);
+    y.store(&mut to[1].0);
+    z.store(&mut to[2].0);
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -340,10 +326,11 @@ fn scale<V: Lanes>([x, y, z]: Vec3s<V>, s: V) -> Vec3s<V> {
 /// `det(u_0, u_1, u_2)` of triangle `f`, from the cross product of its edge opposite corner 0.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn determinant<V: Lanes>(mvc: &HullMvc, at: &Registers, r: &[Register<V::Element>], f: usize) -> V {
+fn determinant<V: Lanes>(mvc: &HullMvc, r: &RegisterFile<V::Element>, f: usize) -> V {
     let (e0, s0) = mvc.opposite_edges[f][0];
-    let u: Vec3s<V> = load3(r, at.to_corner + 3 * mvc.triangles[f][0]);
-    dot(&u, &load3(r, at.edge_cross + 3 * e0)) * V::splat(s0)
+    let u: Vec3s<V> = load3(&r.to_corner[mvc.triangles[f][0]]);
+    let determinant = dot(&u, &load3(&r.edge_cross[e0]));
+    if s0 > 0.0 { determinant } else { -determinant }
 }
 
 /// The block in steps of `V::COUNT` lanes; see [`HullMvc::weights_block`] and [`Kernel`].
@@ -352,100 +339,102 @@ fn determinant<V: Lanes>(mvc: &HullMvc, at: &Registers, r: &[Register<V::Element
 fn weights_block_with<V: Lanes>(
     mvc: &HullMvc,
     xs: &BlockPoints,
-    registers: &mut Vec<Register<V::Element>>,
+    r: &mut RegisterFile<V::Element>,
     near: f64,
     rows: &mut [BlockRow<V::Element>],
 ) -> (u32, u32) {
     let (h, e, t) = (mvc.corners.len(), mvc.edges.len(), mvc.triangles.len());
-    let at = Registers::new(h, e, t);
-    registers.resize(at.len, Register([V::Element::default(); BLOCK]));
-    let r = &mut registers[..at.len];
+    r.resize(h, e, t);
     let (mut scalar_bits, mut outside_bits) = (0, 0);
     for step in 0..BLOCK / V::COUNT {
         let lanes = step * V::COUNT..(step + 1) * V::COUNT;
         let mut nearest = V::splat(f64::INFINITY);
         let mut farthest_out = V::splat(f64::NEG_INFINITY);
-        for (k, c) in mvc.corners.iter().enumerate() {
+        let corners = mvc.corners.iter().zip(&mvc.normals_at_corner);
+        let spills = r.to_corner.iter_mut().zip(&mut r.inverse_distance);
+        for ((c, normals), (to_corner, inverse_distance)) in corners.zip(spills) {
             let d = [
                 V::difference(c.x, &xs[0][lanes.clone()]),
                 V::difference(c.y, &xs[1][lanes.clone()]),
                 V::difference(c.z, &xs[2][lanes.clone()]),
             ];
             // `x` is `n · (x − c)` above the plane of each triangle with `c` as first corner.
-            for n in &mvc.normals_at_corner[k] {
+            for n in normals {
                 let height = -dot(&d, &[V::splat(n.x), V::splat(n.y), V::splat(n.z)]);
                 nearest = nearest.min(height.abs());
                 farthest_out = farthest_out.max(height);
             }
             let inverse = dot(&d, &d).inverse_sqrt();
-            inverse.store(&mut r[at.inverse_distance + k].0);
-            store3(r, at.to_corner + 3 * k, scale(d, inverse));
+            inverse.store(&mut inverse_distance.0);
+            store3(to_corner, scale(d, inverse));
         }
 
-        for (i, &[j, k]) in mvc.edges.iter().enumerate() {
-            let a: Vec3s<V> = load3(r, at.to_corner + 3 * j);
-            let b: Vec3s<V> = load3(r, at.to_corner + 3 * k);
+        // The mean vectors below are twice those of the formula: the factor cancels in the
+        // normalisation.
+        let spills = r.edge_cross.iter_mut().zip(&mut r.edge_mean_term);
+        for (&[j, k], (edge_cross, edge_mean_term)) in mvc.edges.iter().zip(spills) {
+            let a: Vec3s<V> = load3(&r.to_corner[j]);
+            let b: Vec3s<V> = load3(&r.to_corner[k]);
             let c = cross(&a, &b);
-            let s = angle_over_sine(dot(&a, &b), dot(&c, &c)) * V::splat(0.5);
-            store3(r, at.edge_cross + 3 * i, c);
-            store3(r, at.edge_mean_term + 3 * i, scale(c, s));
+            let s = angle_over_sine(dot(&a, &b), dot(&c, &c));
+            store3(edge_cross, c);
+            store3(edge_mean_term, scale(c, s));
         }
 
         // Reciprocal determinants, two per division.
         for f in (0..t).step_by(2) {
-            let a: V = determinant(mvc, &at, r, f);
+            let a: V = determinant(mvc, r, f);
             if f + 1 < t {
-                let b: V = determinant(mvc, &at, r, f + 1);
+                let b: V = determinant(mvc, r, f + 1);
                 let reciprocal = (a * b).reciprocal();
-                (reciprocal * b).store(&mut r[at.inverse_determinant + f].0);
-                (reciprocal * a).store(&mut r[at.inverse_determinant + f + 1].0);
+                (reciprocal * b).store(&mut r.inverse_determinant[f].0);
+                (reciprocal * a).store(&mut r.inverse_determinant[f + 1].0);
             } else {
-                a.reciprocal().store(&mut r[at.inverse_determinant + f].0);
+                a.reciprocal().store(&mut r.inverse_determinant[f].0);
             }
         }
 
-        for k in 0..h {
-            V::splat(0.0).store(&mut r[at.weights + k].0);
+        for w in &mut r.weights {
+            V::splat(0.0).store(&mut w.0);
         }
-        // Per triangle, its mean vector `m = Σ ± ½ θ/sin θ (u_j × u_k)` over its edges, and per
+        // Per triangle, its mean vector `m = Σ ± θ/sin θ (u_j × u_k)` over its edges, and per
         // corner `m · (u_j × u_k)` of the opposite edge over the determinant: the corner's
         // weight before the division by its distance, which comes once at the end. The signs
-        // of those terms are the same in every step: they pick a negated fused product instead
-        // of costing a multiplication.
-        for (f, (corners, opposite)) in mvc.triangles.iter().zip(&mvc.opposite_edges).enumerate() {
+        // are the same in every step: they pick a subtraction instead of costing a
+        // multiplication or a negation.
+        let triangles = mvc.triangles.iter().zip(&mvc.opposite_edges);
+        for ((corners, opposite), inverse) in triangles.zip(&r.inverse_determinant) {
             let mut mean = [V::splat(0.0); 3];
             for &(edge, sign) in opposite {
-                let m: Vec3s<V> = load3(r, at.edge_mean_term + 3 * edge);
-                let sign = V::splat(sign);
-                mean = [
-                    m[0].mul_add(sign, mean[0]),
-                    m[1].mul_add(sign, mean[1]),
-                    m[2].mul_add(sign, mean[2]),
-                ];
-            }
-            let inverse = V::load(&r[at.inverse_determinant + f].0);
-            for (&corner, &(edge, sign)) in corners.iter().zip(opposite) {
-                let c: Vec3s<V> = load3(r, at.edge_cross + 3 * edge);
-                let w = V::load(&r[at.weights + corner].0);
-                let projection = dot(&mean, &c);
-                let w = if sign > 0.0 {
-                    projection.mul_add(inverse, w)
+                let m: Vec3s<V> = load3(&r.edge_mean_term[edge]);
+                mean = if sign > 0.0 {
+                    [mean[0] + m[0], mean[1] + m[1], mean[2] + m[2]]
                 } else {
-                    (-projection).mul_add(inverse, w)
+                    [mean[0] - m[0], mean[1] - m[1], mean[2] - m[2]]
                 };
-                w.store(&mut r[at.weights + corner].0);
+            }
+            let inverse = V::load(&inverse.0);
+            for (&corner, &(edge, sign)) in corners.iter().zip(opposite) {
+                let projection = dot(&mean, &load3(&r.edge_cross[edge]));
+                let w = &mut r.weights[corner].0;
+                let weight = if sign > 0.0 {
+                    projection.mul_add(inverse, V::load(w))
+                } else {
+                    projection.neg_mul_add(inverse, V::load(w))
+                };
+                weight.store(w);
             }
         }
 
         let mut sum = V::splat(0.0);
-        for k in 0..h {
-            let w = V::load(&r[at.weights + k].0) * V::load(&r[at.inverse_distance + k].0);
-            w.store(&mut r[at.weights + k].0);
-            sum = sum + w;
+        for (w, inverse_distance) in r.weights.iter_mut().zip(&r.inverse_distance) {
+            let weight = V::load(&w.0) * V::load(&inverse_distance.0);
+            weight.store(&mut w.0);
+            sum = sum + weight;
         }
         let inverse = sum.reciprocal();
-        for (k, row) in rows.iter_mut().enumerate().take(h) {
-            (V::load(&r[at.weights + k].0) * inverse).store(&mut row[lanes.clone()]);
+        for (w, row) in r.weights.iter().zip(rows.iter_mut()) {
+            (V::load(&w.0) * inverse).store(&mut row[lanes.clone()]);
         }
         let scalar = nearest.le(V::splat(near)) | !inverse.is_finite();
         scalar_bits |= V::bits(scalar) << lanes.start;
