@@ -19,6 +19,38 @@ use std::sync::mpsc::{self, Receiver};
 /// costs extra copies and triangles) is under a tenth of the vertices on bunny-sub2.
 pub(crate) const PATCH_SIZE: usize = 4096;
 
+/// Triangles as indices into their patch's vertex list: `u16` where every patch has at most
+/// 65,536 vertices with its halo, which halves the largest array read every frame (14 MB on
+/// bunny-sub2); `u32` where a vertex of huge valence gives a patch a larger halo.
+#[derive(Clone, Debug)]
+enum PatchTriangles {
+    Short(Vec<[u16; 3]>),
+    Long(Vec<[u32; 3]>),
+}
+
+impl Default for PatchTriangles {
+    fn default() -> Self {
+        Self::Short(Vec::new())
+    }
+}
+
+/// An index into a patch's vertex list.
+trait LocalIndex: Copy + Send + Sync {
+    fn index(self) -> usize;
+}
+
+impl LocalIndex for u16 {
+    fn index(self) -> usize {
+        usize::from(self)
+    }
+}
+
+impl LocalIndex for u32 {
+    fn index(self) -> usize {
+        self as usize
+    }
+}
+
 /// The patches of one mesh, built once and reused every frame.
 #[derive(Clone, Debug, Default)]
 pub struct VertexNormals {
@@ -26,7 +58,7 @@ pub struct VertexNormals {
     patch_vertices: Vec<u32>,
     patch_vertex_starts: Vec<usize>,
     /// Per patch: every triangle touching a vertex it owns, as indices into its vertex list.
-    patch_triangles: Vec<[u32; 3]>,
+    patch_triangles: PatchTriangles,
     patch_triangle_starts: Vec<usize>,
     vertex_count: usize,
     /// Where each vertex's normal is in `patch_normals`; both empty where every patch owns the
@@ -57,22 +89,22 @@ impl VertexNormals {
     /// degenerate) triangles gets +Z.
     pub fn compute(&mut self, positions: &[Vec3], normals: &mut [Vec3]) {
         assert_eq!(normals.len(), self.vertex_count, "one normal per vertex");
-        let (vertices, vertex_starts) = (&self.patch_vertices, &self.patch_vertex_starts);
-        let (triangles, triangle_starts) = (&self.patch_triangles, &self.patch_triangle_starts);
         let in_place = self.slot_of_vertex.is_empty();
         let out = if in_place {
             &mut *normals
         } else {
             &mut self.patch_normals
         };
-        out.par_chunks_mut(PATCH_SIZE).enumerate().for_each_init(
-            Scratch::default,
-            |scratch, (patch, out)| {
-                let ids = &vertices[vertex_starts[patch]..vertex_starts[patch + 1]];
-                let triangles = &triangles[triangle_starts[patch]..triangle_starts[patch + 1]];
-                scratch.normals(positions, ids, triangles, out);
-            },
-        );
+        let patches = (&self.patch_vertices[..], &self.patch_vertex_starts[..]);
+        let starts = &self.patch_triangle_starts[..];
+        match &self.patch_triangles {
+            PatchTriangles::Short(triangles) => {
+                patch_normals(positions, patches, (triangles, starts), out);
+            }
+            PatchTriangles::Long(triangles) => {
+                patch_normals(positions, patches, (triangles, starts), out);
+            }
+        }
         if in_place {
             return;
         }
@@ -97,7 +129,7 @@ impl VertexNormals {
             // One allocation each: room for a quarter more vertices and an eighth more triangles.
             patch_vertices: Vec::with_capacity(vertex_count + vertex_count / 4),
             patch_vertex_starts: vec![0],
-            patch_triangles: Vec::with_capacity(triangles.len() + triangles.len() / 8),
+            patch_triangles: PatchTriangles::default(),
             patch_triangle_starts: vec![0],
             vertex_count,
             slot_of_vertex: vec![0; vertex_count],
@@ -109,6 +141,7 @@ impl VertexNormals {
         let mut local = vec![0u32; vertex_count];
         let mut taken_by = vec![u32::MAX; triangles.len()];
         let (mut halo, mut taken) = (Vec::new(), Vec::new());
+        let mut patch_triangles = Vec::with_capacity(triangles.len() + triangles.len() / 8);
         for (patch, mut owned) in runs.iter().enumerate() {
             let id = patch as u32;
             owned.sort_unstable();
@@ -139,14 +172,23 @@ impl VertexNormals {
             patches.patch_vertices.extend_from_slice(&owned);
             patches.patch_vertices.extend_from_slice(&halo);
             let locals = taken.iter().map(|t| t.map(|u| local[u as usize]));
-            patches.patch_triangles.extend(locals);
+            patch_triangles.extend(locals);
             patches
                 .patch_vertex_starts
                 .push(patches.patch_vertices.len());
-            patches
-                .patch_triangle_starts
-                .push(patches.patch_triangles.len());
+            patches.patch_triangle_starts.push(patch_triangles.len());
         }
+        let short: Option<Vec<[u16; 3]>> = patch_triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|u| u16::try_from(u).ok());
+                Some([a?, b?, c?])
+            })
+            .collect();
+        patches.patch_triangles = match short {
+            Some(short) => PatchTriangles::Short(short),
+            None => PatchTriangles::Long(patch_triangles),
+        };
         let in_place = (0..)
             .zip(&patches.slot_of_vertex)
             .all(|(v, &slot)| v == slot);
@@ -157,6 +199,23 @@ impl VertexNormals {
         }
         patches
     }
+}
+
+/// Each patch's normals into its chunk of `out` (`PATCH_SIZE` each), in parallel.
+fn patch_normals<I: LocalIndex>(
+    positions: &[Vec3],
+    (vertices, vertex_starts): (&[u32], &[usize]),
+    (triangles, triangle_starts): (&[[I; 3]], &[usize]),
+    out: &mut [Vec3],
+) {
+    out.par_chunks_mut(PATCH_SIZE).enumerate().for_each_init(
+        Scratch::default,
+        |scratch, (patch, out)| {
+            let ids = &vertices[vertex_starts[patch]..vertex_starts[patch + 1]];
+            let triangles = &triangles[triangle_starts[patch]..triangle_starts[patch + 1]];
+            scratch.normals(positions, ids, triangles, out);
+        },
+    );
 }
 
 /// One-off normals, for callers that deform once (exports, headless renders).
@@ -174,11 +233,11 @@ struct Scratch {
 }
 
 impl Scratch {
-    fn normals(
+    fn normals<I: LocalIndex>(
         &mut self,
         positions: &[Vec3],
         ids: &[u32],
-        triangles: &[[u32; 3]],
+        triangles: &[[I; 3]],
         out: &mut [Vec3],
     ) {
         self.positions.clear();
@@ -190,7 +249,7 @@ impl Scratch {
         // As long as `p`, so that one bounds check per corner covers both.
         let sums = &mut self.sums[..p.len()];
         for &[a, b, c] in triangles {
-            let (a, b, c) = (a as usize, b as usize, c as usize);
+            let (a, b, c) = (a.index(), b.index(), c.index());
             let n = (p[b] - p[a]).cross(p[c] - p[a]);
             sums[a] += n;
             sums[b] += n;
@@ -297,6 +356,26 @@ mod tests {
     }
 
     #[test]
+    fn a_vertex_of_huge_valence_gets_wide_local_indices_and_the_same_normals() {
+        // A cone: its apex is on every triangle, so its patch's halo is the whole rim.
+        let rim = 70_000;
+        let mut positions = vec![Vec3::new(0.0, 0.0, 1.0)];
+        positions.extend((0..rim).map(|i| {
+            let angle = i as f32 / rim as f32 * std::f32::consts::TAU;
+            Vec3::new(angle.cos(), angle.sin(), 0.1 * (7.0 * angle).sin())
+        }));
+        let triangles: Vec<[u32; 3]> = (0..rim).map(|i| [0, 1 + i, 1 + (i + 1) % rim]).collect();
+        let mut normals = VertexNormals::new(&triangles, positions.len());
+        assert!(matches!(normals.patch_triangles, PatchTriangles::Long(_)));
+        let mut out = vec![Vec3::ZERO; positions.len()];
+        normals.compute(&positions, &mut out);
+        let expected = scatter_normals(&positions, &triangles);
+        for (got, want) in out.iter().zip(&expected) {
+            assert!((*got - *want).abs().max_element() < 1e-5, "{got} != {want}");
+        }
+    }
+
+    #[test]
     fn patches_match_a_plain_scatter_frame_after_frame() {
         let mut rng = fastrand::Rng::with_seed(11);
         let (rest, triangles, isolated) = shuffled_grid(&mut rng);
@@ -305,6 +384,7 @@ mod tests {
             !normals.slot_of_vertex.is_empty(),
             "shuffled, patches are not runs"
         );
+        assert!(matches!(normals.patch_triangles, PatchTriangles::Short(_)));
         let mut out = vec![Vec3::ZERO; rest.len()];
         for frame in 0..3 {
             let twist = frame as f32 * 0.01;
