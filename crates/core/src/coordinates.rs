@@ -17,7 +17,7 @@
 
 use crate::huge_pages::{filled_chunks, filled_vec};
 use crate::mvc::HullMvc;
-use crate::mvc_batch::{BLOCK, BatchScratch, BlockPoints, BlockRow, lanes};
+use crate::mvc_batch::{BLOCK, BatchScratch, BlockPoints, BlockRow, lanes, used_lanes};
 use crate::partition::Partition;
 use glam::{BVec4A, DVec3, DVec4, Vec3, Vec4};
 use multiversion::multiversion;
@@ -84,7 +84,6 @@ impl Coordinates {
             .par_chunks_mut(CHUNK)
             .zip(coordinates.outside.par_chunks_mut(CHUNK))
             .zip(vertices.par_chunks(CHUNK));
-        // Each chunk gets its cells right after its hull weights, while they are in cache.
         coordinates.render_weights = filled_chunks(
             n.div_ceil(BLOCK) * (h + 4),
             CHUNK / BLOCK * (h + 4),
@@ -92,23 +91,29 @@ impl Coordinates {
             chunks,
             BatchScratch::default,
             |scratch, render_weights, ((cells, outside), xs)| {
-                let blocks = render_weights
-                    .chunks_mut(h + 4)
-                    .zip(outside.chunks_mut(BLOCK))
-                    .zip(xs.chunks(BLOCK));
-                for ((render, outside), xs) in blocks {
-                    let points = block_points(xs);
-                    let bits = hull.weights_block_f32(&points, xs.len(), scratch, &mut render[..h]);
-                    for (l, o) in outside.iter_mut().enumerate() {
-                        *o = bits >> l & 1 == 1;
-                    }
-                }
                 let mut chunk = ChunkMut {
                     cells,
                     outside,
                     render_weights,
                 };
-                chunk.relocate(h, xs, partition, &seeds, |_| true, None);
+                let mut recent = RecentCells::new(&seeds);
+                // Each block gets its cells right after its hull weights, from the same
+                // transposed points.
+                for (b, xs) in xs.chunks(BLOCK).enumerate() {
+                    let points = block_points(xs);
+                    let render = &mut chunk.render_weights[b * (h + 4)..][..h];
+                    let bits = hull.weights_block_f32(&points, xs.len(), scratch, render);
+                    let outside = &mut chunk.outside[b * BLOCK..][..xs.len()];
+                    for (l, o) in outside.iter_mut().enumerate() {
+                        *o = bits >> l & 1 == 1;
+                    }
+                    let all = used_lanes(xs.len());
+                    let lanes = StaleLanes {
+                        stale: all,
+                        inside: all & !bits,
+                    };
+                    chunk.relocate_block(h, b, lanes, &points, partition, &mut recent);
+                }
             },
         );
         coordinates
@@ -450,42 +455,75 @@ impl ChunkMut<'_> {
         stale: impl Fn(u32) -> bool,
         mut changed: Option<(usize, &mut Vec<u32>)>,
     ) {
-        let mut recent = seeds.to_vec();
-        let capacity = seeds.len().max(RECENT_CELLS);
+        let mut recent = RecentCells::new(seeds);
         for (b, block) in xs.chunks(BLOCK).enumerate() {
             let first = b * BLOCK;
-            let (mut stale_lanes, mut inside_lanes) = (0u32, 0u32);
+            let mut block_lanes = StaleLanes {
+                stale: 0,
+                inside: 0,
+            };
             for l in 0..block.len() {
                 if stale(self.cells[first + l]) {
-                    stale_lanes |= 1 << l;
+                    block_lanes.stale |= 1 << l;
                     if !self.outside[first + l] {
-                        inside_lanes |= 1 << l;
+                        block_lanes.inside |= 1 << l;
                     }
                 }
             }
-            if stale_lanes == 0 {
+            if block_lanes.stale == 0 {
                 continue;
             }
-            let mut found = BlockLocation {
-                cells: [NO_CELL; BLOCK],
-                weights: [BlockRow::splat(0.0); 4],
-            };
-            if !recent.is_empty() && inside_lanes != 0 {
-                locate_block(
-                    partition,
-                    block,
-                    inside_lanes,
-                    &mut recent,
-                    capacity,
-                    &mut found,
-                );
-            }
-            let cells = &mut self.cells[first..first + block.len()];
-            let rows = &mut self.render_weights[b * (h + 4)..][..h + 4];
-            store_block(stale_lanes, &found, cells, rows);
+            let points = block_points(block);
+            self.relocate_block(h, b, block_lanes, &points, partition, &mut recent);
             if let Some((start, list)) = &mut changed {
-                list.extend(lanes(inside_lanes).map(|l| (*start + first + l) as u32));
+                list.extend(lanes(block_lanes.inside).map(|l| (*start + first + l) as u32));
             }
+        }
+    }
+
+    /// The cell part of the `lanes` of block `b`, whose vertices are `points`.
+    fn relocate_block(
+        &mut self,
+        h: usize,
+        b: usize,
+        lanes: StaleLanes,
+        points: &BlockPoints,
+        partition: &Partition,
+        recent: &mut RecentCells,
+    ) {
+        let mut found = BlockLocation {
+            cells: [NO_CELL; BLOCK],
+            weights: [BlockRow::splat(0.0); 4],
+        };
+        if !recent.cells.is_empty() && lanes.inside != 0 {
+            locate_block(partition, points, lanes.inside, recent, &mut found);
+        }
+        let first = b * BLOCK;
+        let count = BLOCK.min(self.cells.len() - first);
+        let cells = &mut self.cells[first..first + count];
+        let rows = &mut self.render_weights[b * (h + 4)..][..h + 4];
+        store_block(lanes.stale, &found, cells, rows);
+    }
+}
+
+/// The lanes of a block whose cell part is recomputed, and those of them inside the hull.
+#[derive(Clone, Copy, Debug)]
+struct StaleLanes {
+    stale: u32,
+    inside: u32,
+}
+
+/// Recently used cells, most recent first, which the next blocks of a chunk are tried in.
+struct RecentCells {
+    cells: Vec<u32>,
+    capacity: usize,
+}
+
+impl RecentCells {
+    fn new(seeds: &[u32]) -> Self {
+        Self {
+            cells: seeds.to_vec(),
+            capacity: seeds.len().max(RECENT_CELLS),
         }
     }
 }
@@ -510,17 +548,19 @@ const LANES_FOR_A_TRY: u32 = 2;
 /// lane move to the front of `recent`, which keeps at most `capacity` of them.
 fn locate_block(
     partition: &Partition,
-    block: &[DVec3],
+    points: &BlockPoints,
     lanes_to_find: u32,
-    recent: &mut Vec<u32>,
-    capacity: usize,
+    recent: &mut RecentCells,
     found: &mut BlockLocation,
 ) {
-    let points = block_points(block);
+    let RecentCells {
+        cells: recent,
+        capacity,
+    } = recent;
     let mut pending = lanes_to_find;
     let mut tried = 0;
     while pending != 0 && tried < recent.len().min(BLOCK_TRIES) {
-        if take_lanes_inside(partition, recent[tried], &points, &mut pending, found) {
+        if take_lanes_inside(partition, recent[tried], points, &mut pending, found) {
             recent[..=tried].rotate_right(1);
         }
         tried += 1;
@@ -528,7 +568,8 @@ fn locate_block(
     while pending != 0 {
         let l = pending.trailing_zeros() as usize;
         pending &= !(1 << l);
-        let location = partition.locate(block[l], recent[0]);
+        let x = DVec3::new(points[0][l], points[1][l], points[2][l]);
+        let location = partition.locate(x, recent[0]);
         found.cells[l] = location.cell;
         for (to, w) in found.weights.iter_mut().zip(location.weights) {
             to[l] = w;
@@ -537,11 +578,11 @@ fn locate_block(
             Some(at) => recent[..=at].rotate_right(1),
             None => {
                 recent.insert(0, location.cell);
-                recent.truncate(capacity);
+                recent.truncate(*capacity);
             }
         }
         if pending.count_ones() >= LANES_FOR_A_TRY {
-            take_lanes_inside(partition, location.cell, &points, &mut pending, found);
+            take_lanes_inside(partition, location.cell, points, &mut pending, found);
         }
     }
 }

@@ -120,7 +120,7 @@ pub(crate) fn lanes(mut bits: u32) -> impl Iterator<Item = usize> {
 }
 
 /// A bit per lane of the first `count` points of a block.
-fn used_lanes(count: usize) -> u32 {
+pub(crate) fn used_lanes(count: usize) -> u32 {
     ((1u64 << count) - 1) as u32
 }
 
