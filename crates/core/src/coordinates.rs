@@ -516,6 +516,7 @@ struct StaleLanes {
 /// Recently used cells, most recent first, which the next blocks of a chunk are tried in.
 struct RecentCells {
     cells: Vec<u32>,
+    /// At least [`RECENT_CELLS`]; all new cells of an edit (its seeds) fit.
     capacity: usize,
 }
 
@@ -545,7 +546,7 @@ const LANES_FOR_A_TRY: u32 = 2;
 /// inside), the rest by walks. After each walk, the cell it found is tried on the lanes still
 /// pending: a block whose vertices lie in several cells (subdivision meshes list theirs out of
 /// spatial order) then walks about once per cell instead of once per vertex. Cells that took a
-/// lane move to the front of `recent`, which keeps at most `capacity` of them.
+/// lane move to the front of `recent`, which keeps at most its capacity of them.
 fn locate_block(
     partition: &Partition,
     points: &BlockPoints,
