@@ -5,8 +5,8 @@
 //! The kernel used to be written over plain `[f64; 16]` arrays left to LLVM's vectoriser, which
 //! turned parts of it into gathers, scatters and stack traffic; explicit registers keep every
 //! operation one instruction. Square roots and divisions share one slow unit, so
-//! [`Lanes::inverse_sqrt`] and [`Lanes::reciprocal`] use the AVX-512 estimates refined by Newton
-//! steps on the multiply-add units instead.
+//! [`Lanes::inverse_sqrt`] uses the AVX-512 estimate refined by Newton steps on the multiply-add
+//! units instead.
 //!
 //! A value of these types may only exist inside a function compiled with its target features,
 //! entered after checking them at run time ([`Avx512::is_available`], which covers
@@ -47,7 +47,8 @@ pub trait Lanes:
     fn mul_add(self, b: Self, c: Self) -> Self;
     /// `c − self * b`, rounded once.
     fn neg_mul_add(self, b: Self, c: Self) -> Self;
-    fn divide(self, by: Self) -> Self;
+    /// `1 / self`, a division; infinite where `self` is 0 (callers mask those).
+    fn reciprocal(self) -> Self;
     /// `1 / √self` within a few ulp; NaN or infinite where `self` is 0 (callers mask those).
     fn inverse_sqrt(self) -> Self;
     fn abs(self) -> Self;
@@ -63,10 +64,6 @@ pub trait Lanes:
     fn flip_sign(self, mask: Self::Mask) -> Self;
     /// Bit `l` set where lane `l` of `mask` holds.
     fn bits(mask: Self::Mask) -> u32;
-
-    fn reciprocal(self) -> Self {
-        Self::splat(1.0).divide(self)
-    }
 }
 
 /// One AVX-512 register of 8 lanes.
@@ -247,21 +244,11 @@ impl Lanes for Avx512 {
         Self(unsafe { _mm512_fnmadd_pd(self.0, b.0, c.0) })
     }
 
-    #[inline(always)]
-    fn divide(self, by: Self) -> Self {
-        Self(unsafe { _mm512_div_pd(self.0, by.0) })
-    }
-
-    /// A 14-bit estimate and two Newton steps `y += y (1 − x y)`, like [`Lanes::inverse_sqrt`]:
-    /// a division blocks the divider for 16 cycles, and this made the hull kernel 7% faster.
+    /// A division. The estimate refined by Newton steps, as [`Lanes::inverse_sqrt`] does,
+    /// measured no faster: the kernel divides seven times per step.
     #[inline(always)]
     fn reciprocal(self) -> Self {
-        let mut y = Self(unsafe { _mm512_rcp14_pd(self.0) });
-        for _ in 0..2 {
-            let e = (-self).mul_add(y, Self::splat(1.0));
-            y = y.mul_add(e, y);
-        }
-        y
+        Self(unsafe { _mm512_div_pd(_mm512_set1_pd(1.0), self.0) })
     }
 
     /// A 14-bit estimate and two Newton steps `y += y (½ − ½ x y²)`: each squares the
@@ -377,18 +364,11 @@ impl Lanes for Avx512Single {
     }
 
     #[inline(always)]
-    fn divide(self, by: Self) -> Self {
-        Self(unsafe { _mm512_div_ps(self.0, by.0) })
+    fn reciprocal(self) -> Self {
+        Self(unsafe { _mm512_div_ps(_mm512_set1_ps(1.0), self.0) })
     }
 
     /// The 14-bit estimate and one Newton step: 2⁻¹⁴ → 2⁻²⁷, below `f32`'s 2⁻²⁴.
-    #[inline(always)]
-    fn reciprocal(self) -> Self {
-        let y = Self(unsafe { _mm512_rcp14_ps(self.0) });
-        y.mul_add((-self).mul_add(y, Self::splat(1.0)), y)
-    }
-
-    /// The 14-bit estimate and one Newton step, as for [`Avx512Single::reciprocal`].
     #[inline(always)]
     fn inverse_sqrt(self) -> Self {
         let y = Self(unsafe { _mm512_rsqrt14_ps(self.0) });
@@ -490,8 +470,8 @@ impl Lanes for Avx2 {
     }
 
     #[inline(always)]
-    fn divide(self, by: Self) -> Self {
-        Self(unsafe { _mm256_div_pd(self.0, by.0) })
+    fn reciprocal(self) -> Self {
+        Self(unsafe { _mm256_div_pd(_mm256_set1_pd(1.0), self.0) })
     }
 
     /// AVX2 has no `f64` estimate, so this is the exact square root and a division.
@@ -631,8 +611,8 @@ impl<V: Lanes> Lanes for Pair<V> {
     }
 
     #[inline(always)]
-    fn divide(self, by: Self) -> Self {
-        Self(self.0.divide(by.0), self.1.divide(by.1))
+    fn reciprocal(self) -> Self {
+        Self(self.0.reciprocal(), self.1.reciprocal())
     }
 
     #[inline(always)]
@@ -715,40 +695,24 @@ pub(crate) use check_each_register_type;
 mod tests {
     use super::*;
 
-    /// `estimate` against `exact` on random values of every magnitude, negative ones too
-    /// where `signed`.
-    fn within_two_ulps<V: Lanes>(estimate: fn(V) -> V, exact: fn(f64) -> f64, signed: bool) {
+    fn inverse_sqrt_within_two_ulps<V: Lanes>() {
         let mut rng = fastrand::Rng::with_seed(3);
         let mut out = [V::Element::default(); 16];
         for _ in 0..100_000 {
-            let sign = if signed && rng.bool() { -1.0 } else { 1.0 };
-            let x = sign * (1.0 + rng.f64()) * 2f64.powi(rng.i32(-100..100));
-            V::splat(x).store(&mut out);
+            // Rounded to the lane type first, so that the exact value is that of the input.
+            V::splat((1.0 + rng.f64()) * 2f64.powi(rng.i32(-100..100))).store(&mut out);
             let x: f64 = out[0].into();
-            estimate(V::splat(x)).store(&mut out);
-            let (got, exact): (f64, f64) = (out[0].into(), exact(x));
+            V::splat(x).inverse_sqrt().store(&mut out);
+            let (got, exact): (f64, f64) = (out[0].into(), 1.0 / x.sqrt());
             assert!(
-                (got - exact).abs() <= 2.0 * V::EPSILON * exact.abs(),
-                "{x}: {got} instead of {exact}"
+                (got - exact).abs() <= 2.0 * V::EPSILON * exact,
+                "1 / √{x}: {got}"
             );
         }
-    }
-
-    fn inverse_sqrt_within_two_ulps<V: Lanes>() {
-        within_two_ulps::<V>(V::inverse_sqrt, |x| 1.0 / x.sqrt(), false);
-    }
-
-    fn reciprocal_within_two_ulps<V: Lanes>() {
-        within_two_ulps::<V>(V::reciprocal, |x| 1.0 / x, true);
     }
 
     #[test]
     fn inverse_square_roots_are_within_two_ulps() {
         check_each_register_type!(inverse_sqrt_within_two_ulps);
-    }
-
-    #[test]
-    fn reciprocals_are_within_two_ulps() {
-        check_each_register_type!(reciprocal_within_two_ulps);
     }
 }

@@ -11,7 +11,8 @@
 //!
 //! Divisions and square roots are the slowest instructions, so each point costs one division
 //! per pair of triangles and one for the normalisation, and an inverse square root per corner
-//! and per edge (inside [`angle_over_sine`]); on AVX-512 those are Newton-refined estimates.
+//! and per edge (inside [`angle_over_sine`]); on AVX-512 the latter are Newton-refined
+//! estimates.
 
 #[cfg(target_arch = "x86_64")]
 use crate::angle_over_sine::angle_over_sine;
