@@ -55,7 +55,6 @@ pub struct HullMvc {
     pub(crate) normals_at_corner: Vec<Vec<DVec3>>,
     /// Of the corners' bounding box, the scale of every distance tolerance.
     diagonal: f64,
-    tolerance: f64,
 }
 
 impl HullMvc {
@@ -112,7 +111,6 @@ impl HullMvc {
             planes,
             normals_at_corner,
             diagonal: lo.distance(hi),
-            tolerance: lo.distance(hi) * FACE_TOLERANCE_RELATIVE,
         }
     }
 
@@ -128,7 +126,7 @@ impl HullMvc {
 
     /// The distance below which a point counts as on a hull triangle.
     pub fn tolerance(&self) -> f64 {
-        self.tolerance
+        self.diagonal * FACE_TOLERANCE_RELATIVE
     }
 
     /// Writes the normalised weights of `x` (one per column) into `weights`.
@@ -137,7 +135,7 @@ impl HullMvc {
         let mut outside = false;
         for (f, &(normal, offset)) in self.planes.iter().enumerate() {
             let distance = normal.dot(x) - offset;
-            if distance.abs() <= self.tolerance
+            if distance.abs() <= self.tolerance()
                 && let Some(bary) = self.projected_barycentric(f, x - normal * distance)
             {
                 for (&corner, w) in self.triangles[f].iter().zip(bary) {
@@ -145,7 +143,7 @@ impl HullMvc {
                 }
                 return HullSide::OnBoundary;
             }
-            outside |= distance > self.tolerance;
+            outside |= distance > self.tolerance();
         }
         scratch.to_corner.clear();
         scratch.inverse_distance.clear();

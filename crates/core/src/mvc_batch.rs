@@ -197,16 +197,13 @@ impl HullMvc {
         #[cfg(not(target_arch = "x86_64"))]
         let registers = &mut RegisterFile::default();
         // SAFETY: `kernels` lists only kernels whose features this CPU has.
-        let (mut scalar_bits, outside_bits) = kernel.map_or((u32::MAX, 0), |k| unsafe {
+        let (scalar_bits, outside_bits) = kernel.map_or((u32::MAX, 0), |k| unsafe {
             k(self, xs, registers, self.tolerance(), rows)
         });
         let used = used_lanes(count);
-        scalar_bits &= used;
         let mut outside_bits = outside_bits & used & !scalar_bits;
         scratch.row.resize(self.columns().len(), 0.0);
-        while scalar_bits != 0 {
-            let l = scalar_bits.trailing_zeros() as usize;
-            scalar_bits &= scalar_bits - 1;
+        for l in lanes(scalar_bits & used) {
             let x = DVec3::new(xs[0][l], xs[1][l], xs[2][l]);
             if self.weights(x, &mut scratch.scalar, &mut scratch.row) == HullSide::Outside {
                 outside_bits |= 1 << l;

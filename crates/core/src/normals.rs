@@ -178,16 +178,18 @@ impl VertexNormals {
                 .push(patches.patch_vertices.len());
             patches.patch_triangle_starts.push(patch_triangles.len());
         }
-        let short: Option<Vec<[u16; 3]>> = patch_triangles
-            .iter()
-            .map(|t| {
-                let [a, b, c] = t.map(|u| u16::try_from(u).ok());
-                Some([a?, b?, c?])
-            })
-            .collect();
-        patches.patch_triangles = match short {
-            Some(short) => PatchTriangles::Short(short),
-            None => PatchTriangles::Long(patch_triangles),
+        let starts = &patches.patch_vertex_starts;
+        let short = starts.windows(2).all(|s| s[1] - s[0] <= 1 << 16);
+        patches.patch_triangles = if short {
+            // Every local index is below its patch's vertex count.
+            PatchTriangles::Short(
+                patch_triangles
+                    .iter()
+                    .map(|t| t.map(|u| u as u16))
+                    .collect(),
+            )
+        } else {
+            PatchTriangles::Long(patch_triangles)
         };
         let in_place = (0..)
             .zip(&patches.slot_of_vertex)
