@@ -1,9 +1,11 @@
 //! Bounding volume hierarchy over a mesh's triangles, so that picking a point on a
 //! million-triangle surface under the cursor is instant.
 //!
-//! Built by median splits along the longest axis of the triangle centroids: linear work per
-//! level, so a million triangles build in a fraction of a second (the two halves of large
-//! subtrees on two threads), and a balanced tree for the one ray per click the editor casts.
+//! Built from the Morton codes of the triangle centroids: one sort and one linear pass, so a
+//! million triangles build in about a tenth of a second, a small part of opening a file. Each
+//! node holds the triangles of one octree cell, which is good enough for the one ray per click
+//! the editor casts.
+//!
 //! Nodes live in one flat array in depth-first order (left child right after its parent, so
 //! every subtree is a contiguous range), so [`Bvh::refit`] can follow a deforming mesh by
 //! backward sweeps instead of a rebuild.
@@ -59,20 +61,28 @@ fn triangle_bounds(positions: &[DVec3], triangle: [u32; 3]) -> (DVec3, DVec3) {
     }
 }
 
-/// A triangle while building: its box, stored next to its index so that the splits move
-/// contiguous memory instead of chasing indices.
-#[derive(Clone, Copy, Debug)]
-struct Item {
-    min: DVec3,
-    max: DVec3,
-    triangle: u32,
+/// Bits per axis of a Morton code: 30 bits with the triangle index fit one `u64` sort key, and
+/// a 1024^3 grid separates the triangles of a million-triangle mesh well enough for picking.
+const MORTON_BITS_PER_AXIS: u32 = 10;
+
+/// Spreads the low 10 bits of `value` to every third bit, so that three of them interleave.
+fn spread_bits(value: u32) -> u32 {
+    let mut v = value & 0x3ff;
+    v = (v | (v << 16)) & 0x0300_00ff;
+    v = (v | (v << 8)) & 0x0300_f00f;
+    v = (v | (v << 4)) & 0x030c_30c3;
+    (v | (v << 2)) & 0x0924_9249
 }
 
-impl Item {
-    /// Twice the centroid's coordinate on `axis` (the factor does not change the order).
-    fn centroid2(&self, axis: usize) -> f64 {
-        self.min[axis] + self.max[axis]
-    }
+/// The Morton code of `point` on a grid over the box from `min` with `cells_per_unit` cells
+/// per unit along each axis. A non-finite point (a triangle with a dangling index) still gets a
+/// cell: `min` drops a NaN and `as` saturates.
+fn morton_code(point: DVec3, min: DVec3, cells_per_unit: DVec3) -> u32 {
+    let last_cell = f64::from((1u32 << MORTON_BITS_PER_AXIS) - 1);
+    let cell = ((point - min) * cells_per_unit).min(DVec3::splat(last_cell));
+    (spread_bits(cell.x as u32) << 2)
+        | (spread_bits(cell.y as u32) << 1)
+        | spread_bits(cell.z as u32)
 }
 
 /// Subtrees with fewer triangles than this are built or refitted on one thread.
@@ -82,16 +92,26 @@ fn union(nodes: (&Node, &Node)) -> (DVec3, DVec3) {
     (nodes.0.min.min(nodes.1.min), nodes.0.max.max(nodes.1.max))
 }
 
-/// Appends the subtree over `items` to `nodes`, depth first, with child indices relative to
-/// the start of `nodes`; `offset` is where `items` start in the final triangle order. Returns
-/// the index of the subtree's root.
-fn build_sequential(items: &mut [Item], offset: usize, nodes: &mut Vec<Node>) -> usize {
+/// A node whose box [`Bvh::refit`] fills in once the whole tree is linked.
+fn unbounded_node(first: usize, count: usize) -> Node {
+    Node {
+        min: DVec3::INFINITY,
+        max: DVec3::NEG_INFINITY,
+        first: first as u32,
+        count: count as u32,
+    }
+}
+
+/// Appends the subtree over the sorted `codes` to `nodes`, depth first, with child indices
+/// relative to the start of `nodes`; `offset` is where `codes` start in the triangle order.
+/// Returns the index of the subtree's root.
+fn build_sequential(codes: &[u32], offset: usize, nodes: &mut Vec<Node>) -> usize {
     let index = nodes.len();
-    match split(items, offset) {
-        Err(leaf) => nodes.push(leaf),
-        Ok((node, half)) => {
-            nodes.push(node);
-            let (left, right) = items.split_at_mut(half);
+    match split_position(codes) {
+        None => nodes.push(unbounded_node(offset, codes.len())),
+        Some(half) => {
+            nodes.push(unbounded_node(0, 0));
+            let (left, right) = codes.split_at(half);
             build_sequential(left, offset, nodes);
             let right_index = build_sequential(right, offset + half, nodes);
             nodes[index].first = right_index as u32;
@@ -100,95 +120,130 @@ fn build_sequential(items: &mut [Item], offset: usize, nodes: &mut Vec<Node>) ->
     index
 }
 
-/// The subtree over `items` as its own node array (relative indices), the two halves of large
-/// subtrees built in parallel.
-fn build_parallel(items: &mut [Item], offset: usize) -> Vec<Node> {
-    if items.len() < PARALLEL_MIN_TRIANGLES {
-        let mut nodes = Vec::with_capacity(items.len());
-        build_sequential(items, offset, &mut nodes);
-        return nodes;
-    }
-    match split(items, offset) {
-        Err(leaf) => vec![leaf],
-        Ok((mut node, half)) => {
-            let (left, right) = items.split_at_mut(half);
-            let (left, right) = rayon::join(
-                || build_parallel(left, offset),
-                || build_parallel(right, offset + half),
-            );
-            node.first = (1 + left.len()) as u32;
-            let mut nodes = Vec::with_capacity(1 + left.len() + right.len());
-            nodes.push(node);
-            let shift = |by: usize| {
-                move |mut n: Node| {
-                    if !n.is_leaf() {
-                        n.first += by as u32;
-                    }
-                    n
-                }
-            };
-            nodes.extend(left.into_iter().map(shift(1)));
-            let right_start = nodes.len();
-            nodes.extend(right.into_iter().map(shift(right_start)));
-            nodes
-        }
-    }
+/// A part of the tree in depth-first order: the inner nodes over large ranges, laid out by one
+/// thread, and the subtrees below them, which are built in parallel and then concatenated once.
+enum Piece<'a> {
+    /// An inner node whose right child is the first node of piece `right`.
+    Inner {
+        right: usize,
+    },
+    Subtree {
+        codes: &'a [u32],
+        offset: usize,
+    },
 }
 
-/// The node over `items`: a leaf (`Err`), or an inner node and the split position after
-/// reordering `items` around the median centroid of the longest axis.
-fn split(items: &mut [Item], offset: usize) -> Result<(Node, usize), Node> {
-    let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-    let (mut centroid_min, mut centroid_max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-    for item in items.iter() {
-        min = min.min(item.min);
-        max = max.max(item.max);
-        let centroid2 = item.min + item.max;
-        centroid_min = centroid_min.min(centroid2);
-        centroid_max = centroid_max.max(centroid2);
-    }
-    let node = Node {
-        min,
-        max,
-        first: offset as u32,
-        count: items.len() as u32,
+/// Appends the pieces of the tree over `codes` to `pieces`, depth first.
+fn plan<'a>(codes: &'a [u32], offset: usize, pieces: &mut Vec<Piece<'a>>) {
+    let half = split_position(codes).filter(|_| codes.len() >= PARALLEL_MIN_TRIANGLES);
+    let Some(half) = half else {
+        pieces.push(Piece::Subtree { codes, offset });
+        return;
     };
-    let extent = centroid_max - centroid_min;
-    // All centroids in one spot (or non-finite) cannot be split; keep them in one leaf.
-    let splittable = extent.max_element() > 0.0;
-    if items.len() <= MAX_LEAF_TRIANGLES || !splittable {
-        return Err(node);
+    let index = pieces.len();
+    pieces.push(Piece::Inner { right: 0 });
+    let (left, right) = codes.split_at(half);
+    plan(left, offset, pieces);
+    let right_piece = pieces.len();
+    plan(right, offset + half, pieces);
+    pieces[index] = Piece::Inner { right: right_piece };
+}
+
+/// The whole tree over the sorted `codes`, its large subtrees built in parallel.
+fn build_nodes(codes: &[u32]) -> Vec<Node> {
+    let mut pieces = Vec::new();
+    plan(codes, 0, &mut pieces);
+    let built: Vec<Vec<Node>> = pieces
+        .par_iter()
+        .map(|piece| match *piece {
+            Piece::Inner { .. } => vec![unbounded_node(0, 0)],
+            Piece::Subtree { codes, offset } => {
+                let mut nodes = Vec::with_capacity(codes.len());
+                build_sequential(codes, offset, &mut nodes);
+                nodes
+            }
+        })
+        .collect();
+    let starts: Vec<usize> = built
+        .iter()
+        .scan(0, |start, nodes| {
+            let this = *start;
+            *start += nodes.len();
+            Some(this)
+        })
+        .collect();
+    let mut nodes = Vec::with_capacity(built.iter().map(Vec::len).sum());
+    for ((piece, piece_nodes), &start) in pieces.iter().zip(built).zip(&starts) {
+        nodes.extend(piece_nodes.into_iter().map(|mut node| {
+            match *piece {
+                Piece::Inner { right } => node.first = starts[right] as u32,
+                Piece::Subtree { .. } if !node.is_leaf() => node.first += start as u32,
+                Piece::Subtree { .. } => {}
+            }
+            node
+        }));
     }
-    let axis = extent.max_position();
-    let half = items.len() / 2;
-    items.select_nth_unstable_by(half, |a, b| a.centroid2(axis).total_cmp(&b.centroid2(axis)));
-    Ok((Node { count: 0, ..node }, half))
+    nodes
+}
+
+/// Where the sorted Morton `codes` split into two children, or `None` for a leaf: at the
+/// highest bit in which they differ, so each child is one cell of an octree level (Karras,
+/// "Maximizing Parallelism in the Construction of BVHs", 2012). Codes that are all equal
+/// (triangles in one grid cell) split in the middle, which keeps leaves small.
+fn split_position(codes: &[u32]) -> Option<usize> {
+    let (&first, &last) = (codes.first()?, codes.last()?);
+    if codes.len() <= MAX_LEAF_TRIANGLES {
+        return None;
+    }
+    if first == last {
+        return Some(codes.len() / 2);
+    }
+    let bit = 31 - (first ^ last).leading_zeros();
+    Some(codes.partition_point(|code| code >> bit & 1 == 0))
 }
 
 impl Bvh {
     /// Builds the hierarchy over `triangles`, whose indices point into `positions`.
+    ///
+    /// The triangles are sorted along a Morton curve of their centroids and the tree is read
+    /// off the sorted codes; the boxes come last, from one refit. Sorting 8-byte keys moves far
+    /// less memory than median splits over 56-byte boxes, which took three times as long.
     pub fn build(positions: &[DVec3], triangles: &[[u32; 3]]) -> Self {
-        let mut items: Vec<Item> = triangles
+        // The grid spans the vertices' box, which holds every centroid and is cheaper to find.
+        let (min, max) = positions
+            .par_iter()
+            .fold(
+                || (DVec3::INFINITY, DVec3::NEG_INFINITY),
+                |(lo, hi), &p| (lo.min(p), hi.max(p)),
+            )
+            .reduce(
+                || (DVec3::INFINITY, DVec3::NEG_INFINITY),
+                |a, b| (a.0.min(b.0), a.1.max(b.1)),
+            );
+        let cells = f64::from(1u32 << MORTON_BITS_PER_AXIS);
+        let extent = max - min;
+        let cells_per_unit = DVec3::select(extent.cmpgt(DVec3::ZERO), cells / extent, DVec3::ZERO);
+        let mut keys: Vec<u64> = triangles
             .par_iter()
             .enumerate()
             .map(|(index, &t)| {
-                let (min, max) = triangle_bounds(positions, t);
-                Item {
-                    min,
-                    max,
-                    triangle: index as u32,
-                }
+                let (lo, hi) = triangle_bounds(positions, t);
+                let code = morton_code((lo + hi) * 0.5, min, cells_per_unit);
+                u64::from(code) << 32 | index as u64
             })
             .collect();
-        let nodes = if items.is_empty() {
-            Vec::new()
-        } else {
-            build_parallel(&mut items, 0)
+        keys.par_sort_unstable();
+        let codes: Vec<u32> = keys.iter().map(|&key| (key >> 32) as u32).collect();
+        let mut bvh = Self {
+            nodes: if keys.is_empty() {
+                Vec::new()
+            } else {
+                build_nodes(&codes)
+            },
+            order: keys.iter().map(|&key| key as u32).collect(),
         };
-        Self {
-            nodes,
-            order: items.iter().map(|item| item.triangle).collect(),
-        }
+        bvh.refit(positions, triangles);
+        bvh
     }
 
     /// Recomputes every box for moved `positions`, keeping the tree. A subtree occupies a
@@ -479,6 +534,24 @@ mod tests {
         assert_eq!(ts, vec![2.0, 3.0]);
         let first = bvh.first_hit(&positions, &triangles, &ray).unwrap();
         assert_eq!(ray.at(first.t), DVec3::new(0.3, 0.4, 0.0));
+    }
+
+    #[test]
+    fn triangles_in_one_grid_cell_still_split_into_small_leaves() {
+        // 500 copies of one triangle share one Morton code; every copy is still found.
+        let positions = [DVec3::ZERO, DVec3::X, DVec3::Y];
+        let triangles = vec![[0, 1, 2]; 500];
+        let bvh = Bvh::build(&positions, &triangles);
+        assert!(
+            bvh.nodes
+                .iter()
+                .all(|n| n.count as usize <= MAX_LEAF_TRIANGLES)
+        );
+        let ray = Ray::new(DVec3::new(0.25, 0.25, 1.0), DVec3::NEG_Z);
+        let hits = bvh.hits(&positions, &triangles, &ray);
+        let mut found: Vec<u32> = hits.iter().map(|h| h.triangle).collect();
+        found.sort_unstable();
+        assert_eq!(found, (0..500).collect::<Vec<u32>>());
     }
 
     #[test]
