@@ -59,4 +59,8 @@ impl<T: Send + 'static> Task<T> {
     pub fn elapsed(&self) -> Duration {
         self.started.elapsed()
     }
+
+    pub fn started(&self) -> Instant {
+        self.started
+    }
 }

@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::time::Instant;
 
 use anyhow::Context as _;
 use cagefree_core::hull::ConvexHull;
@@ -32,6 +33,14 @@ struct Loading {
     generation: u64,
 }
 
+/// An open whose first frame is not drawn yet: its notice waits to say how long the whole open
+/// took, up to the first frame the mesh can be dragged in.
+#[derive(Debug)]
+struct Opened {
+    name: String,
+    started: Instant,
+}
+
 /// An edit spread over many frames (a drag, typing a number): one undo step for all of it.
 #[derive(Debug)]
 struct Gesture {
@@ -53,6 +62,7 @@ pub struct Editor {
     error: Option<String>,
     /// The last thing done worth confirming ("Saved …", "Opened … in 0.8 s").
     notice: Option<String>,
+    opened: Option<Opened>,
     waker: Waker,
     /// Block on workers instead of polling (tests, scripted use): every call leaves the editor
     /// settled.
@@ -90,6 +100,7 @@ impl Editor {
             scene_path: None,
             error: None,
             notice: None,
+            opened: None,
             waker,
             blocking,
         };
@@ -176,6 +187,24 @@ impl Editor {
         }
     }
 
+    /// Called when a frame's work is done, the shape uploaded: completes the notice of an open
+    /// whose mesh this frame showed. Returns whether there is a new notice to show.
+    pub fn frame_done(&mut self) -> bool {
+        if self.solver.current(&self.document).is_none() {
+            return false;
+        }
+        let Some(opened) = self.opened.take() else {
+            return false;
+        };
+        self.notify(format!(
+            "Opened {}: {} vertices, ready to deform in {:.0} ms",
+            opened.name,
+            self.document.mesh.vertex_count(),
+            opened.started.elapsed().as_secs_f64() * 1e3
+        ));
+        true
+    }
+
     fn poll_loading(&mut self) {
         let Some(loading) = &self.loading else {
             return;
@@ -192,7 +221,7 @@ impl Editor {
             )),
         };
         let label = loading.task.label.clone();
-        let elapsed = loading.task.elapsed();
+        let started = loading.task.started();
         let generation = loading.generation;
         self.loading = None;
         if generation != self.load_generation {
@@ -211,11 +240,7 @@ impl Editor {
                 self.scene_path = loaded.scene_path;
                 self.saved_state = self.history.current_id();
                 self.selection = None;
-                self.notify(format!(
-                    "Opened {name}: {} vertices, ready to deform in {:.0} ms",
-                    self.document.mesh.vertex_count(),
-                    elapsed.as_secs_f64() * 1e3
-                ));
+                self.opened = Some(Opened { name, started });
             }
             Err(error) => self.fail(format!("{label} failed: {error:#}")),
         }

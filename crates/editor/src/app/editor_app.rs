@@ -525,6 +525,9 @@ impl eframe::App for EditorApp {
                 self.render_state.as_ref(),
             );
         });
+        if self.editor.frame_done() {
+            ctx.request_repaint();
+        }
         help_ui(&ctx, &mut self.show_help);
         self.discard_prompt_ui(&ctx);
 

@@ -36,6 +36,9 @@ pub struct Solved {
     pub triangles: Arc<Vec<[u32; 3]>>,
     pub deformer: Deformer,
     pub bvh: Bvh,
+    /// The normals' patches over `triangles`, made with the rest so that the first frame of a
+    /// new mesh need not; the shape takes them.
+    normals: Option<VertexNormals>,
 }
 
 impl Solved {
@@ -54,7 +57,12 @@ impl Solved {
         let order = VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count());
         let local = order.mesh(&mesh);
         let deformer = Deformer::new(&local.positions, &rest)?;
-        let bvh = Bvh::build(&local.positions, &local.triangles);
+        // The patches grow on one thread, so the hierarchy fills the second core meanwhile. The
+        // deformer runs alone first: it uses both cores, and its timings are shown.
+        let (bvh, normals) = rayon::join(
+            || Bvh::build(&local.positions, &local.triangles),
+            || VertexNormals::new(&local.triangles, local.positions.len()),
+        );
         Ok(Self {
             mesh,
             rest,
@@ -62,6 +70,7 @@ impl Solved {
             triangles: Arc::new(local.triangles),
             deformer,
             bvh,
+            normals: Some(normals),
         })
     }
 }
@@ -92,6 +101,7 @@ fn solve(base: Option<Solved>, mesh: Arc<Mesh>, rest: Vec<DVec3>) -> Result<Solv
                     triangles: base.triangles,
                     deformer,
                     bvh: base.bvh,
+                    normals: base.normals,
                 })
             }
             Err(e) => Err((e, Some(Box::new(base)))),
@@ -352,7 +362,7 @@ impl Solver {
         if self.shown.as_ref() == Some(&key) {
             return;
         }
-        let Some(solved) = self.solved.as_ref() else {
+        let Some(solved) = self.solved.as_mut() else {
             return;
         };
         let start = std::time::Instant::now();
@@ -366,7 +376,10 @@ impl Solver {
             let vertex_count = solved.mesh.vertex_count();
             if shape.triangles != solved.triangles || shape.positions.len() != vertex_count {
                 shape.triangles = Arc::clone(&solved.triangles);
-                shape.vertex_normals = VertexNormals::new(&solved.triangles, vertex_count);
+                shape.vertex_normals = solved
+                    .normals
+                    .take()
+                    .unwrap_or_else(|| VertexNormals::new(&solved.triangles, vertex_count));
                 shape.positions = vec![Vec3::ZERO; vertex_count];
                 shape.normals = vec![Vec3::Z; vertex_count];
                 shape.topology_revision += 1;
