@@ -68,12 +68,22 @@ struct MeshOut {
     @location(2) value: f32,
 }
 
+// The unit vector of an octahedral normal (`cagefree_core::packed_normal`): below the equator
+// the encoding folded each coordinate by -z towards the rim.
+fn unpack_normal(packed: vec2<f32>) -> vec3<f32> {
+    let z = 1.0 - abs(packed.x) - abs(packed.y);
+    let unfold = max(-z, 0.0);
+    let xy = packed - select(vec2<f32>(unfold), vec2<f32>(-unfold), packed < vec2<f32>(0.0));
+    return normalize(vec3<f32>(xy, z));
+}
+
 @vertex
 fn vs_mesh(
     @location(0) position: vec3<f32>,
-    @location(1) normal: vec3<f32>,
+    @location(1) packed_normal: vec2<f32>,
     @location(2) value: f32,
 ) -> MeshOut {
+    let normal = unpack_normal(packed_normal);
     let view_position = frame.view_from_world * vec4<f32>(position, 1.0);
     var out: MeshOut;
     out.clip = frame.clip_from_view * view_position;

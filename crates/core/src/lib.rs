@@ -23,6 +23,7 @@ pub mod mesh;
 pub mod mvc;
 pub mod mvc_batch;
 pub mod normals;
+pub mod packed_normal;
 pub mod partition;
 pub mod predicates;
 pub mod ray;

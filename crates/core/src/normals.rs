@@ -4,14 +4,15 @@
 //! memory, so a plain per-triangle scatter or per-vertex gather misses the cache on most accesses.
 //! `new` therefore cuts the mesh once into compact patches grown breadth-first. Each frame, each
 //! patch copies its positions into a small buffer, adds its face normals there and normalises, and
-//! one pass copies the results back into vertex order. A patch owns its vertices, so threads never
+//! one pass copies the results back into vertex order. Normals come out packed
+//! ([`PackedNormal`]), the form they are drawn in. A patch owns its vertices, so threads never
 //! share an accumulator; a triangle on a patch border is added by every patch owning a corner.
 //! A mesh numbered by [`VertexOrder`](crate::vertex_order::VertexOrder) has these patches as runs
 //! of consecutive vertices: each patch then writes its normals in place, with no copy back.
 
 use crate::incidence::Incidence;
+use crate::packed_normal::{PACKED_Z, PackedNormal, pack_normals};
 use glam::{Vec3, Vec3A};
-use multiversion::multiversion;
 use rayon::prelude::*;
 use std::sync::mpsc::{self, Receiver};
 
@@ -65,7 +66,7 @@ pub struct VertexNormals {
     /// run of vertices it writes (then a vertex's slot is the vertex itself).
     slot_of_vertex: Vec<u32>,
     /// Normals in patch order, `PATCH_SIZE` per patch.
-    patch_normals: Vec<Vec3>,
+    patch_normals: Vec<PackedNormal>,
 }
 
 impl VertexNormals {
@@ -87,7 +88,7 @@ impl VertexNormals {
 
     /// Unit normals of `positions` into `normals` (one per vertex); a vertex on no (or only
     /// degenerate) triangles gets +Z.
-    pub fn compute(&mut self, positions: &[Vec3], normals: &mut [Vec3]) {
+    pub fn compute(&mut self, positions: &[Vec3], normals: &mut [PackedNormal]) {
         assert_eq!(normals.len(), self.vertex_count, "one normal per vertex");
         let in_place = self.slot_of_vertex.is_empty();
         let out = if in_place {
@@ -197,7 +198,7 @@ impl VertexNormals {
         if in_place {
             patches.slot_of_vertex = Vec::new();
         } else {
-            patches.patch_normals = vec![Vec3::Z; vertex_count];
+            patches.patch_normals = vec![PACKED_Z; vertex_count];
         }
         patches
     }
@@ -208,7 +209,7 @@ fn patch_normals<I: LocalIndex>(
     positions: &[Vec3],
     (vertices, vertex_starts): (&[u32], &[usize]),
     (triangles, triangle_starts): (&[[I; 3]], &[usize]),
-    out: &mut [Vec3],
+    out: &mut [PackedNormal],
 ) {
     out.par_chunks_mut(PATCH_SIZE).enumerate().for_each_init(
         Scratch::default,
@@ -221,8 +222,8 @@ fn patch_normals<I: LocalIndex>(
 }
 
 /// One-off normals, for callers that deform once (exports, headless renders).
-pub fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
-    let mut normals = vec![Vec3::ZERO; positions.len()];
+pub fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<PackedNormal> {
+    let mut normals = vec![PACKED_Z; positions.len()];
     VertexNormals::new(triangles, positions.len()).compute(positions, &mut normals);
     normals
 }
@@ -240,7 +241,7 @@ impl Scratch {
         positions: &[Vec3],
         ids: &[u32],
         triangles: &[[I; 3]],
-        out: &mut [Vec3],
+        out: &mut [PackedNormal],
     ) {
         self.positions.clear();
         self.positions
@@ -257,27 +258,23 @@ impl Scratch {
             sums[b] += n;
             sums[c] += n;
         }
-        normalise(sums, out);
-    }
-}
-
-/// `try_normalize().unwrap_or(Vec3::Z)`, spelled per component so that it vectorises.
-#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn normalise(sums: &[Vec3A], out: &mut [Vec3]) {
-    for (n, s) in out.iter_mut().zip(sums) {
-        let (x, y, z) = (s.x, s.y, s.z);
-        let rcp = 1.0 / (x * x + y * y + z * z).sqrt();
-        *n = if rcp.is_finite() && rcp > 0.0 {
-            Vec3::new(x * rcp, y * rcp, z * rcp)
-        } else {
-            Vec3::Z
-        };
+        pack_normals(sums, out);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::packed_normal::unpack_normal;
+
+    /// Packing costs under 1e-4 radians (see `packed_normal`).
+    fn assert_normals_match(got: &[PackedNormal], expected: &[Vec3]) {
+        assert_eq!(got.len(), expected.len());
+        for (&got, want) in got.iter().zip(expected) {
+            let got = unpack_normal(got);
+            assert!((got - *want).abs().max_element() < 1e-4, "{got} != {want}");
+        }
+    }
 
     #[test]
     fn flat_quad_normals_point_up() {
@@ -289,12 +286,9 @@ mod tests {
             Vec3::splat(5.0),
         ];
         let mut normals = VertexNormals::new(&[[0, 1, 2], [0, 2, 3]], positions.len());
-        let mut out = vec![Vec3::ZERO; positions.len()];
+        let mut out = vec![[1, 1]; positions.len()];
         normals.compute(&positions, &mut out);
-        for n in &out[..4] {
-            assert!((*n - Vec3::Z).length() < 1e-6);
-        }
-        assert_eq!(out[4], Vec3::Z);
+        assert_eq!(out, vec![PACKED_Z; positions.len()]);
     }
 
     /// The straightforward scatter over triangles that the patches must reproduce.
@@ -349,12 +343,9 @@ mod tests {
         let mut normals = VertexNormals::new(&local.triangles, positions.len());
         assert!(normals.slot_of_vertex.is_empty(), "each patch is a run");
         let local_positions = order.apply(&positions);
-        let mut out = vec![Vec3::ZERO; positions.len()];
+        let mut out = vec![PACKED_Z; positions.len()];
         normals.compute(&local_positions, &mut out);
-        let expected = scatter_normals(&local_positions, &local.triangles);
-        for (got, want) in out.iter().zip(&expected) {
-            assert!((*got - *want).abs().max_element() < 1e-5, "{got} != {want}");
-        }
+        assert_normals_match(&out, &scatter_normals(&local_positions, &local.triangles));
     }
 
     #[test]
@@ -369,12 +360,9 @@ mod tests {
         let triangles: Vec<[u32; 3]> = (0..rim).map(|i| [0, 1 + i, 1 + (i + 1) % rim]).collect();
         let mut normals = VertexNormals::new(&triangles, positions.len());
         assert!(matches!(normals.patch_triangles, PatchTriangles::Long(_)));
-        let mut out = vec![Vec3::ZERO; positions.len()];
+        let mut out = vec![PACKED_Z; positions.len()];
         normals.compute(&positions, &mut out);
-        let expected = scatter_normals(&positions, &triangles);
-        for (got, want) in out.iter().zip(&expected) {
-            assert!((*got - *want).abs().max_element() < 1e-5, "{got} != {want}");
-        }
+        assert_normals_match(&out, &scatter_normals(&positions, &triangles));
     }
 
     #[test]
@@ -387,7 +375,7 @@ mod tests {
             "shuffled, patches are not runs"
         );
         assert!(matches!(normals.patch_triangles, PatchTriangles::Short(_)));
-        let mut out = vec![Vec3::ZERO; rest.len()];
+        let mut out = vec![PACKED_Z; rest.len()];
         for frame in 0..3 {
             let twist = frame as f32 * 0.01;
             let positions: Vec<Vec3> = rest
@@ -395,12 +383,9 @@ mod tests {
                 .map(|p| Vec3::new(p.x, p.y + twist * p.x * p.z, p.z * (1.0 + twist)))
                 .collect();
             normals.compute(&positions, &mut out);
-            let expected = scatter_normals(&positions, &triangles);
-            for (got, want) in out.iter().zip(&expected) {
-                assert!((*got - *want).abs().max_element() < 1e-5, "{got} != {want}");
-            }
+            assert_normals_match(&out, &scatter_normals(&positions, &triangles));
             for &v in &isolated {
-                assert_eq!(out[v as usize], Vec3::Z);
+                assert_eq!(out[v as usize], PACKED_Z);
             }
         }
         normals.compute(&rest, &mut out);

@@ -16,6 +16,7 @@ use std::sync::Arc;
 
 use cagefree_core::bvh::Bvh;
 use cagefree_core::normals::VertexNormals;
+use cagefree_core::packed_normal::{PACKED_Z, PackedNormal};
 use cagefree_core::ray::Ray;
 use cagefree_core::vertex_order::VertexOrder;
 use cagefree_core::{CageError, Deformer, Mesh};
@@ -156,7 +157,7 @@ struct PoseKey {
 #[derive(Debug, Default)]
 pub struct Shape {
     pub positions: Vec<Vec3>,
-    pub normals: Vec<Vec3>,
+    pub normals: Vec<PackedNormal>,
     pub triangles: Arc<Vec<[u32; 3]>>,
     /// Bumped when the triangles (and so the vertex count) change: upload the whole mesh.
     pub topology_revision: u64,
@@ -381,7 +382,7 @@ impl Solver {
                     .take()
                     .unwrap_or_else(|| VertexNormals::new(&solved.triangles, vertex_count));
                 shape.positions = vec![Vec3::ZERO; vertex_count];
-                shape.normals = vec![Vec3::Z; vertex_count];
+                shape.normals = vec![PACKED_Z; vertex_count];
                 shape.topology_revision += 1;
             }
             shape.mesh = Some(Arc::clone(&solved.mesh));

@@ -8,6 +8,7 @@ use crate::default_model::{TEAPOT_NAME, teapot};
 use cagefree_core::io::read_mesh;
 use cagefree_core::layout::benchmark_points;
 use cagefree_core::normals::VertexNormals;
+use cagefree_core::packed_normal::PACKED_Z;
 use cagefree_core::vertex_order::VertexOrder;
 use cagefree_core::{Deformer, HandleMode, Mesh};
 use glam::{DVec3, Vec3};
@@ -94,7 +95,7 @@ pub fn measure(model: String, mesh: &Mesh, runs: u32) -> anyhow::Result<BenchRow
         .map(|(i, &p)| p + DVec3::new(0.0, 0.05 * (i % 3) as f64, 0.0) * (hi - lo))
         .collect();
     let mut positions = vec![Vec3::ZERO; mesh.positions.len()];
-    let mut normals = vec![Vec3::ZERO; mesh.positions.len()];
+    let mut normals = vec![PACKED_Z; mesh.positions.len()];
     let mut vertex_normals = VertexNormals::new(&mesh.triangles, mesh.positions.len());
     let frames = (runs * 3) as usize;
     let mut deform_samples = Vec::new();

@@ -1,6 +1,7 @@
 //! The mesh on the GPU. Topology is uploaded once per mesh; while the user drags, only positions
 //! and normals are rewritten.
 
+use cagefree_core::packed_normal::PackedNormal;
 use glam::Vec3;
 
 use super::growable_buffer::GrowableBuffer;
@@ -40,7 +41,7 @@ impl MeshBuffers {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         positions: &[Vec3],
-        normals: &[Vec3],
+        normals: &[PackedNormal],
         triangles: &[[u32; 3]],
     ) {
         self.vertex_count = positions.len();
@@ -63,7 +64,7 @@ impl MeshBuffers {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         positions: &[Vec3],
-        normals: &[Vec3],
+        normals: &[PackedNormal],
     ) {
         self.positions
             .write(device, queue, bytemuck::cast_slice(positions));

@@ -1,6 +1,7 @@
 //! A mesh posed by its control points, as owned render input: what the command line and the tests
 //! build from `cagefree-core` and lend to the renderer as a [`SceneGeometry`].
 
+use cagefree_core::packed_normal::PackedNormal;
 use cagefree_core::{CageError, Deformer, HandleMode, Mesh, PointKind};
 use glam::{DVec3, Vec3};
 
@@ -18,7 +19,7 @@ pub struct HeatmapValues {
 #[derive(Clone, Debug, PartialEq)]
 pub struct PosedScene {
     pub positions: Vec<Vec3>,
-    pub normals: Vec<Vec3>,
+    pub normals: Vec<PackedNormal>,
     pub triangles: Vec<[u32; 3]>,
     pub markers: Vec<Marker>,
     pub hull_triangles: Vec<[u32; 3]>,

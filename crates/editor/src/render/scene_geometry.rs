@@ -1,6 +1,7 @@
 //! What the renderer draws, as plain borrowed data: the caller keeps ownership, the renderer only
 //! copies it to the GPU.
 
+use cagefree_core::packed_normal::PackedNormal;
 use glam::Vec3;
 
 use super::RenderError;
@@ -42,7 +43,7 @@ pub struct Heatmap<'a> {
 pub struct SceneGeometry<'a> {
     pub positions: &'a [Vec3],
     /// One unit normal per position.
-    pub normals: &'a [Vec3],
+    pub normals: &'a [PackedNormal],
     pub triangles: &'a [[u32; 3]],
     pub control_points: &'a [Marker],
     /// Faces of the control points' convex hull, as indices into `control_points`.
@@ -84,7 +85,7 @@ impl SceneGeometry<'_> {
 /// Checks that there is one normal per position and that triangles index existing vertices.
 pub(super) fn validate_mesh(
     positions: &[Vec3],
-    normals: &[Vec3],
+    normals: &[PackedNormal],
     triangles: &[[u32; 3]],
 ) -> Result<(), RenderError> {
     if normals.len() != positions.len() {
@@ -160,9 +161,10 @@ fn check_indices<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cagefree_core::packed_normal::PACKED_Z;
 
     const POSITIONS: [Vec3; 3] = [Vec3::ZERO, Vec3::X, Vec3::Y];
-    const NORMALS: [Vec3; 3] = [Vec3::Z; 3];
+    const NORMALS: [PackedNormal; 3] = [PACKED_Z; 3];
 
     fn markers(count: usize) -> Vec<Marker> {
         (0..count)

@@ -11,10 +11,11 @@ const POSITION_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLay
     step_mode: wgpu::VertexStepMode::Vertex,
     attributes: &wgpu::vertex_attr_array![0 => Float32x3],
 };
+/// Octahedral normals (`cagefree_core::packed_normal`), decoded by the shader.
 const NORMAL_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
-    array_stride: FLOAT3,
+    array_stride: 4,
     step_mode: wgpu::VertexStepMode::Vertex,
-    attributes: &wgpu::vertex_attr_array![1 => Float32x3],
+    attributes: &wgpu::vertex_attr_array![1 => Snorm16x2],
 };
 const VALUE_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
     array_stride: 4,

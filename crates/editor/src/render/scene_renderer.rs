@@ -2,6 +2,7 @@
 //! (which composites the result into egui) and headless rendering (which reads it back) draw
 //! exactly the same pixels.
 
+use cagefree_core::packed_normal::PackedNormal;
 use glam::{Mat4, Vec3};
 
 use super::RenderError;
@@ -198,7 +199,7 @@ impl SceneRenderer {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         positions: &[Vec3],
-        normals: &[Vec3],
+        normals: &[PackedNormal],
         triangles: &[[u32; 3]],
     ) -> Result<(), RenderError> {
         validate_mesh(positions, normals, triangles)?;
@@ -214,7 +215,7 @@ impl SceneRenderer {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         positions: &[Vec3],
-        normals: &[Vec3],
+        normals: &[PackedNormal],
     ) -> Result<(), RenderError> {
         let expected = self.mesh.vertex_count;
         if positions.len() != expected || normals.len() != expected {
