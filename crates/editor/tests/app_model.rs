@@ -321,3 +321,23 @@ fn the_outside_vertices_fix_adds_only_the_missing_corners() {
     let deformer = editor.solver().current(editor.document()).unwrap();
     assert_eq!(deformer.outside_count(), 0);
 }
+
+#[test]
+fn an_open_is_announced_with_its_time_once_its_first_frame_is_done() {
+    let folder = std::env::temp_dir().join(format!("cagefree-app-open-{}", std::process::id()));
+    std::fs::create_dir_all(&folder).unwrap();
+    let path = folder.join("octahedron.obj");
+    write_mesh(&path, &octahedron(), None).unwrap();
+    let mut editor = Editor::with_default_scene(None, true).unwrap();
+    editor.open(path);
+    assert_eq!(editor.document().mesh.vertex_count(), 6, "the file is open");
+    assert_eq!(editor.notice(), None, "the time waits for the first frame");
+    assert!(editor.frame_done());
+    let notice = editor.notice().unwrap();
+    assert!(
+        notice.starts_with("Opened octahedron.obj: 6 vertices, ready to deform in "),
+        "{notice}"
+    );
+    assert!(!editor.frame_done(), "announced once");
+    std::fs::remove_dir_all(folder).unwrap();
+}
