@@ -3,9 +3,9 @@
 //! Vertex orders from files (subdivision ones especially) scatter each vertex's triangles across
 //! memory, so a plain per-triangle scatter or per-vertex gather misses the cache on most accesses.
 //! `new` therefore cuts the mesh once into compact patches grown breadth-first. Each frame, each
-//! patch copies its positions into a small buffer, adds its face normals there and normalises, and
-//! one pass copies the results back into vertex order. Normals come out packed
-//! ([`PackedNormal`]), the form they are drawn in. A patch owns its vertices, so threads never
+//! patch copies its positions into a small buffer, adds its face normals there and packs their
+//! directions ([`PackedNormal`], the form they are drawn in), and one pass copies the results back
+//! into vertex order. A patch owns its vertices, so threads never
 //! share an accumulator; a triangle on a patch border is added by every patch owning a corner.
 //! A mesh numbered by [`VertexOrder`](crate::vertex_order::VertexOrder) has these patches as runs
 //! of consecutive vertices: each patch then writes its normals in place, with no copy back.
@@ -86,8 +86,8 @@ impl VertexNormals {
         patches
     }
 
-    /// Unit normals of `positions` into `normals` (one per vertex); a vertex on no (or only
-    /// degenerate) triangles gets +Z.
+    /// Unit normals of `positions`, packed, into `normals` (one per vertex); a vertex on no (or
+    /// only degenerate) triangles gets +Z.
     pub fn compute(&mut self, positions: &[Vec3], normals: &mut [PackedNormal]) {
         assert_eq!(normals.len(), self.vertex_count, "one normal per vertex");
         let in_place = self.slot_of_vertex.is_empty();

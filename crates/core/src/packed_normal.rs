@@ -16,14 +16,9 @@ pub type PackedNormal = [i16; 2];
 /// +Z, the normal given to a vertex on no (or only degenerate) triangles.
 pub const PACKED_Z: PackedNormal = [0, 0];
 
-/// The packed direction of `vector`, which need not be unit length; +Z where it has none (zero
-/// or not finite).
-pub fn pack_normal(vector: Vec3) -> PackedNormal {
-    pack_components(vector.x, vector.y, vector.z)
-}
-
-/// [`pack_normal`] of each of `vectors` into `out`, as far as both reach; compiled for wide
-/// registers, so that it runs in many lanes at once.
+/// The packed direction of each of `vectors` into `out`, as far as both reach. The vectors need
+/// not be unit length; one without a direction (zero or not finite) becomes +Z. Compiled for
+/// wide registers, so that it runs in many lanes at once.
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx512bw+avx2+fma", "x86_64+avx2+fma"))]
 pub fn pack_normals(vectors: &[Vec3A], out: &mut [PackedNormal]) {
     for (packed, vector) in out.iter_mut().zip(vectors) {
@@ -77,17 +72,26 @@ mod tests {
         a.cross(b).length().atan2(a.dot(b))
     }
 
+    /// `vectors` packed in one call, so that the wide loop body runs, not only its remainder.
+    fn pack_all(vectors: &[Vec3]) -> Vec<PackedNormal> {
+        let vectors: Vec<Vec3A> = vectors.iter().map(|&v| v.into()).collect();
+        let mut packed = vec![[1, 1]; vectors.len()];
+        pack_normals(&vectors, &mut packed);
+        packed
+    }
+
     #[test]
     fn seeded_random_directions_come_back_within_1e_4_radians() {
         let mut rng = fastrand::Rng::with_seed(5);
-        let mut worst = 0.0f64;
-        for _ in 0..100_000 {
-            let v = Vec3::new(rng.f32(), rng.f32(), rng.f32()) * 2.0 - 1.0;
-            if v.length() < 1e-3 {
-                continue;
-            }
-            worst = worst.max(angle(unpack_normal(pack_normal(v)), v));
-        }
+        let directions: Vec<Vec3> = (0..100_000)
+            .map(|_| Vec3::new(rng.f32(), rng.f32(), rng.f32()) * 2.0 - 1.0)
+            .filter(|v| v.length() >= 1e-3)
+            .collect();
+        let worst = directions
+            .iter()
+            .zip(pack_all(&directions))
+            .map(|(&v, packed)| angle(unpack_normal(packed), v))
+            .fold(0.0, f64::max);
         assert!(worst < 1e-4, "worst angle {worst} rad");
     }
 
@@ -100,9 +104,10 @@ mod tests {
                 directions.push(Vec3::new(x, y, -1.0));
             }
         }
-        for direction in directions {
-            for scale in [1e-30, 1.0, 1e30] {
-                let back = unpack_normal(pack_normal(direction * scale));
+        for scale in [1e-30, 1.0, 1e30] {
+            let scaled: Vec<Vec3> = directions.iter().map(|&d| d * scale).collect();
+            for (&direction, packed) in directions.iter().zip(pack_all(&scaled)) {
+                let back = unpack_normal(packed);
                 assert!(
                     angle(back, direction) < 1e-4,
                     "{direction} x {scale} -> {back}"
@@ -113,13 +118,14 @@ mod tests {
 
     #[test]
     fn vectors_without_a_direction_become_plus_z() {
-        for v in [
+        let without = [
             Vec3::ZERO,
             Vec3::new(f32::NAN, 0.0, 1.0),
             Vec3::new(f32::INFINITY, 1.0, -1.0),
-        ] {
-            assert_eq!(pack_normal(v), PACKED_Z);
-        }
+        ];
+        // Repeated past one register's width, so that the wide loop body sees them too.
+        let vectors: Vec<Vec3> = without.iter().copied().cycle().take(99).collect();
+        assert_eq!(pack_all(&vectors), vec![PACKED_Z; vectors.len()]);
         assert_eq!(unpack_normal(PACKED_Z), Vec3::Z);
     }
 }

@@ -42,7 +42,7 @@ pub struct Heatmap<'a> {
 #[derive(Clone, Copy, Debug)]
 pub struct SceneGeometry<'a> {
     pub positions: &'a [Vec3],
-    /// One unit normal per position.
+    /// One unit normal per position, packed (octahedral).
     pub normals: &'a [PackedNormal],
     pub triangles: &'a [[u32; 3]],
     pub control_points: &'a [Marker],
