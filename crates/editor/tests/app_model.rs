@@ -11,6 +11,7 @@ use cagefree_core::io::write_mesh;
 use cagefree_core::{Deformer, HandleMode, Mesh};
 use cagefree_editor::app::{Document, Editor};
 use glam::DVec3;
+use std::path::PathBuf;
 
 /// The editor's undo depth; the model forgets as much.
 const UNDO_DEPTH: usize = 200;
@@ -39,6 +40,16 @@ fn octahedron() -> Mesh {
         positions,
         triangles,
     }
+}
+
+/// The octahedron written as `octahedron.obj` into a fresh folder named after `test` (one per
+/// test, so that tests running in parallel never share it); returns the folder and the file.
+fn octahedron_file(test: &str) -> (PathBuf, PathBuf) {
+    let folder = std::env::temp_dir().join(format!("cagefree-{test}-{}", std::process::id()));
+    std::fs::create_dir_all(&folder).unwrap();
+    let path = folder.join("octahedron.obj");
+    write_mesh(&path, &octahedron(), None).unwrap();
+    (folder, path)
 }
 
 fn random_point_in(rng: &mut fastrand::Rng, document: &Document, spread: f64) -> DVec3 {
@@ -117,10 +128,7 @@ impl HistoryModel {
 
 #[test]
 fn random_actions_keep_invariants_and_undo_is_exact() {
-    let folder = std::env::temp_dir().join(format!("cagefree-app-model-{}", std::process::id()));
-    std::fs::create_dir_all(&folder).unwrap();
-    let octahedron_path = folder.join("octahedron.obj");
-    write_mesh(&octahedron_path, &octahedron(), None).unwrap();
+    let (folder, octahedron_path) = octahedron_file("app-model");
 
     let mut editor = Editor::with_default_scene(None, true).unwrap();
     let mut model = HistoryModel::default();
@@ -324,10 +332,7 @@ fn the_outside_vertices_fix_adds_only_the_missing_corners() {
 
 #[test]
 fn an_open_is_announced_with_its_time_once_its_first_frame_is_done() {
-    let folder = std::env::temp_dir().join(format!("cagefree-app-open-{}", std::process::id()));
-    std::fs::create_dir_all(&folder).unwrap();
-    let path = folder.join("octahedron.obj");
-    write_mesh(&path, &octahedron(), None).unwrap();
+    let (folder, path) = octahedron_file("app-open");
     let mut editor = Editor::with_default_scene(None, true).unwrap();
     editor.open(path);
     assert_eq!(editor.document().mesh.vertex_count(), 6, "the file is open");
