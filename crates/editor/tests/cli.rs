@@ -135,6 +135,13 @@ fn bench_prints_the_table_1_columns() {
         ),
         (Some(529), Some(14), Some(28))
     );
+    // The upload needs a GPU adapter (lavapipe here); a drag frame is at least its eq. 2 and
+    // normals.
+    let drag_ms = row["drag_frame_ms"].as_f64();
+    assert_eq!(row["upload_ms"].as_f64().is_some(), drag_ms.is_some(), "{row}");
+    if let Some(drag_ms) = drag_ms {
+        assert!(drag_ms >= row["deform_normals_ms"].as_f64().unwrap(), "{row}");
+    }
 }
 
 #[test]

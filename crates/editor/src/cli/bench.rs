@@ -5,6 +5,7 @@
 //! ([`VertexOrder`]), so the per-frame figures are the editor's.
 
 use crate::default_model::{TEAPOT_NAME, teapot};
+use crate::render::{AdapterChoice, HeadlessRenderer};
 use cagefree_core::io::read_mesh;
 use cagefree_core::layout::benchmark_points;
 use cagefree_core::normals::VertexNormals;
@@ -46,6 +47,11 @@ pub struct BenchRow {
     pub deform_ms: f64,
     /// Eq. 2 plus vertex normals: the CPU work of one dragging frame before upload.
     pub deform_normals_ms: f64,
+    /// Writing a frame's positions and normals for the GPU, as the editor does (`None` without
+    /// a GPU adapter).
+    pub upload_ms: Option<f64>,
+    /// The whole CPU work of a dragging frame: eq. 2, normals and upload.
+    pub drag_frame_ms: Option<f64>,
     /// Inserting one interior point: partition update and the coordinates it changes.
     pub insert_ms: f64,
     /// Inserting the first interior point (partition 1 was the hull: every vertex gets a cell).
@@ -64,7 +70,13 @@ fn time_ms(f: impl FnOnce()) -> f64 {
     start.elapsed().as_secs_f64() * 1e3
 }
 
-pub fn measure(model: String, mesh: &Mesh, runs: u32) -> anyhow::Result<BenchRow> {
+/// `gpu` takes the uploads; without it the upload columns stay empty.
+pub fn measure(
+    model: String,
+    mesh: &Mesh,
+    runs: u32,
+    mut gpu: Option<&mut HeadlessRenderer>,
+) -> anyhow::Result<BenchRow> {
     let mesh = &VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count()).mesh(mesh);
     let (lo, hi) = mesh
         .bounds()
@@ -97,17 +109,32 @@ pub fn measure(model: String, mesh: &Mesh, runs: u32) -> anyhow::Result<BenchRow
     let mut positions = vec![Vec3::ZERO; mesh.positions.len()];
     let mut normals = vec![PACKED_Z; mesh.positions.len()];
     let mut vertex_normals = VertexNormals::new(&mesh.triangles, mesh.positions.len());
+    if let Some(gpu) = gpu.as_deref_mut() {
+        gpu.set_mesh(&positions, &normals, &mesh.triangles)?;
+        gpu.finish()?;
+    }
     let frames = (runs * 3) as usize;
     let mut deform_samples = Vec::new();
     let mut frame_samples = Vec::new();
+    let mut upload_samples = Vec::new();
+    let mut drag_samples = Vec::new();
     for _ in 0..frames {
         deform_samples.push(time_ms(|| {
             let _ = deformer.deform_into(&targets, HandleMode::Paper, &mut positions);
         }));
-        frame_samples.push(time_ms(|| {
+        let frame_ms = time_ms(|| {
             let _ = deformer.deform_into(&targets, HandleMode::Paper, &mut positions);
             vertex_normals.compute(&positions, &mut normals);
-        }));
+        });
+        frame_samples.push(frame_ms);
+        if let Some(gpu) = gpu.as_deref_mut() {
+            let mut uploaded = Ok(());
+            let upload_ms = time_ms(|| uploaded = gpu.update_vertices(&positions, &normals));
+            uploaded?;
+            gpu.finish()?;
+            upload_samples.push(upload_ms);
+            drag_samples.push(frame_ms + upload_ms);
+        }
     }
     let inserted = (lo + hi) * 0.5 + (hi - lo) * DVec3::new(0.03, -0.02, 0.01);
     let insert_ms = median_insert_ms(&deformer, inserted, runs)?;
@@ -126,6 +153,8 @@ pub fn measure(model: String, mesh: &Mesh, runs: u32) -> anyhow::Result<BenchRow
         total_ms,
         deform_ms: median(deform_samples),
         deform_normals_ms: median(frame_samples),
+        upload_ms: (!upload_samples.is_empty()).then(|| median(upload_samples)),
+        drag_frame_ms: (!drag_samples.is_empty()).then(|| median(drag_samples)),
         insert_ms,
         insert_first_ms,
         coordinates_mib: deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0),
@@ -144,9 +173,14 @@ fn median_insert_ms(deformer: &Deformer, p: DVec3, runs: u32) -> anyhow::Result<
     Ok(median(samples))
 }
 
+/// A figure that may be missing, as the table prints it.
+fn optional_ms(ms: Option<f64>) -> String {
+    ms.map_or_else(|| "-".to_owned(), |ms| format!("{ms:.2}"))
+}
+
 fn table(rows: &[BenchRow]) -> String {
     let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>11} {:>20} {:>11} {:>17} {:>10}\n",
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>11} {:>20} {:>11} {:>16} {:>11} {:>17} {:>10}\n",
         "Model",
         "Model points",
         "|Q|",
@@ -157,13 +191,15 @@ fn table(rows: &[BenchRow]) -> String {
         "Total (ms)",
         "Deform (ms)",
         "Deform+normals (ms)",
+        "Upload (ms)",
+        "Drag frame (ms)",
         "Insert (ms)",
         "Insert first (ms)",
         "Coords MiB"
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>11.2} {:>20.2} {:>11.2} {:>17.2} {:>10.1}\n",
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>11.2} {:>20.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1}\n",
             r.model,
             r.model_points,
             r.q,
@@ -174,6 +210,8 @@ fn table(rows: &[BenchRow]) -> String {
             r.total_ms,
             r.deform_ms,
             r.deform_normals_ms,
+            optional_ms(r.upload_ms),
+            optional_ms(r.drag_frame_ms),
             r.insert_ms,
             r.insert_first_ms,
             r.coordinates_mib
@@ -183,9 +221,18 @@ fn table(rows: &[BenchRow]) -> String {
 }
 
 pub fn run(args: &BenchArgs) -> anyhow::Result<String> {
+    // The upload goes to the adapter the editor would pick; without one the other figures stand.
+    let mut gpu = HeadlessRenderer::new(AdapterChoice::Fastest)
+        .inspect_err(|error| eprintln!("cagefree bench: no upload figures: {error}"))
+        .ok();
     let mut rows = Vec::new();
     if args.meshes.is_empty() {
-        rows.push(measure(TEAPOT_NAME.to_owned(), &teapot(), args.runs)?);
+        rows.push(measure(
+            TEAPOT_NAME.to_owned(),
+            &teapot(),
+            args.runs,
+            gpu.as_mut(),
+        )?);
     }
     for path in &args.meshes {
         let mesh = read_mesh(path)?;
@@ -193,7 +240,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<String> {
             || path.display().to_string(),
             |n| n.to_string_lossy().into_owned(),
         );
-        rows.push(measure(name, &mesh, args.runs)?);
+        rows.push(measure(name, &mesh, args.runs, gpu.as_mut())?);
     }
     Ok(if args.json {
         serde_json::to_string_pretty(&rows)?

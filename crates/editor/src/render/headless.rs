@@ -9,6 +9,8 @@ use super::render_options::RenderOptions;
 use super::render_targets::COLOR_FORMAT_GAMMA_VIEW;
 use super::scene_geometry::SceneGeometry;
 use super::scene_renderer::SceneRenderer;
+use cagefree_core::packed_normal::PackedNormal;
+use glam::Vec3;
 
 /// Owns a device, the scene renderer and an egui pass for the overlay; reuse it for several
 /// images to pay for the device and pipelines once.
@@ -34,6 +36,46 @@ impl HeadlessRenderer {
     /// The adapter in use, e.g. to report which driver made an image.
     pub fn adapter_info(&self) -> wgpu::AdapterInfo {
         self.gpu.adapter.get_info()
+    }
+
+    /// Replaces the mesh, as the editor does once per opened file.
+    pub fn set_mesh(
+        &mut self,
+        positions: &[Vec3],
+        normals: &[PackedNormal],
+        triangles: &[[u32; 3]],
+    ) -> Result<(), RenderError> {
+        let GpuContext { device, queue, .. } = &self.gpu;
+        self.scene
+            .set_mesh(device, queue, positions, normals, triangles)
+    }
+
+    /// The editor's per-frame upload of a deformed mesh: only the CPU's writes, which is what
+    /// `cagefree bench` times; [`Self::finish`] then lets the GPU copy them.
+    pub fn update_vertices(
+        &mut self,
+        positions: &[Vec3],
+        normals: &[PackedNormal],
+    ) -> Result<(), RenderError> {
+        let GpuContext { device, queue, .. } = &self.gpu;
+        self.scene
+            .update_vertices(device, queue, positions, normals)
+    }
+
+    /// Submits what was written and waits for the GPU, as the end of an editor frame would, so
+    /// that the next frame's writes find their staging memory released.
+    pub fn finish(&self) -> Result<(), RenderError> {
+        let GpuContext { device, queue, .. } = &self.gpu;
+        queue.submit([]);
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|error| RenderError::DeviceLost {
+                reason: error.to_string(),
+            })?;
+        match self.gpu.take_error() {
+            Some(error) => Err(error),
+            None => Ok(()),
+        }
     }
 
     /// Renders `geometry` with its overlay (legend, labels) and returns the RGBA image.
