@@ -320,28 +320,39 @@ impl Coordinates {
     /// The coordinate of every vertex w.r.t. control point `point` (a heatmap), from the
     /// `f32` weights eq. 2 draws with.
     pub fn column(&self, point: usize) -> Vec<f64> {
+        let mut column = Vec::new();
+        self.column_f32_into(point, &mut column);
+        column.into_par_iter().map(f64::from).collect()
+    }
+
+    /// [`Self::column`] as eq. 2 sums it, in `f32`, into `column` (replacing its contents, reusing
+    /// its memory).
+    pub fn column_f32_into(&self, point: usize, column: &mut Vec<f32>) {
         let h = self.hull.columns().len();
         let hull_row = self
             .hull
             .columns()
             .iter()
             .position(|&c| c as usize == point);
-        (0..self.vertex_count())
-            .into_par_iter()
-            .map(|v| {
-                let rows = &self.render_weights[v / BLOCK * (h + 4)..][..h + 4];
-                let l = v % BLOCK;
-                let hull = hull_row.map_or(0.0, |k| rows[k][l]);
-                let cell: f32 = self
-                    .corners_of(self.cells[v])
-                    .iter()
-                    .zip(&rows[h..])
-                    .filter(|(p, _)| **p as usize == point)
-                    .map(|(_, row)| row[l])
-                    .sum();
-                f64::from(hull + cell)
-            })
-            .collect()
+        column.resize(self.vertex_count(), 0.0);
+        column
+            .par_chunks_mut(BLOCK)
+            .zip(self.render_weights.par_chunks(h + 4))
+            .zip(self.cells.par_chunks(BLOCK))
+            .with_min_len(64)
+            .for_each(|((column, rows), cells)| {
+                match hull_row {
+                    Some(k) => column.copy_from_slice(&rows[k][..column.len()]),
+                    None => column.fill(0.0),
+                }
+                for (l, (w, &cell)) in column.iter_mut().zip(cells).enumerate() {
+                    for (&corner, row) in self.corners_of(cell).iter().zip(&rows[h..]) {
+                        if corner as usize == point {
+                            *w += row[l];
+                        }
+                    }
+                }
+            });
     }
 
     /// Eq. 2: `p' = Σ q'_i α_i(p)` for every vertex, in parallel.

@@ -41,4 +41,9 @@ pub enum CageError {
         "expected {expected} deformed control points (one per control point), got {actual}: pass one position per point, in insertion order"
     )]
     WrongPointCount { expected: usize, actual: usize },
+
+    #[error(
+        "expected {expected} drawn positions (one per mesh vertex), got {actual}: pass the positions eq. 2 gave for these coordinates"
+    )]
+    WrongVertexCount { expected: usize, actual: usize },
 }

@@ -25,6 +25,7 @@ pub mod mvc_batch;
 pub mod normals;
 pub mod packed_normal;
 pub mod partition;
+pub mod point_drag;
 pub mod predicates;
 pub mod ray;
 pub mod tetrahedron;

@@ -346,3 +346,45 @@ fn an_open_is_announced_with_its_time_once_its_first_frame_is_done() {
     assert!(!editor.frame_done(), "announced once");
     std::fs::remove_dir_all(folder).unwrap();
 }
+
+/// Eq. 2 for the document's pose as the editor's full sum draws it, in the solver's order.
+fn full_sum(editor: &Editor) -> Vec<glam::Vec3> {
+    let document = editor.document();
+    let deformer = editor.solver().current(document).unwrap();
+    let mut out = vec![glam::Vec3::ZERO; document.mesh.vertex_count()];
+    deformer
+        .deform_into(&document.deformed_points(), document.mode, &mut out)
+        .unwrap();
+    out
+}
+
+#[test]
+fn a_drag_follows_eq2_and_its_last_frame_is_redrawn_with_the_full_sum() {
+    let mut editor = Editor::with_default_scene(None, true).unwrap();
+    let start = editor.document().points[0].deformed;
+    let mut summed_otherwise = false;
+    for step in 1..=5 {
+        editor.set_deformed(0, start + DVec3::new(0.05, 0.02, -0.03) * f64::from(step));
+        editor.poll();
+        let full = full_sum(&editor);
+        let drawn = &editor.solver().shape().positions;
+        for (drawn, full) in drawn.iter().zip(&full) {
+            assert!(
+                (*drawn - *full).abs().max_element() < 1e-5,
+                "{drawn} vs {full}"
+            );
+        }
+        summed_otherwise |= *drawn != full;
+    }
+    assert!(
+        summed_otherwise,
+        "the drag adds one column to a fixed sum, which rounds differently somewhere"
+    );
+    editor.end_gesture();
+    editor.poll();
+    assert_eq!(
+        editor.solver().shape().positions,
+        full_sum(&editor),
+        "after the gesture, the pose is drawn exactly as from scratch"
+    );
+}

@@ -122,6 +122,7 @@ fn bench_prints_the_table_1_columns() {
         "gbc_ms",
         "total_ms",
         "deform_ms",
+        "drag_deform_ms",
         "insert_ms",
         "insert_first_ms",
     ] {
@@ -135,12 +136,15 @@ fn bench_prints_the_table_1_columns() {
         ),
         (Some(529), Some(14), Some(28))
     );
-    // The upload needs a GPU adapter (lavapipe here); a drag frame is at least its eq. 2 and
-    // normals.
+    // The upload needs a GPU adapter (lavapipe here); a drag frame includes its eq. 2.
     let drag_ms = row["drag_frame_ms"].as_f64();
-    assert_eq!(row["upload_ms"].as_f64().is_some(), drag_ms.is_some(), "{row}");
+    assert_eq!(
+        row["upload_ms"].as_f64().is_some(),
+        drag_ms.is_some(),
+        "{row}"
+    );
     if let Some(drag_ms) = drag_ms {
-        assert!(drag_ms >= row["deform_normals_ms"].as_f64().unwrap(), "{row}");
+        assert!(drag_ms >= row["drag_deform_ms"].as_f64().unwrap(), "{row}");
     }
 }
 

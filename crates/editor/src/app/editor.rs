@@ -173,6 +173,7 @@ impl Editor {
     /// Once per frame: applies finished background work and brings the shape up to date.
     pub fn poll(&mut self) {
         self.poll_loading();
+        self.solver.set_in_gesture(self.is_in_gesture());
         if let SyncStatus::Failed(message) =
             self.solver.sync(&self.document, &self.waker, self.blocking)
         {

@@ -537,6 +537,8 @@ impl eframe::App for EditorApp {
             && !ctx.egui_wants_keyboard_input()
         {
             self.editor.end_gesture();
+            // The next frame redraws the pose with the full sum of eq. 2 (see `Solver`).
+            ctx.request_repaint();
         }
         if self.editor.progress().is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(100));

@@ -11,12 +11,18 @@
 //! The deformer, the hierarchy and the shape on screen number the vertices breadth-first
 //! ([`VertexOrder`]), not as the file does: every per-frame pass then reads neighbours from
 //! nearby memory. What leaves the solver for the document or a file is in file order.
+//!
+//! While a single point moves (a drag), eq. 2 runs as a [`PointDrag`]: the other points' share
+//! is summed once, and each frame adds the moving point's column. Only a gesture (a drag, a
+//! typed number) starts one; when it ends, the pose is redrawn with the full sum in its fixed
+//! order, so a pose always ends up drawn the same way however it was reached.
 
 use std::sync::Arc;
 
 use cagefree_core::bvh::Bvh;
 use cagefree_core::normals::VertexNormals;
 use cagefree_core::packed_normal::{PACKED_Z, PackedNormal};
+use cagefree_core::point_drag::PointDrag;
 use cagefree_core::ray::Ray;
 use cagefree_core::vertex_order::VertexOrder;
 use cagefree_core::{CageError, Deformer, Mesh};
@@ -144,6 +150,48 @@ fn removed_index(before: &[DVec3], after: &[DVec3]) -> Option<usize> {
     (before[index + 1..] == after[index..]).then_some(index)
 }
 
+/// Eq. 2 in `f32` for the pose `key` into `out`, which holds the `shown` pose's positions. A
+/// pose that differs from the `shown` one in a single effective point continues (or starts) a
+/// drag of it; any other, or no `shown` pose, ends the drag (`drag_serial` becomes `None`).
+fn pose_positions(
+    deformer: &Deformer,
+    (key, shown): (&PoseKey, Option<&PoseKey>),
+    (drag, drag_serial): (&mut PointDrag, &mut Option<u64>),
+    out: &mut [Vec3],
+) -> Result<(), CageError> {
+    let effective = deformer.effective_points(&key.deformed, key.mode)?;
+    if *drag_serial == Some(key.solve_serial) && drag.deform_into(&effective, out) {
+        return Ok(());
+    }
+    *drag_serial = None;
+    let before = shown
+        .filter(|shown| shown.solve_serial == key.solve_serial)
+        .and_then(|shown| deformer.effective_points(&shown.deformed, shown.mode).ok());
+    if let Some(before) = before
+        && let Some(point) = single_moved_point(&before, &effective)
+    {
+        drag.start(deformer.coordinates(), &before, out, point)?;
+        if drag.deform_into(&effective, out) {
+            *drag_serial = Some(key.solve_serial);
+            return Ok(());
+        }
+    }
+    deformer.coordinates().deform_into(&effective, out);
+    Ok(())
+}
+
+/// The one index at which `before` and `after` differ, if exactly one does.
+fn single_moved_point(before: &[DVec3], after: &[DVec3]) -> Option<usize> {
+    if before.len() != after.len() {
+        return None;
+    }
+    let mut moved = (0..after.len()).filter(|&i| before[i] != after[i]);
+    match (moved.next(), moved.next()) {
+        (Some(point), None) => Some(point),
+        _ => None,
+    }
+}
+
 /// What the shape on screen was computed from, to skip eq. 2 when nothing moved.
 #[derive(Clone, Debug, PartialEq)]
 struct PoseKey {
@@ -216,6 +264,11 @@ pub struct Solver {
     picking_revision: Option<u64>,
     /// The rest state a worker last failed to solve, so it is not retried every frame.
     failed: Option<(Arc<Mesh>, Vec<DVec3>)>,
+    /// The last drag, and the solve it was started on while it draws the shown shape.
+    drag: PointDrag,
+    drag_serial: Option<u64>,
+    /// Whether a gesture is under way, so a single moving point may start a drag.
+    in_gesture: bool,
     /// Milliseconds of CPU work in the last shape update (eq. 2 and normals).
     pub last_pose_ms: f64,
 }
@@ -389,10 +442,14 @@ impl Solver {
             shape.order = Some(Arc::clone(&solved.order));
         }
         // The points match the deformer (checked by `current`), so this cannot fail.
-        if solved
-            .deformer
-            .deform_into(&key.deformed, key.mode, &mut shape.positions)
-            .is_ok()
+        let dragging = self.in_gesture.then_some(self.shown.as_ref()).flatten();
+        if pose_positions(
+            &solved.deformer,
+            (&key, dragging),
+            (&mut self.drag, &mut self.drag_serial),
+            &mut shape.positions,
+        )
+        .is_ok()
         {
             shape
                 .vertex_normals
@@ -401,6 +458,15 @@ impl Solver {
             self.shown = Some(key);
         }
         self.last_pose_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// Says whether a gesture is under way. When one ends, a shape drawn by a drag is redrawn
+    /// with the full sum of eq. 2 (in its fixed order) at the next update.
+    pub fn set_in_gesture(&mut self, in_gesture: bool) {
+        self.in_gesture = in_gesture;
+        if !in_gesture && self.drag_serial.take().is_some() {
+            self.shown = None;
+        }
     }
 
     /// Eq. 2 in full precision for the document's pose, in file order: the mesh a bake or an

@@ -10,6 +10,7 @@ use cagefree_core::io::read_mesh;
 use cagefree_core::layout::benchmark_points;
 use cagefree_core::normals::VertexNormals;
 use cagefree_core::packed_normal::PACKED_Z;
+use cagefree_core::point_drag::PointDrag;
 use cagefree_core::vertex_order::VertexOrder;
 use cagefree_core::{Deformer, HandleMode, Mesh};
 use glam::{DVec3, Vec3};
@@ -47,10 +48,14 @@ pub struct BenchRow {
     pub deform_ms: f64,
     /// Eq. 2 plus vertex normals: the CPU work of one dragging frame before upload.
     pub deform_normals_ms: f64,
+    /// Starting a drag of one point, from the frame drawn before it (once per drag).
+    pub drag_start_ms: f64,
+    /// Eq. 2 in a frame of a drag of one point, which adds only that point's column.
+    pub drag_deform_ms: f64,
     /// Writing a frame's positions and normals for the GPU, as the editor does (`None` without
     /// a GPU adapter).
     pub upload_ms: Option<f64>,
-    /// The whole CPU work of a dragging frame: eq. 2, normals and upload.
+    /// The whole CPU work of a frame of a drag: eq. 2, normals and upload.
     pub drag_frame_ms: Option<f64>,
     /// Inserting one interior point: partition update and the coordinates it changes.
     pub insert_ms: f64,
@@ -75,7 +80,7 @@ pub fn measure(
     model: String,
     mesh: &Mesh,
     runs: u32,
-    mut gpu: Option<&mut HeadlessRenderer>,
+    gpu: Option<&mut HeadlessRenderer>,
 ) -> anyhow::Result<BenchRow> {
     let mesh = &VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count()).mesh(mesh);
     let (lo, hi) = mesh
@@ -106,36 +111,7 @@ pub fn measure(
         .enumerate()
         .map(|(i, &p)| p + DVec3::new(0.0, 0.05 * (i % 3) as f64, 0.0) * (hi - lo))
         .collect();
-    let mut positions = vec![Vec3::ZERO; mesh.positions.len()];
-    let mut normals = vec![PACKED_Z; mesh.positions.len()];
-    let mut vertex_normals = VertexNormals::new(&mesh.triangles, mesh.positions.len());
-    if let Some(gpu) = gpu.as_deref_mut() {
-        gpu.set_mesh(&positions, &normals, &mesh.triangles)?;
-        gpu.finish()?;
-    }
-    let frames = (runs * 3) as usize;
-    let mut deform_samples = Vec::new();
-    let mut frame_samples = Vec::new();
-    let mut upload_samples = Vec::new();
-    let mut drag_samples = Vec::new();
-    for _ in 0..frames {
-        deform_samples.push(time_ms(|| {
-            let _ = deformer.deform_into(&targets, HandleMode::Paper, &mut positions);
-        }));
-        let frame_ms = time_ms(|| {
-            let _ = deformer.deform_into(&targets, HandleMode::Paper, &mut positions);
-            vertex_normals.compute(&positions, &mut normals);
-        });
-        frame_samples.push(frame_ms);
-        if let Some(gpu) = gpu.as_deref_mut() {
-            let mut uploaded = Ok(());
-            let upload_ms = time_ms(|| uploaded = gpu.update_vertices(&positions, &normals));
-            uploaded?;
-            gpu.finish()?;
-            upload_samples.push(upload_ms);
-            drag_samples.push(frame_ms + upload_ms);
-        }
-    }
+    let frame = frame_figures(&deformer, mesh, &targets, runs, gpu)?;
     let inserted = (lo + hi) * 0.5 + (hi - lo) * DVec3::new(0.03, -0.02, 0.01);
     let insert_ms = median_insert_ms(&deformer, inserted, runs)?;
     // The layout lists its hull points first.
@@ -151,13 +127,91 @@ pub fn measure(
         connectivity_ms,
         gbc_ms,
         total_ms,
-        deform_ms: median(deform_samples),
-        deform_normals_ms: median(frame_samples),
-        upload_ms: (!upload_samples.is_empty()).then(|| median(upload_samples)),
-        drag_frame_ms: (!drag_samples.is_empty()).then(|| median(drag_samples)),
+        deform_ms: frame.deform_ms,
+        deform_normals_ms: frame.deform_normals_ms,
+        drag_start_ms: frame.drag_start_ms,
+        drag_deform_ms: frame.drag_deform_ms,
+        upload_ms: frame.upload_ms,
+        drag_frame_ms: frame.drag_frame_ms,
         insert_ms,
         insert_first_ms,
         coordinates_mib: deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0),
+    })
+}
+
+/// Per-frame medians, in milliseconds (see [`BenchRow`]).
+struct FrameFigures {
+    deform_ms: f64,
+    deform_normals_ms: f64,
+    drag_start_ms: f64,
+    drag_deform_ms: f64,
+    upload_ms: Option<f64>,
+    drag_frame_ms: Option<f64>,
+}
+
+/// The editor's frames on `mesh`: full eq. 2 to `targets` (with and without normals), then a
+/// drag of point 0 (a hull corner), frame by frame as the editor draws it.
+fn frame_figures(
+    deformer: &Deformer,
+    mesh: &Mesh,
+    targets: &[DVec3],
+    runs: u32,
+    mut gpu: Option<&mut HeadlessRenderer>,
+) -> anyhow::Result<FrameFigures> {
+    let mut positions = vec![Vec3::ZERO; mesh.positions.len()];
+    let mut normals = vec![PACKED_Z; mesh.positions.len()];
+    let mut vertex_normals = VertexNormals::new(&mesh.triangles, mesh.positions.len());
+    let frames = (runs * 3) as usize;
+    let (mut deform, mut deform_normals) = (Vec::new(), Vec::new());
+    for _ in 0..frames {
+        deform.push(time_ms(|| {
+            let _ = deformer.deform_into(targets, HandleMode::Paper, &mut positions);
+        }));
+        deform_normals.push(time_ms(|| {
+            let _ = deformer.deform_into(targets, HandleMode::Paper, &mut positions);
+            vertex_normals.compute(&positions, &mut normals);
+        }));
+    }
+    if let Some(gpu) = gpu.as_deref_mut() {
+        gpu.set_mesh(&positions, &normals, &mesh.triangles)?;
+        gpu.finish()?;
+    }
+    // Paper handles: the effective points are the targets, and `positions` is their frame.
+    let mut drag = PointDrag::default();
+    let mut started = Ok(());
+    let drag_start_ms =
+        time_ms(|| started = drag.start(deformer.coordinates(), targets, &positions, 0));
+    started?;
+    let (mut drag_deform, mut upload, mut drag_frame) = (Vec::new(), Vec::new(), Vec::new());
+    let mut moved = targets.to_vec();
+    let step = 1e-3 * moved[0].distance(moved[1]);
+    for _ in 0..frames {
+        moved[0].x += step;
+        let mut dragged = false;
+        let deform_ms = time_ms(|| dragged = drag.deform_into(&moved, &mut positions));
+        anyhow::ensure!(
+            dragged,
+            "the drag refused a frame in which only its point moved"
+        );
+        let normals_ms = time_ms(|| vertex_normals.compute(&positions, &mut normals));
+        drag_deform.push(deform_ms);
+        if let Some(gpu) = gpu.as_deref_mut() {
+            let mut uploaded = Ok(());
+            let upload_ms = time_ms(|| uploaded = gpu.update_vertices(&positions, &normals));
+            uploaded?;
+            gpu.finish()?;
+            upload.push(upload_ms);
+            drag_frame.push(deform_ms + normals_ms + upload_ms);
+        }
+    }
+    let optional_median = |samples: Vec<f64>| (!samples.is_empty()).then(|| median(samples));
+    Ok(FrameFigures {
+        deform_ms: median(deform),
+        deform_normals_ms: median(deform_normals),
+        drag_start_ms,
+        drag_deform_ms: median(drag_deform),
+        upload_ms: optional_median(upload),
+        drag_frame_ms: optional_median(drag_frame),
     })
 }
 
@@ -180,7 +234,7 @@ fn optional_ms(ms: Option<f64>) -> String {
 
 fn table(rows: &[BenchRow]) -> String {
     let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>11} {:>20} {:>11} {:>16} {:>11} {:>17} {:>10}\n",
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>11} {:>20} {:>15} {:>16} {:>11} {:>16} {:>11} {:>17} {:>10}\n",
         "Model",
         "Model points",
         "|Q|",
@@ -191,6 +245,8 @@ fn table(rows: &[BenchRow]) -> String {
         "Total (ms)",
         "Deform (ms)",
         "Deform+normals (ms)",
+        "Drag start (ms)",
+        "Drag deform (ms)",
         "Upload (ms)",
         "Drag frame (ms)",
         "Insert (ms)",
@@ -199,7 +255,7 @@ fn table(rows: &[BenchRow]) -> String {
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>11.2} {:>20.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1}\n",
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1}\n",
             r.model,
             r.model_points,
             r.q,
@@ -210,6 +266,8 @@ fn table(rows: &[BenchRow]) -> String {
             r.total_ms,
             r.deform_ms,
             r.deform_normals_ms,
+            r.drag_start_ms,
+            r.drag_deform_ms,
             optional_ms(r.upload_ms),
             optional_ms(r.drag_frame_ms),
             r.insert_ms,
