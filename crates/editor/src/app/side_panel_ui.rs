@@ -225,11 +225,13 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
 /// Numeric editing of the selected point's position (one undo step per edit).
 fn selected_point_ui(ui: &mut egui::Ui, editor: &mut Editor, index: usize) {
     let point = editor.document().points[index];
-    let speed = editor
-        .document()
-        .mesh
-        .bounds()
-        .map_or(0.01, |(lo, hi)| 0.002 * lo.distance(hi));
+    // Scaled by the control points' extent, which encloses the mesh: the mesh's own bounds would
+    // be a pass over every vertex in every frame that shows this.
+    let rest = editor.document().rest_points();
+    let (lo, hi) = rest.iter().fold((point.rest, point.rest), |(lo, hi), &p| {
+        (lo.min(p), hi.max(p))
+    });
+    let speed = (0.002 * lo.distance(hi)).max(1e-6);
     ui.indent("selected point", |ui| {
         let mut deformed = point.deformed.to_array();
         let mut changed = false;

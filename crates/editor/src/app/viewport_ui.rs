@@ -137,12 +137,10 @@ impl Viewport {
                 return None;
             }
             // In the deformer's vertex order, which is the shape's.
-            let values: Vec<f32> = deformer
+            let mut values = Vec::new();
+            deformer
                 .coordinates()
-                .column(key.point)
-                .into_iter()
-                .map(|alpha| alpha as f32)
-                .collect();
+                .column_f32_into(key.point, &mut values);
             let max = values.iter().copied().fold(0.0_f32, f32::max);
             Some(HeatmapValues {
                 label: format!("coordinate of point {}", key.point),
