@@ -345,10 +345,21 @@ impl Coordinates {
                     Some(k) => column.copy_from_slice(&rows[k][..column.len()]),
                     None => column.fill(0.0),
                 }
-                for (l, (w, &cell)) in column.iter_mut().zip(cells).enumerate() {
-                    for (&corner, row) in self.corners_of(cell).iter().zip(&rows[h..]) {
-                        if corner as usize == point {
-                            *w += row[l];
+                // Once per distinct cell of the block (two or three), as eq. 2 does: which of
+                // its corners is `point`, if any, then that row for the lanes in the cell.
+                let mut pending = used_lanes(cells.len());
+                while pending != 0 {
+                    let cell = cells[pending.trailing_zeros() as usize];
+                    let corner = self
+                        .corners_of(cell)
+                        .iter()
+                        .position(|&c| c as usize == point);
+                    for (l, w) in column.iter_mut().enumerate() {
+                        if cells[l] == cell {
+                            pending &= !(1 << l);
+                            if let Some(corner) = corner {
+                                *w += rows[h + corner][l];
+                            }
                         }
                     }
                 }
@@ -748,6 +759,18 @@ mod tests {
                 e.distance(f.as_dvec3()) < 1e-5 * e.length().max(1.0),
                 "vertex {v}: {e} vs {f}"
             );
+        }
+        // The columns (heatmaps, drags) are read off the same `f32` weights.
+        let m = coordinates.point_count();
+        let dense = coordinates.to_dense();
+        for point in 0..m {
+            for (v, alpha) in coordinates.column(point).iter().enumerate() {
+                let expected = dense[v * m + point];
+                assert!(
+                    (alpha - expected).abs() < 1e-6,
+                    "vertex {v}, point {point}: {alpha} vs {expected}"
+                );
+            }
         }
     }
 

@@ -10,6 +10,7 @@
 
 use crate::coordinates::Coordinates;
 use crate::error::CageError;
+use crate::huge_pages::filled_vec;
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
@@ -62,16 +63,20 @@ impl PointDrag {
         self.others.clear();
         self.others.extend_from_slice(effective);
         self.others[point] = DVec3::ZERO;
+        if self.fixed.len() != drawn.len() {
+            // The first drag of a mesh: 16 bytes per vertex of fresh memory, faulted in on huge
+            // pages by both threads rather than 4 KiB at a time by one.
+            self.fixed = filled_vec(drawn.len(), Vec3::ZERO);
+            self.column = filled_vec(drawn.len(), 0.0);
+        }
         coordinates.column_f32_into(point, &mut self.column);
         let q = effective[point].as_vec3();
-        self.fixed.clear();
-        self.fixed.par_extend(
-            drawn
-                .par_iter()
-                .zip(&self.column)
-                .with_min_len(CHUNK)
-                .map(|(&p, &w)| p - q * w),
-        );
+        self.fixed
+            .par_iter_mut()
+            .zip(drawn)
+            .zip(&self.column)
+            .with_min_len(CHUNK)
+            .for_each(|((fixed, &p), &w)| *fixed = p - q * w);
         Ok(())
     }
 

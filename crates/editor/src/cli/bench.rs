@@ -48,7 +48,8 @@ pub struct BenchRow {
     pub deform_ms: f64,
     /// Eq. 2 plus vertex normals: the CPU work of one dragging frame before upload.
     pub deform_normals_ms: f64,
-    /// Starting a drag of one point, from the frame drawn before it (once per drag).
+    /// Starting a drag of one point, from the frame drawn before it (once per drag; the first
+    /// drag of a mesh also allocates its buffers, which the median leaves out).
     pub drag_start_ms: f64,
     /// Eq. 2 in a frame of a drag of one point, which adds only that point's column.
     pub drag_deform_ms: f64,
@@ -177,11 +178,16 @@ fn frame_figures(
         gpu.finish()?;
     }
     // Paper handles: the effective points are the targets, and `positions` is their frame.
+    // Successive drags reuse the buffers of the first, as in the editor.
     let mut drag = PointDrag::default();
-    let mut started = Ok(());
-    let drag_start_ms =
-        time_ms(|| started = drag.start(deformer.coordinates(), targets, &positions, 0));
-    started?;
+    let mut drag_start = Vec::new();
+    for _ in 0..runs {
+        let mut started = Ok(());
+        drag_start.push(time_ms(|| {
+            started = drag.start(deformer.coordinates(), targets, &positions, 0);
+        }));
+        started?;
+    }
     let (mut drag_deform, mut upload, mut drag_frame) = (Vec::new(), Vec::new(), Vec::new());
     let mut moved = targets.to_vec();
     let step = 1e-3 * moved[0].distance(moved[1]);
@@ -208,7 +214,7 @@ fn frame_figures(
     Ok(FrameFigures {
         deform_ms: median(deform),
         deform_normals_ms: median(deform_normals),
-        drag_start_ms,
+        drag_start_ms: median(drag_start),
         drag_deform_ms: median(drag_deform),
         upload_ms: optional_median(upload),
         drag_frame_ms: optional_median(drag_frame),
