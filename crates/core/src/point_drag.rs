@@ -80,6 +80,22 @@ impl PointDrag {
         Ok(())
     }
 
+    /// The point being dragged.
+    pub fn point(&self) -> usize {
+        self.point
+    }
+
+    /// `Σ_{i≠point} q'_i α_i` per vertex: with [`Self::column`], what the normals of the drag's
+    /// frames are linear in ([`crate::normals::LinearNormals`]).
+    pub fn fixed(&self) -> &[Vec3] {
+        &self.fixed
+    }
+
+    /// `α_point` per vertex.
+    pub fn column(&self) -> &[f32] {
+        &self.column
+    }
+
     /// Eq. 2 into `out` when `effective` differs from the drag's start in `point` alone; returns
     /// `false` and leaves `out` as it was otherwise (start another drag, or run full eq. 2).
     pub fn deform_into(&self, effective: &[DVec3], out: &mut [Vec3]) -> bool {

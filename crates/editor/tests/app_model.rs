@@ -8,6 +8,8 @@
 )]
 
 use cagefree_core::io::write_mesh;
+use cagefree_core::normals::vertex_normals;
+use cagefree_core::packed_normal::unpack_normal;
 use cagefree_core::{Deformer, HandleMode, Mesh};
 use cagefree_editor::app::{Document, Editor};
 use glam::DVec3;
@@ -362,6 +364,10 @@ fn full_sum(editor: &Editor) -> Vec<glam::Vec3> {
 fn a_drag_follows_eq2_and_its_last_frame_is_redrawn_with_the_full_sum() {
     let mut editor = Editor::with_default_scene(None, true).unwrap();
     let start = editor.document().points[0].deformed;
+    // The button goes down on the point: the drag is readied, nothing is redrawn yet.
+    editor.prepare_drag(0);
+    editor.poll();
+    assert_eq!(editor.solver().shape().positions, full_sum(&editor));
     let mut summed_otherwise = false;
     for step in 1..=5 {
         editor.set_deformed(0, start + DVec3::new(0.05, 0.02, -0.03) * f64::from(step));
@@ -375,6 +381,13 @@ fn a_drag_follows_eq2_and_its_last_frame_is_redrawn_with_the_full_sum() {
             );
         }
         summed_otherwise |= *drawn != full;
+        // The drag's normals are those of the positions drawn (to packing precision).
+        let shape = editor.solver().shape();
+        let expected = vertex_normals(&shape.positions, &shape.triangles);
+        for (got, want) in shape.normals.iter().zip(&expected) {
+            let (got, want) = (unpack_normal(*got), unpack_normal(*want));
+            assert!((got - want).length() < 1e-3, "normal {got} vs {want}");
+        }
     }
     assert!(
         summed_otherwise,

@@ -121,6 +121,11 @@ impl Editor {
         self.selection
     }
 
+    /// The pointer went down on point `index`, which may be dragged next: readies the drag.
+    pub fn prepare_drag(&mut self, index: usize) {
+        self.solver.prepare_drag(&self.document, index);
+    }
+
     pub fn select(&mut self, selection: Option<usize>) {
         self.selection = selection.filter(|&i| i < self.document.points.len());
     }

@@ -13,19 +13,21 @@
 //! nearby memory. What leaves the solver for the document or a file is in file order.
 //!
 //! While a single point moves (a drag), eq. 2 runs as a [`PointDrag`]: the other points' share
-//! is summed once, and each frame adds the moving point's column. Only a gesture (a drag, a
-//! typed number) starts one; when it ends, the pose is redrawn with the full sum in its fixed
+//! is summed once, and each frame adds the moving point's column; the normals, linear in the
+//! moving point, come from [`LinearNormals`]. A press on a point readies both
+//! ([`Solver::prepare_drag`]); otherwise the first moving frame of a gesture (a drag, a typed
+//! number) does. When the gesture ends, the pose is redrawn with the full sums in their fixed
 //! order, so a pose always ends up drawn the same way however it was reached.
 
 use std::sync::Arc;
 
 use cagefree_core::bvh::Bvh;
-use cagefree_core::normals::VertexNormals;
+use cagefree_core::normals::{LinearNormals, VertexNormals};
 use cagefree_core::packed_normal::{PACKED_Z, PackedNormal};
 use cagefree_core::point_drag::PointDrag;
 use cagefree_core::ray::Ray;
 use cagefree_core::vertex_order::VertexOrder;
-use cagefree_core::{CageError, Deformer, Mesh};
+use cagefree_core::{CageError, Deformer, HandleMode, Mesh, PointKind};
 use glam::{DVec3, Vec3};
 
 use super::background::{Poll, Task, Waker};
@@ -150,6 +152,14 @@ fn removed_index(before: &[DVec3], after: &[DVec3]) -> Option<usize> {
     (before[index + 1..] == after[index..]).then_some(index)
 }
 
+/// How [`pose_positions`] computed a frame.
+enum Posed {
+    /// The full sum of eq. 2.
+    Full,
+    /// A drag's frame, with its moving point where it is now; `started` by this frame.
+    Dragged { started: bool, point: Vec3 },
+}
+
 /// Eq. 2 in `f32` for the pose `key` into `out`, which holds the `shown` pose's positions. A
 /// pose that differs from the `shown` one in a single effective point continues (or starts) a
 /// drag of it; any other, or no `shown` pose, ends the drag (`drag_serial` becomes `None`).
@@ -158,10 +168,14 @@ fn pose_positions(
     (key, shown): (&PoseKey, Option<&PoseKey>),
     (drag, drag_serial): (&mut PointDrag, &mut Option<u64>),
     out: &mut [Vec3],
-) -> Result<(), CageError> {
+) -> Result<Posed, CageError> {
     let effective = deformer.effective_points(&key.deformed, key.mode)?;
+    let dragged = |drag: &PointDrag, started| Posed::Dragged {
+        started,
+        point: effective[drag.point()].as_vec3(),
+    };
     if *drag_serial == Some(key.solve_serial) && drag.deform_into(&effective, out) {
-        return Ok(());
+        return Ok(dragged(drag, false));
     }
     *drag_serial = None;
     let before = shown
@@ -173,11 +187,11 @@ fn pose_positions(
         drag.start(deformer.coordinates(), &before, out, point)?;
         if drag.deform_into(&effective, out) {
             *drag_serial = Some(key.solve_serial);
-            return Ok(());
+            return Ok(dragged(drag, true));
         }
     }
     deformer.coordinates().deform_into(&effective, out);
-    Ok(())
+    Ok(Posed::Full)
 }
 
 /// The one index at which `before` and `after` differ, if exactly one does.
@@ -197,7 +211,7 @@ fn single_moved_point(before: &[DVec3], after: &[DVec3]) -> Option<usize> {
 struct PoseKey {
     solve_serial: u64,
     deformed: Vec<DVec3>,
-    mode: cagefree_core::HandleMode,
+    mode: HandleMode,
 }
 
 /// The deformed mesh as drawn: f32 positions and normals, with counters the viewport compares
@@ -267,9 +281,14 @@ pub struct Solver {
     /// The last drag, and the solve it was started on while it draws the shown shape.
     drag: PointDrag,
     drag_serial: Option<u64>,
+    /// The normals of the drag's frames, summed when it starts.
+    drag_normals: LinearNormals,
+    /// Whether the drag drew the shown shape (which a gesture's end then redraws).
+    drag_drew: bool,
     /// Whether a gesture is under way, so a single moving point may start a drag.
     in_gesture: bool,
-    /// Milliseconds of CPU work in the last shape update (eq. 2 and normals).
+    /// Milliseconds of CPU work in the last shape update (eq. 2 and normals, or readying a
+    /// drag).
     pub last_pose_ms: f64,
 }
 
@@ -443,20 +462,71 @@ impl Solver {
         }
         // The points match the deformer (checked by `current`), so this cannot fail.
         let dragging = self.in_gesture.then_some(self.shown.as_ref()).flatten();
-        if pose_positions(
+        if let Ok(posed) = pose_positions(
             &solved.deformer,
             (&key, dragging),
             (&mut self.drag, &mut self.drag_serial),
             &mut shape.positions,
-        )
-        .is_ok()
-        {
-            shape
-                .vertex_normals
-                .compute(&shape.positions, &mut shape.normals);
+        ) {
+            let normals = &mut shape.vertex_normals;
+            self.drag_drew = matches!(posed, Posed::Dragged { .. });
+            match posed {
+                Posed::Full => normals.compute(&shape.positions, &mut shape.normals),
+                Posed::Dragged { started, point } => {
+                    if started {
+                        normals.start_linear(
+                            self.drag.fixed(),
+                            self.drag.column(),
+                            &mut self.drag_normals,
+                        );
+                    }
+                    normals.compute_linear(&self.drag_normals, point, &mut shape.normals);
+                }
+            }
             shape.vertices_revision += 1;
             self.shown = Some(key);
         }
+        self.last_pose_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// Starts the drag of `point` before it moves (the button went down on it), so that the
+    /// first moving frame too adds one column and makes its normals without visiting the
+    /// triangles. Does nothing unless the shape shows the document's pose, or where moving
+    /// `point` moves other effective points (a hull point with interpolating handles).
+    pub fn prepare_drag(&mut self, document: &Document, point: usize) {
+        let Some(solved) = self.solved.as_ref().filter(|s| s.matches(document)) else {
+            return;
+        };
+        let key = PoseKey {
+            solve_serial: self.solve_serial,
+            deformed: document.deformed_points(),
+            mode: document.mode,
+        };
+        let prepared = self.drag_serial == Some(self.solve_serial) && self.drag.point() == point;
+        let moves_others = key.mode == HandleMode::Interpolating
+            && point < key.deformed.len()
+            && solved.deformer.point_kind(point) == PointKind::Hull;
+        if self.shown.as_ref() != Some(&key) || prepared || moves_others {
+            return;
+        }
+        let Ok(effective) = solved.deformer.effective_points(&key.deformed, key.mode) else {
+            return;
+        };
+        let start = std::time::Instant::now();
+        let coordinates = solved.deformer.coordinates();
+        if self
+            .drag
+            .start(coordinates, &effective, &self.shape.positions, point)
+            .is_ok()
+        {
+            self.shape.vertex_normals.start_linear(
+                self.drag.fixed(),
+                self.drag.column(),
+                &mut self.drag_normals,
+            );
+            self.drag_serial = Some(self.solve_serial);
+        }
+        // The work of this frame for the shape, though nothing moved yet.
         self.last_pose_ms = start.elapsed().as_secs_f64() * 1e3;
     }
 
@@ -464,7 +534,8 @@ impl Solver {
     /// with the full sum of eq. 2 (in its fixed order) at the next update.
     pub fn set_in_gesture(&mut self, in_gesture: bool) {
         self.in_gesture = in_gesture;
-        if !in_gesture && self.drag_serial.take().is_some() {
+        if !in_gesture && std::mem::take(&mut self.drag_drew) {
+            self.drag_serial = None;
             self.shown = None;
         }
     }

@@ -376,6 +376,12 @@ fn handle_input(
             .map(|p| p.deformed.as_vec3());
         marker_under(&camera, size_pt, at, positions)
     };
+    if response.is_pointer_button_down_on()
+        && ui.input(|i| i.pointer.primary_pressed())
+        && let Some(index) = press_origin.and_then(|origin| marker_at(editor, origin))
+    {
+        editor.prepare_drag(index);
+    }
     let grabbed = if response.drag_started_by(PointerButton::Primary) {
         press_origin.and_then(|origin| Some((origin, marker_at(editor, origin)?)))
     } else {

@@ -8,7 +8,7 @@ use crate::default_model::{TEAPOT_NAME, teapot};
 use crate::render::{AdapterChoice, HeadlessRenderer};
 use cagefree_core::io::read_mesh;
 use cagefree_core::layout::benchmark_points;
-use cagefree_core::normals::VertexNormals;
+use cagefree_core::normals::{LinearNormals, VertexNormals};
 use cagefree_core::packed_normal::PACKED_Z;
 use cagefree_core::point_drag::PointDrag;
 use cagefree_core::vertex_order::VertexOrder;
@@ -53,6 +53,8 @@ pub struct BenchRow {
     pub drag_start_ms: f64,
     /// Eq. 2 in a frame of a drag of one point, which adds only that point's column.
     pub drag_deform_ms: f64,
+    /// The normals in a frame of that drag, which are linear in the moving point.
+    pub drag_normals_ms: f64,
     /// Writing a frame's positions and normals for the GPU, as the editor does (`None` without
     /// a GPU adapter).
     pub upload_ms: Option<f64>,
@@ -132,6 +134,7 @@ pub fn measure(
         deform_normals_ms: frame.deform_normals_ms,
         drag_start_ms: frame.drag_start_ms,
         drag_deform_ms: frame.drag_deform_ms,
+        drag_normals_ms: frame.drag_normals_ms,
         upload_ms: frame.upload_ms,
         drag_frame_ms: frame.drag_frame_ms,
         insert_ms,
@@ -146,6 +149,7 @@ struct FrameFigures {
     deform_normals_ms: f64,
     drag_start_ms: f64,
     drag_deform_ms: f64,
+    drag_normals_ms: f64,
     upload_ms: Option<f64>,
     drag_frame_ms: Option<f64>,
 }
@@ -179,16 +183,20 @@ fn frame_figures(
     }
     // Paper handles: the effective points are the targets, and `positions` is their frame.
     // Successive drags reuse the buffers of the first, as in the editor.
-    let mut drag = PointDrag::default();
+    let (mut drag, mut drag_normals) = (PointDrag::default(), LinearNormals::default());
     let mut drag_start = Vec::new();
     for _ in 0..runs {
         let mut started = Ok(());
         drag_start.push(time_ms(|| {
             started = drag.start(deformer.coordinates(), targets, &positions, 0);
+            if started.is_ok() {
+                vertex_normals.start_linear(drag.fixed(), drag.column(), &mut drag_normals);
+            }
         }));
         started?;
     }
-    let (mut drag_deform, mut upload, mut drag_frame) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut drag_deform, mut drag_normal) = (Vec::new(), Vec::new());
+    let (mut upload, mut drag_frame) = (Vec::new(), Vec::new());
     let mut moved = targets.to_vec();
     let step = 1e-3 * moved[0].distance(moved[1]);
     for _ in 0..frames {
@@ -199,8 +207,11 @@ fn frame_figures(
             dragged,
             "the drag refused a frame in which only its point moved"
         );
-        let normals_ms = time_ms(|| vertex_normals.compute(&positions, &mut normals));
+        let normals_ms = time_ms(|| {
+            vertex_normals.compute_linear(&drag_normals, moved[0].as_vec3(), &mut normals);
+        });
         drag_deform.push(deform_ms);
+        drag_normal.push(normals_ms);
         if let Some(gpu) = gpu.as_deref_mut() {
             let mut uploaded = Ok(());
             let upload_ms = time_ms(|| uploaded = gpu.update_vertices(&positions, &normals));
@@ -216,6 +227,7 @@ fn frame_figures(
         deform_normals_ms: median(deform_normals),
         drag_start_ms: median(drag_start),
         drag_deform_ms: median(drag_deform),
+        drag_normals_ms: median(drag_normal),
         upload_ms: optional_median(upload),
         drag_frame_ms: optional_median(drag_frame),
     })
@@ -240,7 +252,7 @@ fn optional_ms(ms: Option<f64>) -> String {
 
 fn table(rows: &[BenchRow]) -> String {
     let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>11} {:>20} {:>15} {:>16} {:>11} {:>16} {:>11} {:>17} {:>10}\n",
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>11} {:>17} {:>10}\n",
         "Model",
         "Model points",
         "|Q|",
@@ -253,6 +265,7 @@ fn table(rows: &[BenchRow]) -> String {
         "Deform+normals (ms)",
         "Drag start (ms)",
         "Drag deform (ms)",
+        "Drag normals (ms)",
         "Upload (ms)",
         "Drag frame (ms)",
         "Insert (ms)",
@@ -261,7 +274,7 @@ fn table(rows: &[BenchRow]) -> String {
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1}\n",
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1}\n",
             r.model,
             r.model_points,
             r.q,
@@ -274,6 +287,7 @@ fn table(rows: &[BenchRow]) -> String {
             r.deform_normals_ms,
             r.drag_start_ms,
             r.drag_deform_ms,
+            r.drag_normals_ms,
             optional_ms(r.upload_ms),
             optional_ms(r.drag_frame_ms),
             r.insert_ms,
