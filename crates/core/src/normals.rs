@@ -9,6 +9,9 @@
 //! share an accumulator; a triangle on a patch border is added by every patch owning a corner.
 //! A mesh numbered by [`VertexOrder`](crate::vertex_order::VertexOrder) has these patches as runs
 //! of consecutive vertices: each patch then writes its normals in place, with no copy back.
+//!
+//! While a single control point moves, the normal sums are linear in it ([`LinearNormals`]):
+//! the same patches sum their two parts once, and a frame only evaluates them per vertex.
 
 use crate::incidence::Incidence;
 use crate::packed_normal::{PACKED_Z, PackedNormal, pack_normals};
