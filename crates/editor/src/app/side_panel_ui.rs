@@ -163,15 +163,21 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
                 Some(PointKind::Interior) => "interior",
                 None => "…",
             };
+            // One width for every row, whatever its kind and state, so that the buttons line up
+            // and moving a point never widens the panel (and shrinks the viewport).
             let text = format!(
-                "{index:>2}  {kind_name}{}",
-                if moved { "  moved" } else { "" }
+                "{index:>2}  {kind_name:<8} {}",
+                if moved { '*' } else { ' ' }
             );
             let selected = editor.selection() == Some(index);
-            if ui
+            let label = ui
                 .selectable_label(selected, RichText::new(text).monospace())
-                .clicked()
-            {
+                .on_hover_text(if moved {
+                    "* moved from its rest position (Reset puts it back)"
+                } else {
+                    "at its rest position"
+                });
+            if label.clicked() {
                 action = Some(RowAction::Select((!selected).then_some(index)));
             }
             if ui
