@@ -501,21 +501,26 @@ mod tests {
         (positions, triangles, isolated)
     }
 
+    /// The mesh renumbered as the editor does ([`VertexOrder`](crate::vertex_order::VertexOrder)).
+    fn renumbered(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let order = crate::vertex_order::VertexOrder::breadth_first(triangles, positions.len());
+        let local = order.mesh(&crate::Mesh {
+            positions: positions.iter().map(|p| p.as_dvec3()).collect(),
+            triangles: triangles.to_vec(),
+        });
+        (order.apply(positions), local.triangles)
+    }
+
     #[test]
     fn a_mesh_in_vertex_order_gets_its_normals_in_place_and_the_same() {
         let mut rng = fastrand::Rng::with_seed(12);
         let (positions, triangles, _) = shuffled_grid(&mut rng);
-        let order = crate::vertex_order::VertexOrder::breadth_first(&triangles, positions.len());
-        let local = order.mesh(&crate::Mesh {
-            positions: positions.iter().map(|p| p.as_dvec3()).collect(),
-            triangles: triangles.clone(),
-        });
-        let mut normals = VertexNormals::new(&local.triangles, positions.len());
+        let (local_positions, local_triangles) = renumbered(&positions, &triangles);
+        let mut normals = VertexNormals::new(&local_triangles, positions.len());
         assert!(normals.slot_of_vertex.is_empty(), "each patch is a run");
-        let local_positions = order.apply(&positions);
         let mut out = vec![PACKED_Z; positions.len()];
         normals.compute(&local_positions, &mut out);
-        assert_normals_match(&out, &scatter_normals(&local_positions, &local.triangles));
+        assert_normals_match(&out, &scatter_normals(&local_positions, &local_triangles));
     }
 
     #[test]
@@ -567,16 +572,9 @@ mod tests {
         let mut rng = fastrand::Rng::with_seed(13);
         // Its vertices on no triangle must get +Z, as the scatter's do.
         let (rest, triangles, _) = shuffled_grid(&mut rng);
-        let order = crate::vertex_order::VertexOrder::breadth_first(&triangles, rest.len());
-        let renumbered = order.mesh(&crate::Mesh {
-            positions: rest.iter().map(|p| p.as_dvec3()).collect(),
-            triangles: triangles.clone(),
-        });
         // Shuffled (normals copied back to vertex order) and renumbered (in place).
-        for (fixed, triangles) in [
-            (rest.clone(), triangles),
-            (order.apply(&rest), renumbered.triangles),
-        ] {
+        let in_place = renumbered(&rest, &triangles);
+        for (fixed, triangles) in [(rest, triangles), in_place] {
             let mut normals = VertexNormals::new(&triangles, fixed.len());
             // A moving point pulling a bump out of the grid, weights varying over it.
             let column: Vec<f32> = fixed

@@ -7,18 +7,23 @@
 //! starting a drag costs less than one full eq. 2. The result is eq. 2 summed in another order:
 //! it can differ from [`Coordinates::deform_into`] in the last bits of `f32`, and callers that
 //! want the fixed-order frame (for identical images) redraw with that one when the drag ends.
+//! The normals of the drag's frames are linear in the moving point ([`LinearNormals`]): they
+//! are summed once at the start too.
 
 use crate::coordinates::Coordinates;
 use crate::error::CageError;
 use crate::huge_pages::filled_vec;
+use crate::normals::{LinearNormals, VertexNormals};
+use crate::packed_normal::PackedNormal;
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
 /// Vertices per parallel work item.
 const CHUNK: usize = 4096;
 
-/// One control point's drag: the fixed part of eq. 2 and the moving point's column. Its buffers
-/// are reused by the next [`PointDrag::start`], so a new drag does not fault in fresh memory.
+/// One control point's drag: the fixed part of eq. 2, the moving point's column and the
+/// normals' sums. Its buffers are reused by the next [`PointDrag::start`], so a new drag does
+/// not fault in fresh memory.
 #[derive(Clone, Debug, Default)]
 pub struct PointDrag {
     point: usize,
@@ -28,14 +33,18 @@ pub struct PointDrag {
     fixed: Vec<Vec3>,
     /// `α_point` per vertex.
     column: Vec<f32>,
+    /// The normals of positions `fixed + column q`.
+    normals: LinearNormals,
 }
 
 impl PointDrag {
     /// Starts dragging `point` from a pose already drawn: `drawn` is eq. 2 of `coordinates` for
     /// `effective` (the points after the handle mode, [`crate::Deformer::effective_points`]).
+    /// `vertex_normals` are the mesh's patches, which sum the normals (about two normal passes).
     pub fn start(
         &mut self,
         coordinates: &Coordinates,
+        vertex_normals: &VertexNormals,
         effective: &[DVec3],
         drawn: &[Vec3],
         point: usize,
@@ -77,23 +86,13 @@ impl PointDrag {
             .zip(&self.column)
             .with_min_len(CHUNK)
             .for_each(|((fixed, &p), &w)| *fixed = p - q * w);
+        vertex_normals.start_linear(&self.fixed, &self.column, &mut self.normals);
         Ok(())
     }
 
     /// The point being dragged.
     pub fn point(&self) -> usize {
         self.point
-    }
-
-    /// `Σ_{i≠point} q'_i α_i` per vertex: with [`Self::column`], what the normals of the drag's
-    /// frames are linear in ([`crate::normals::LinearNormals`]).
-    pub fn fixed(&self) -> &[Vec3] {
-        &self.fixed
-    }
-
-    /// `α_point` per vertex.
-    pub fn column(&self) -> &[f32] {
-        &self.column
     }
 
     /// Eq. 2 into `out` when `effective` differs from the drag's start in `point` alone; returns
@@ -119,6 +118,17 @@ impl PointDrag {
             });
         true
     }
+
+    /// The normals of the frame [`Self::deform_into`] drew for `effective`, with the patches the
+    /// drag was started with; no pass over the triangles.
+    pub fn normals_into(
+        &self,
+        effective: &[DVec3],
+        vertex_normals: &mut VertexNormals,
+        out: &mut [PackedNormal],
+    ) {
+        vertex_normals.compute_linear(&self.normals, effective[self.point].as_vec3(), out);
+    }
 }
 
 #[cfg(test)]
@@ -127,20 +137,25 @@ mod tests {
     use crate::Deformer;
     use crate::HandleMode;
     use crate::layout::benchmark_points;
+    use crate::normals::vertex_normals;
+    use crate::packed_normal::{PACKED_Z, unpack_normal};
 
-    /// A seeded cloud of vertices inside and around a benchmark layout.
-    fn scene(seed: u64) -> (Deformer, Vec<DVec3>) {
+    /// A seeded cloud of vertices inside and around a benchmark layout, with triangles (each
+    /// joining three of the random vertices) for the normals, and their patches.
+    fn scene(seed: u64) -> (Deformer, Vec<DVec3>, Vec<[u32; 3]>, VertexNormals) {
         let mut rng = fastrand::Rng::with_seed(seed);
         let vertices: Vec<DVec3> = (0..3000)
             .map(|_| DVec3::new(rng.f64(), rng.f64(), rng.f64()) * 2.0 - 0.5)
             .collect();
+        let triangles: Vec<[u32; 3]> = (0..1000u32).map(|t| [t, t + 1000, t + 2000]).collect();
         let points = benchmark_points(DVec3::ZERO, DVec3::ONE, seed);
         let deformer = Deformer::new(&vertices, &points).unwrap();
         assert!(
             deformer.outside_count() > 0,
             "some vertices outside the hull"
         );
-        (deformer, points)
+        let patches = VertexNormals::new(&triangles, vertices.len());
+        (deformer, points, triangles, patches)
     }
 
     fn full_eq2(deformer: &Deformer, effective: &[DVec3]) -> Vec<Vec3> {
@@ -152,7 +167,7 @@ mod tests {
     #[test]
     fn every_frame_of_a_drag_is_eq2() {
         for (seed, mode) in [(0, HandleMode::Paper), (1, HandleMode::Interpolating)] {
-            let (deformer, mut targets) = scene(seed);
+            let (deformer, mut targets, triangles, mut patches) = scene(seed);
             let mut rng = fastrand::Rng::with_seed(seed);
             for p in &mut targets {
                 *p += DVec3::new(rng.f64(), rng.f64(), rng.f64()) * 0.2;
@@ -163,7 +178,7 @@ mod tests {
             // frame the previous one drew.
             let mut drag = PointDrag::default();
             for point in 0..targets.len() {
-                drag.start(deformer.coordinates(), &frame, &drawn, point)
+                drag.start(deformer.coordinates(), &patches, &frame, &drawn, point)
                     .unwrap();
                 for step in 1..4 {
                     frame[point] += DVec3::new(0.3, -0.2, 0.1) * f64::from(step);
@@ -175,6 +190,16 @@ mod tests {
                             "seed {seed}, point {point}: {got} vs {want}"
                         );
                     }
+                    // The normals are those of the positions drawn (to packing precision).
+                    let mut normals = vec![PACKED_Z; drawn.len()];
+                    drag.normals_into(&frame, &mut patches, &mut normals);
+                    for (got, want) in normals.iter().zip(vertex_normals(&drawn, &triangles)) {
+                        let (got, want) = (unpack_normal(*got), unpack_normal(want));
+                        assert!(
+                            (got - want).length() < 1e-3,
+                            "seed {seed}, point {point}: normal {got} vs {want}"
+                        );
+                    }
                 }
             }
         }
@@ -182,10 +207,10 @@ mod tests {
 
     #[test]
     fn another_point_moving_ends_the_drag() {
-        let (deformer, targets) = scene(7);
+        let (deformer, targets, _, patches) = scene(7);
         let before = full_eq2(&deformer, &targets);
         let mut drag = PointDrag::default();
-        drag.start(deformer.coordinates(), &targets, &before, 2)
+        drag.start(deformer.coordinates(), &patches, &targets, &before, 2)
             .unwrap();
         let mut out = before.clone();
         let mut moved = targets.clone();
@@ -197,21 +222,21 @@ mod tests {
 
     #[test]
     fn bad_input_is_refused() {
-        let (deformer, targets) = scene(1);
+        let (deformer, targets, _, patches) = scene(1);
         let drawn = full_eq2(&deformer, &targets);
         let count = targets.len();
         let coordinates = deformer.coordinates();
         let mut drag = PointDrag::default();
         assert!(matches!(
-            drag.start(coordinates, &targets, &drawn, count),
+            drag.start(coordinates, &patches, &targets, &drawn, count),
             Err(CageError::NoSuchPoint { index, count: c }) if index == count && c == count
         ));
         assert!(matches!(
-            drag.start(coordinates, &targets[1..], &drawn, 0),
+            drag.start(coordinates, &patches, &targets[1..], &drawn, 0),
             Err(CageError::WrongPointCount { .. })
         ));
         assert!(matches!(
-            drag.start(coordinates, &targets, &drawn[1..], 0),
+            drag.start(coordinates, &patches, &targets, &drawn[1..], 0),
             Err(CageError::WrongVertexCount { .. })
         ));
     }

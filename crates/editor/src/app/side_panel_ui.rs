@@ -233,9 +233,9 @@ fn selected_point_ui(ui: &mut egui::Ui, editor: &mut Editor, index: usize) {
     let point = editor.document().points[index];
     // Scaled by the control points' extent, which encloses the mesh: the mesh's own bounds would
     // be a pass over every vertex in every frame that shows this.
-    let rest = editor.document().rest_points();
-    let (lo, hi) = rest.iter().fold((point.rest, point.rest), |(lo, hi), &p| {
-        (lo.min(p), hi.max(p))
+    let points = &editor.document().points;
+    let (lo, hi) = points.iter().fold((point.rest, point.rest), |(lo, hi), p| {
+        (lo.min(p.rest), hi.max(p.rest))
     });
     let speed = (0.002 * lo.distance(hi)).max(1e-6);
     ui.indent("selected point", |ui| {

@@ -14,15 +14,15 @@
 //!
 //! While a single point moves (a drag), eq. 2 runs as a [`PointDrag`]: the other points' share
 //! is summed once, and each frame adds the moving point's column; the normals, linear in the
-//! moving point, come from [`LinearNormals`]. A press on a point readies both
-//! ([`Solver::prepare_drag`]); otherwise the first moving frame of a gesture (a drag, a typed
-//! number) does. When the gesture ends, the pose is redrawn with the full sums in their fixed
+//! moving point, are summed with it ([`cagefree_core::normals::LinearNormals`]). A press on a
+//! point readies the drag ([`Solver::prepare_drag`]); otherwise the first moving frame of a
+//! gesture (a drag, a typed number) does. When the gesture ends, the pose is redrawn with the full sums in their fixed
 //! order, so a pose always ends up drawn the same way however it was reached.
 
 use std::sync::Arc;
 
 use cagefree_core::bvh::Bvh;
-use cagefree_core::normals::{LinearNormals, VertexNormals};
+use cagefree_core::normals::VertexNormals;
 use cagefree_core::packed_normal::{PACKED_Z, PackedNormal};
 use cagefree_core::point_drag::PointDrag;
 use cagefree_core::ray::Ray;
@@ -152,46 +152,43 @@ fn removed_index(before: &[DVec3], after: &[DVec3]) -> Option<usize> {
     (before[index + 1..] == after[index..]).then_some(index)
 }
 
-/// How [`pose_positions`] computed a frame.
-enum Posed {
-    /// The full sum of eq. 2.
-    Full,
-    /// A drag's frame, with its moving point where it is now; `started` by this frame.
-    Dragged { started: bool, point: Vec3 },
-}
-
-/// Eq. 2 in `f32` for the pose `key` into `out`, which holds the `shown` pose's positions. A
-/// pose that differs from the `shown` one in a single effective point continues (or starts) a
-/// drag of it; any other, or no `shown` pose, ends the drag (`drag_serial` becomes `None`).
-fn pose_positions(
+/// Eq. 2 in `f32` and the normals for the pose `key`, into `positions` (which hold the `shown`
+/// pose's) and `normals`. A pose that differs from the `shown` one in a single effective point
+/// continues (or starts) a drag of it; any other, or no `shown` pose, ends the drag
+/// (`drag_serial` becomes `None`). Returns whether the drag drew the frame.
+fn pose_shape(
     deformer: &Deformer,
     (key, shown): (&PoseKey, Option<&PoseKey>),
     (drag, drag_serial): (&mut PointDrag, &mut Option<u64>),
-    out: &mut [Vec3],
-) -> Result<Posed, CageError> {
+    vertex_normals: &mut VertexNormals,
+    (positions, normals): (&mut [Vec3], &mut [PackedNormal]),
+) -> Result<bool, CageError> {
     let effective = deformer.effective_points(&key.deformed, key.mode)?;
-    let dragged = |drag: &PointDrag, started| Posed::Dragged {
-        started,
-        point: effective[drag.point()].as_vec3(),
-    };
-    if *drag_serial == Some(key.solve_serial) && drag.deform_into(&effective, out) {
-        return Ok(dragged(drag, false));
-    }
-    *drag_serial = None;
-    let before = shown
-        .filter(|shown| shown.solve_serial == key.solve_serial)
-        .and_then(|shown| deformer.effective_points(&shown.deformed, shown.mode).ok());
-    if let Some(before) = before
-        && let Some(point) = single_moved_point(&before, &effective)
-    {
-        drag.start(deformer.coordinates(), &before, out, point)?;
-        if drag.deform_into(&effective, out) {
-            *drag_serial = Some(key.solve_serial);
-            return Ok(dragged(drag, true));
+    let mut dragged =
+        *drag_serial == Some(key.solve_serial) && drag.deform_into(&effective, positions);
+    if !dragged {
+        *drag_serial = None;
+        let before = shown
+            .filter(|shown| shown.solve_serial == key.solve_serial)
+            .and_then(|shown| deformer.effective_points(&shown.deformed, shown.mode).ok());
+        if let Some(before) = before
+            && let Some(point) = single_moved_point(&before, &effective)
+        {
+            let coordinates = deformer.coordinates();
+            drag.start(coordinates, vertex_normals, &before, positions, point)?;
+            dragged = drag.deform_into(&effective, positions);
+            if dragged {
+                *drag_serial = Some(key.solve_serial);
+            }
         }
     }
-    deformer.coordinates().deform_into(&effective, out);
-    Ok(Posed::Full)
+    if dragged {
+        drag.normals_into(&effective, vertex_normals, normals);
+    } else {
+        deformer.coordinates().deform_into(&effective, positions);
+        vertex_normals.compute(positions, normals);
+    }
+    Ok(dragged)
 }
 
 /// The one index at which `before` and `after` differ, if exactly one does.
@@ -278,11 +275,10 @@ pub struct Solver {
     picking_revision: Option<u64>,
     /// The rest state a worker last failed to solve, so it is not retried every frame.
     failed: Option<(Arc<Mesh>, Vec<DVec3>)>,
-    /// The last drag, and the solve it was started on while it draws the shown shape.
+    /// The last drag (positions and normals), and the solve it was started on while it is
+    /// valid.
     drag: PointDrag,
     drag_serial: Option<u64>,
-    /// The normals of the drag's frames, summed when it starts.
-    drag_normals: LinearNormals,
     /// Whether the drag drew the shown shape (which a gesture's end then redraws).
     drag_drew: bool,
     /// Whether a gesture is under way, so a single moving point may start a drag.
@@ -425,13 +421,18 @@ impl Solver {
         None
     }
 
-    /// Eq. 2 and normals for the document's pose, skipped when nothing moved.
-    fn update_shape(&mut self, document: &Document) {
-        let key = PoseKey {
+    /// What the shape for `document`'s pose would be computed from.
+    fn pose_key(&self, document: &Document) -> PoseKey {
+        PoseKey {
             solve_serial: self.solve_serial,
             deformed: document.deformed_points(),
             mode: document.mode,
-        };
+        }
+    }
+
+    /// Eq. 2 and normals for the document's pose, skipped when nothing moved.
+    fn update_shape(&mut self, document: &Document) {
+        let key = self.pose_key(document);
         if self.shown.as_ref() == Some(&key) {
             return;
         }
@@ -462,27 +463,14 @@ impl Solver {
         }
         // The points match the deformer (checked by `current`), so this cannot fail.
         let dragging = self.in_gesture.then_some(self.shown.as_ref()).flatten();
-        if let Ok(posed) = pose_positions(
+        if let Ok(dragged) = pose_shape(
             &solved.deformer,
             (&key, dragging),
             (&mut self.drag, &mut self.drag_serial),
-            &mut shape.positions,
+            &mut shape.vertex_normals,
+            (&mut shape.positions, &mut shape.normals),
         ) {
-            let normals = &mut shape.vertex_normals;
-            self.drag_drew = matches!(posed, Posed::Dragged { .. });
-            match posed {
-                Posed::Full => normals.compute(&shape.positions, &mut shape.normals),
-                Posed::Dragged { started, point } => {
-                    if started {
-                        normals.start_linear(
-                            self.drag.fixed(),
-                            self.drag.column(),
-                            &mut self.drag_normals,
-                        );
-                    }
-                    normals.compute_linear(&self.drag_normals, point, &mut shape.normals);
-                }
-            }
+            self.drag_drew = dragged;
             shape.vertices_revision += 1;
             self.shown = Some(key);
         }
@@ -497,11 +485,7 @@ impl Solver {
         let Some(solved) = self.solved.as_ref().filter(|s| s.matches(document)) else {
             return;
         };
-        let key = PoseKey {
-            solve_serial: self.solve_serial,
-            deformed: document.deformed_points(),
-            mode: document.mode,
-        };
+        let key = self.pose_key(document);
         let prepared = self.drag_serial == Some(self.solve_serial) && self.drag.point() == point;
         let moves_others = key.mode == HandleMode::Interpolating
             && point < key.deformed.len()
@@ -514,16 +498,18 @@ impl Solver {
         };
         let start = std::time::Instant::now();
         let coordinates = solved.deformer.coordinates();
+        let shape = &self.shape;
         if self
             .drag
-            .start(coordinates, &effective, &self.shape.positions, point)
+            .start(
+                coordinates,
+                &shape.vertex_normals,
+                &effective,
+                &shape.positions,
+                point,
+            )
             .is_ok()
         {
-            self.shape.vertex_normals.start_linear(
-                self.drag.fixed(),
-                self.drag.column(),
-                &mut self.drag_normals,
-            );
             self.drag_serial = Some(self.solve_serial);
         }
         // The work of this frame for the shape, though nothing moved yet.

@@ -8,7 +8,7 @@ use crate::default_model::{TEAPOT_NAME, teapot};
 use crate::render::{AdapterChoice, HeadlessRenderer};
 use cagefree_core::io::read_mesh;
 use cagefree_core::layout::benchmark_points;
-use cagefree_core::normals::{LinearNormals, VertexNormals};
+use cagefree_core::normals::VertexNormals;
 use cagefree_core::packed_normal::PACKED_Z;
 use cagefree_core::point_drag::PointDrag;
 use cagefree_core::vertex_order::VertexOrder;
@@ -183,15 +183,13 @@ fn frame_figures(
     }
     // Paper handles: the effective points are the targets, and `positions` is their frame.
     // Successive drags reuse the buffers of the first, as in the editor.
-    let (mut drag, mut drag_normals) = (PointDrag::default(), LinearNormals::default());
+    let mut drag = PointDrag::default();
     let mut drag_start = Vec::new();
     for _ in 0..runs {
         let mut started = Ok(());
         drag_start.push(time_ms(|| {
-            started = drag.start(deformer.coordinates(), targets, &positions, 0);
-            if started.is_ok() {
-                vertex_normals.start_linear(drag.fixed(), drag.column(), &mut drag_normals);
-            }
+            let coordinates = deformer.coordinates();
+            started = drag.start(coordinates, &vertex_normals, targets, &positions, 0);
         }));
         started?;
     }
@@ -208,7 +206,7 @@ fn frame_figures(
             "the drag refused a frame in which only its point moved"
         );
         let normals_ms = time_ms(|| {
-            vertex_normals.compute_linear(&drag_normals, moved[0].as_vec3(), &mut normals);
+            drag.normals_into(&moved, &mut vertex_normals, &mut normals);
         });
         drag_deform.push(deform_ms);
         drag_normal.push(normals_ms);
