@@ -1,16 +1,16 @@
-//! SIMD registers for the coordinate kernel: one trait, implemented in `f64` for AVX-512 (8
-//! lanes) and AVX2 with FMA (4 lanes), in `f32` for AVX-512 (16 lanes), and for [`Pair`]s of any
-//! of them, so the kernel is written once and compiled for each.
+//! SIMD registers for the coordinate kernel: one trait, implemented in `f64` and `f32` for
+//! AVX-512 (8 and 16 lanes) and for AVX2 with FMA (4 and 8 lanes), and for [`Pair`]s of any of
+//! them, so the kernel is written once and compiled for each.
 //!
 //! The kernel used to be written over plain `[f64; 16]` arrays left to LLVM's vectoriser, which
 //! turned parts of it into gathers, scatters and stack traffic; explicit registers keep every
 //! operation one instruction. Square roots and divisions share one slow unit, so
-//! [`Lanes::inverse_sqrt`] uses the AVX-512 estimate refined by Newton steps on the multiply-add
-//! units instead.
+//! [`Lanes::inverse_sqrt`] uses the hardware estimate refined by Newton steps on the
+//! multiply-add units instead, wherever the lane type has one.
 //!
 //! A value of these types may only exist inside a function compiled with its target features,
 //! entered after checking them at run time ([`Avx512::is_available`], which covers
-//! [`Avx512Single`] too, and [`Avx2::is_available`]):
+//! [`Avx512Single`] too, and [`Avx2::is_available`], which covers [`Avx2Single`]):
 //! that is what makes the `unsafe` intrinsic calls below sound.
 
 use std::arch::x86_64::*;
@@ -83,14 +83,6 @@ pub struct Avx512Single(__m512);
 #[derive(Clone, Copy, Debug)]
 pub struct Mask16(__mmask16);
 
-/// One AVX2 register of 4 lanes.
-#[derive(Clone, Copy, Debug)]
-pub struct Avx2(__m256d);
-
-/// The 4 lane flags of an AVX2 comparison, as all-ones / all-zeros lanes.
-#[derive(Clone, Copy, Debug)]
-pub struct Mask4(__m256d);
-
 impl Avx512 {
     pub fn is_available() -> bool {
         is_x86_feature_detected!("avx512f") && Avx2::is_available()
@@ -123,12 +115,6 @@ binary!(Avx512, Mul, mul, _mm512_mul_pd);
 binary!(Avx512Single, Add, add, _mm512_add_ps);
 binary!(Avx512Single, Sub, sub, _mm512_sub_ps);
 binary!(Avx512Single, Mul, mul, _mm512_mul_ps);
-binary!(Avx2, Add, add, _mm256_add_pd);
-binary!(Avx2, Sub, sub, _mm256_sub_pd);
-binary!(Avx2, Mul, mul, _mm256_mul_pd);
-binary!(Mask4, BitAnd, bitand, _mm256_and_pd);
-binary!(Mask4, BitOr, bitor, _mm256_or_pd);
-binary!(Mask4, BitXor, bitxor, _mm256_xor_pd);
 
 impl Neg for Avx512 {
     type Output = Self;
@@ -143,15 +129,6 @@ impl Neg for Avx512Single {
     #[inline(always)]
     fn neg(self) -> Self {
         self.flip_sign(Mask16(0xffff))
-    }
-}
-
-impl Neg for Avx2 {
-    type Output = Self;
-    #[inline(always)]
-    fn neg(self) -> Self {
-        // SAFETY: see the module documentation.
-        Self(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
     }
 }
 
@@ -194,16 +171,7 @@ macro_rules! integer_mask {
 integer_mask!(Mask8);
 integer_mask!(Mask16);
 
-impl Not for Mask4 {
-    type Output = Self;
-    #[inline(always)]
-    fn not(self) -> Self {
-        // SAFETY: see the module documentation.
-        Self(unsafe { _mm256_xor_pd(self.0, _mm256_castsi256_pd(_mm256_set1_epi64x(-1))) })
-    }
-}
-
-// SAFETY (every `unsafe` block below): a value of `Avx512`, `Avx512Single` or `Avx2` exists only inside
+// SAFETY (every `unsafe` block below): a value of `Avx512` or `Avx512Single` exists only inside
 // functions compiled with, and entered after detecting, that type's features; loads and stores
 // index checked slices.
 impl Lanes for Avx512 {
@@ -251,17 +219,11 @@ impl Lanes for Avx512 {
         Self(unsafe { _mm512_div_pd(_mm512_set1_pd(1.0), self.0) })
     }
 
-    /// A 14-bit estimate and two Newton steps `y += y (½ − ½ x y²)`: each squares the
-    /// relative error, 2⁻¹⁴ → 2⁻²⁷ → below 2⁻⁵³.
+    /// A 14-bit estimate and two Newton steps: 2⁻¹⁴ → 2⁻²⁷ → below 2⁻⁵³.
     #[inline(always)]
     fn inverse_sqrt(self) -> Self {
-        let half_x = self * Self::splat(0.5);
-        let mut y = Self(unsafe { _mm512_rsqrt14_pd(self.0) });
-        for _ in 0..2 {
-            let e = (-(half_x * y)).mul_add(y, Self::splat(0.5));
-            y = y.mul_add(e, y);
-        }
-        y
+        let estimate = Self(unsafe { _mm512_rsqrt14_pd(self.0) });
+        refine_inverse_sqrt(self, refine_inverse_sqrt(self, estimate))
     }
 
     #[inline(always)]
@@ -371,9 +333,7 @@ impl Lanes for Avx512Single {
     /// The 14-bit estimate and one Newton step: 2⁻¹⁴ → 2⁻²⁷, below `f32`'s 2⁻²⁴.
     #[inline(always)]
     fn inverse_sqrt(self) -> Self {
-        let y = Self(unsafe { _mm512_rsqrt14_ps(self.0) });
-        let e = (-(self * Self::splat(0.5) * y)).mul_add(y, Self::splat(0.5));
-        y.mul_add(e, y)
+        refine_inverse_sqrt(self, Self(unsafe { _mm512_rsqrt14_ps(self.0) }))
     }
 
     #[inline(always)]
@@ -431,47 +391,159 @@ impl Lanes for Avx512Single {
     }
 }
 
-impl Lanes for Avx2 {
-    type Element = f64;
-    type Mask = Mask4;
-    const COUNT: usize = 4;
-    const EPSILON: f64 = f64::EPSILON;
+/// Defines an AVX2 lane type and its mask. The `f64` and `f32` ones differ only in their
+/// intrinsics' suffix, passed in, and in the methods `$methods`.
+macro_rules! avx2_lanes {
+    (
+        $(#[$doc:meta])* $ty:ident($register:ty), $(#[$mask_doc:meta])* $mask:ident,
+        $element:ty, $count:expr, $epsilon:expr,
+        [$set1:ident, $loadu:ident, $storeu:ident, $add:ident, $sub:ident, $mul:ident,
+         $fmadd:ident, $fnmadd:ident, $div:ident, $min:ident, $max:ident, $cmp:ident,
+         $blendv:ident, $and:ident, $andnot:ident, $or:ident, $xor:ident, $movemask:ident,
+         $from_integer_bits:ident],
+        $($methods:tt)*
+    ) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug)]
+        pub struct $ty($register);
 
-    #[inline(always)]
-    fn splat(value: f64) -> Self {
-        Self(unsafe { _mm256_set1_pd(value) })
-    }
+        $(#[$mask_doc])*
+        #[derive(Clone, Copy, Debug)]
+        pub struct $mask($register);
 
-    #[inline(always)]
-    fn load(values: &[f64]) -> Self {
-        let values = &values[..Self::COUNT];
-        Self(unsafe { _mm256_loadu_pd(values.as_ptr()) })
-    }
+        binary!($ty, Add, add, $add);
+        binary!($ty, Sub, sub, $sub);
+        binary!($ty, Mul, mul, $mul);
+        binary!($mask, BitAnd, bitand, $and);
+        binary!($mask, BitOr, bitor, $or);
+        binary!($mask, BitXor, bitxor, $xor);
 
-    #[inline(always)]
-    fn store(self, values: &mut [f64]) {
-        let values = &mut values[..Self::COUNT];
-        unsafe { _mm256_storeu_pd(values.as_mut_ptr(), self.0) }
-    }
+        impl Neg for $ty {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                // SAFETY: see the module documentation.
+                Self(unsafe { $xor(self.0, $set1(-0.0)) })
+            }
+        }
+
+        impl Not for $mask {
+            type Output = Self;
+            #[inline(always)]
+            fn not(self) -> Self {
+                // SAFETY: see the module documentation.
+                Self(unsafe { $xor(self.0, $from_integer_bits(_mm256_set1_epi32(-1))) })
+            }
+        }
+
+        // SAFETY (every `unsafe` block): see the module documentation.
+        impl Lanes for $ty {
+            type Element = $element;
+            type Mask = $mask;
+            const COUNT: usize = $count;
+            const EPSILON: f64 = $epsilon;
+
+            #[inline(always)]
+            fn splat(value: f64) -> Self {
+                Self(unsafe { $set1(value as $element) })
+            }
+
+            #[inline(always)]
+            fn load(values: &[$element]) -> Self {
+                let values = &values[..Self::COUNT];
+                Self(unsafe { $loadu(values.as_ptr()) })
+            }
+
+            #[inline(always)]
+            fn store(self, values: &mut [$element]) {
+                let values = &mut values[..Self::COUNT];
+                unsafe { $storeu(values.as_mut_ptr(), self.0) }
+            }
+
+            #[inline(always)]
+            fn mul_add(self, b: Self, c: Self) -> Self {
+                Self(unsafe { $fmadd(self.0, b.0, c.0) })
+            }
+
+            #[inline(always)]
+            fn neg_mul_add(self, b: Self, c: Self) -> Self {
+                Self(unsafe { $fnmadd(self.0, b.0, c.0) })
+            }
+
+            #[inline(always)]
+            fn reciprocal(self) -> Self {
+                Self(unsafe { $div($set1(1.0), self.0) })
+            }
+
+            #[inline(always)]
+            fn abs(self) -> Self {
+                Self(unsafe { $andnot($set1(-0.0), self.0) })
+            }
+
+            #[inline(always)]
+            fn min(self, other: Self) -> Self {
+                Self(unsafe { $min(self.0, other.0) })
+            }
+
+            #[inline(always)]
+            fn max(self, other: Self) -> Self {
+                Self(unsafe { $max(self.0, other.0) })
+            }
+
+            #[inline(always)]
+            fn lt(self, other: Self) -> $mask {
+                $mask(unsafe { $cmp::<_CMP_LT_OQ>(self.0, other.0) })
+            }
+
+            #[inline(always)]
+            fn gt(self, other: Self) -> $mask {
+                $mask(unsafe { $cmp::<_CMP_GT_OQ>(self.0, other.0) })
+            }
+
+            #[inline(always)]
+            fn le(self, other: Self) -> $mask {
+                $mask(unsafe { $cmp::<_CMP_LE_OQ>(self.0, other.0) })
+            }
+
+            #[inline(always)]
+            fn is_finite(self) -> $mask {
+                self.abs().lt(Self::splat(f64::INFINITY))
+            }
+
+            #[inline(always)]
+            fn select(mask: $mask, yes: Self, no: Self) -> Self {
+                Self(unsafe { $blendv(no.0, yes.0, mask.0) })
+            }
+
+            #[inline(always)]
+            fn flip_sign(self, mask: $mask) -> Self {
+                Self(unsafe { $xor(self.0, $and(mask.0, $set1(-0.0))) })
+            }
+
+            #[inline(always)]
+            fn bits(mask: $mask) -> u32 {
+                (unsafe { $movemask(mask.0) }) as u32
+            }
+
+            $($methods)*
+        }
+    };
+}
+
+avx2_lanes! {
+    /// One AVX2 register of 4 `f64` lanes.
+    Avx2(__m256d),
+    /// The 4 lane flags of an AVX2 `f64` comparison, as all-ones / all-zeros lanes.
+    Mask4,
+    f64, 4, f64::EPSILON,
+    [_mm256_set1_pd, _mm256_loadu_pd, _mm256_storeu_pd, _mm256_add_pd, _mm256_sub_pd,
+     _mm256_mul_pd, _mm256_fmadd_pd, _mm256_fnmadd_pd, _mm256_div_pd, _mm256_min_pd,
+     _mm256_max_pd, _mm256_cmp_pd, _mm256_blendv_pd, _mm256_and_pd, _mm256_andnot_pd,
+     _mm256_or_pd, _mm256_xor_pd, _mm256_movemask_pd, _mm256_castsi256_pd],
 
     #[inline(always)]
     fn difference(minuend: f64, subtrahends: &[f64]) -> Self {
         Self::splat(minuend) - Self::load(subtrahends)
-    }
-
-    #[inline(always)]
-    fn mul_add(self, b: Self, c: Self) -> Self {
-        Self(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
-    }
-
-    #[inline(always)]
-    fn neg_mul_add(self, b: Self, c: Self) -> Self {
-        Self(unsafe { _mm256_fnmadd_pd(self.0, b.0, c.0) })
-    }
-
-    #[inline(always)]
-    fn reciprocal(self) -> Self {
-        Self(unsafe { _mm256_div_pd(_mm256_set1_pd(1.0), self.0) })
     }
 
     /// AVX2 has no `f64` estimate, so this is the exact square root and a division.
@@ -479,56 +551,42 @@ impl Lanes for Avx2 {
     fn inverse_sqrt(self) -> Self {
         Self(unsafe { _mm256_sqrt_pd(self.0) }).reciprocal()
     }
+}
+
+avx2_lanes! {
+    /// One AVX2 register of 8 `f32` lanes, for the same reason as [`Avx512Single`]; where
+    /// AVX-512 is missing, it replaces 4 `f64` lanes whose inverse square root is a square
+    /// root and a division.
+    Avx2Single(__m256),
+    /// The 8 lane flags of an AVX2 `f32` comparison, as all-ones / all-zeros lanes.
+    Mask8Single,
+    f32, 8, f32::EPSILON as f64,
+    [_mm256_set1_ps, _mm256_loadu_ps, _mm256_storeu_ps, _mm256_add_ps, _mm256_sub_ps,
+     _mm256_mul_ps, _mm256_fmadd_ps, _mm256_fnmadd_ps, _mm256_div_ps, _mm256_min_ps,
+     _mm256_max_ps, _mm256_cmp_ps, _mm256_blendv_ps, _mm256_and_ps, _mm256_andnot_ps,
+     _mm256_or_ps, _mm256_xor_ps, _mm256_movemask_ps, _mm256_castsi256_ps],
 
     #[inline(always)]
-    fn abs(self) -> Self {
-        Self(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
+    fn difference(minuend: f64, subtrahends: &[f64]) -> Self {
+        let low = Avx2::difference(minuend, subtrahends);
+        let high = Avx2::difference(minuend, &subtrahends[Avx2::COUNT..]);
+        Self(unsafe { _mm256_set_m128(_mm256_cvtpd_ps(high.0), _mm256_cvtpd_ps(low.0)) })
     }
 
+    /// The 12-bit estimate (relative error below 1.5 · 2⁻¹²) and one Newton step, which
+    /// squares it to about 2⁻²³.
     #[inline(always)]
-    fn min(self, other: Self) -> Self {
-        Self(unsafe { _mm256_min_pd(self.0, other.0) })
+    fn inverse_sqrt(self) -> Self {
+        refine_inverse_sqrt(self, Self(unsafe { _mm256_rsqrt_ps(self.0) }))
     }
+}
 
-    #[inline(always)]
-    fn max(self, other: Self) -> Self {
-        Self(unsafe { _mm256_max_pd(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn lt(self, other: Self) -> Mask4 {
-        Mask4(unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn gt(self, other: Self) -> Mask4 {
-        Mask4(unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn le(self, other: Self) -> Mask4 {
-        Mask4(unsafe { _mm256_cmp_pd::<_CMP_LE_OQ>(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn is_finite(self) -> Mask4 {
-        self.abs().lt(Self::splat(f64::INFINITY))
-    }
-
-    #[inline(always)]
-    fn select(mask: Mask4, yes: Self, no: Self) -> Self {
-        Self(unsafe { _mm256_blendv_pd(no.0, yes.0, mask.0) })
-    }
-
-    #[inline(always)]
-    fn flip_sign(self, mask: Mask4) -> Self {
-        Self(unsafe { _mm256_xor_pd(self.0, _mm256_and_pd(mask.0, _mm256_set1_pd(-0.0))) })
-    }
-
-    #[inline(always)]
-    fn bits(mask: Mask4) -> u32 {
-        (unsafe { _mm256_movemask_pd(mask.0) }) as u32
-    }
+/// One Newton step `y += y (½ − ½ x y²)` towards `1 / √x` from the estimate `y`: it squares
+/// the estimate's relative error, on the multiply-add units.
+#[inline(always)]
+fn refine_inverse_sqrt<V: Lanes>(x: V, y: V) -> V {
+    let e = (-(x * V::splat(0.5) * y)).mul_add(y, V::splat(0.5));
+    y.mul_add(e, y)
 }
 
 /// Two registers used as one: twice the independent work per instruction stream, which hides
@@ -674,13 +732,14 @@ impl<V: Lanes> Lanes for Pair<V> {
     }
 }
 
-/// Runs the generic check `$check::<V>()` for each register type `V` this CPU has (the CI
-/// machines have both).
+/// Runs the generic check `$check::<V>()` for each register type `V` this CPU has (every CI
+/// machine has AVX2; some have AVX-512).
 #[cfg(test)]
 macro_rules! check_each_register_type {
     ($check:ident) => {
         if $crate::lanes::Avx2::is_available() {
             $check::<$crate::lanes::Avx2>();
+            $check::<$crate::lanes::Avx2Single>();
         }
         if $crate::lanes::Avx512::is_available() {
             $check::<$crate::lanes::Avx512>();

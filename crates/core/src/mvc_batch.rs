@@ -3,7 +3,8 @@
 //! the face tolerance of a hull plane also take the scalar path, which owns the special cases.
 //!
 //! Eq. 2 reads the weights in `f32`, so [`HullMvc::weights_block_f32`] computes them in `f32`
-//! lanes where AVX-512 has them: twice the lanes per instruction, and shorter approximations.
+//! lanes on AVX-512 and on AVX2: twice the lanes per instruction, and shorter approximations
+//! (on AVX2 also an inverse square root estimate, which it lacks in `f64`).
 //! `f32` loses digits near a hull plane, where the determinants vanish, and outside the hull,
 //! where the terms of the triangles seen from behind cancel those seen from the front. So points
 //! outside or closer than [`SINGLE_PRECISION_FACE_DISTANCE`] to a plane get the `f64` weights,
@@ -11,13 +12,13 @@
 //!
 //! Divisions and square roots are the slowest instructions, so each point costs one division
 //! per pair of triangles and one for the normalisation, and an inverse square root per corner
-//! and per edge (inside [`angle_over_sine`]); on AVX-512 the latter are Newton-refined
-//! estimates.
+//! and per edge (inside [`angle_over_sine`]); except in `f64` on AVX2 the latter are
+//! Newton-refined estimates.
 
 #[cfg(target_arch = "x86_64")]
 use crate::angle_over_sine::angle_over_sine;
 #[cfg(target_arch = "x86_64")]
-use crate::lanes::{Avx2, Avx512, Avx512Single, Lanes, Pair};
+use crate::lanes::{Avx2, Avx2Single, Avx512, Avx512Single, Lanes, Pair};
 use crate::mvc::{HullMvc, HullSide, MvcScratch};
 use glam::DVec3;
 
@@ -80,7 +81,7 @@ struct Register<T>([T; BLOCK]);
 
 /// A SIMD kernel for one block, in lanes of `T`: `(lanes nearer than the given distance to a
 /// hull plane or otherwise left to a more precise path, lanes outside the hull)`. Unsafe to
-/// call on a CPU without the kernel's features; [`kernels`] and [`single_kernel`] only give
+/// call on a CPU without the kernel's features; [`kernels`] and [`single_kernels`] only give
 /// those it has.
 type Kernel<T> =
     unsafe fn(&HullMvc, &BlockPoints, &mut RegisterFile<T>, f64, &mut [BlockRow<T>]) -> (u32, u32);
@@ -98,15 +99,17 @@ fn kernels() -> impl Iterator<Item = Kernel<f64>> {
     std::iter::empty()
 }
 
-/// The `f32` kernel, where this CPU runs one.
+/// The `f32` kernels this CPU runs, fastest first.
 #[cfg(target_arch = "x86_64")]
-fn single_kernel() -> Option<Kernel<f32>> {
-    Avx512::is_available().then_some(weights_block_avx512_single as Kernel<f32>)
+fn single_kernels() -> impl Iterator<Item = Kernel<f32>> {
+    let avx512 = Avx512::is_available().then_some(weights_block_avx512_single as Kernel<f32>);
+    let avx2 = Avx2::is_available().then_some(weights_block_avx2_single as Kernel<f32>);
+    avx512.into_iter().chain(avx2)
 }
 
 #[cfg(not(target_arch = "x86_64"))]
-fn single_kernel() -> Option<Kernel<f32>> {
-    None
+fn single_kernels() -> impl Iterator<Item = Kernel<f32>> {
+    std::iter::empty()
 }
 
 /// The lanes whose bit is set, ascending.
@@ -148,7 +151,7 @@ impl HullMvc {
         scratch: &mut BatchScratch,
         rows: &mut [BlockRow<f32>],
     ) -> u32 {
-        self.weights_block_f32_using(single_kernel(), xs, count, scratch, rows)
+        self.weights_block_f32_using(single_kernels().next(), xs, count, scratch, rows)
     }
 
     fn weights_block_f32_using(
@@ -164,7 +167,7 @@ impl HullMvc {
         let registers = &mut scratch.single_registers;
         #[cfg(not(target_arch = "x86_64"))]
         let registers = &mut RegisterFile::default();
-        // SAFETY: `single_kernel` gives only a kernel whose features this CPU has.
+        // SAFETY: `single_kernels` lists only a kernel whose features this CPU has.
         let (near_bits, outside_bits) = kernel.map_or((u32::MAX, 0), |k| unsafe {
             k(self, xs, registers, near, rows)
         });
@@ -251,6 +254,20 @@ fn weights_block_avx2(
     rows: &mut [BlockRow<f64>],
 ) -> (u32, u32) {
     weights_block_with::<Pair<Avx2>>(mvc, xs, registers, near, rows)
+}
+
+/// Four registers per value, 32 lanes: one step per block, as on AVX-512. One and two registers
+/// measured 16% and 10% slower (bunny-sub2, one thread).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn weights_block_avx2_single(
+    mvc: &HullMvc,
+    xs: &BlockPoints,
+    registers: &mut RegisterFile<f32>,
+    near: f64,
+    rows: &mut [BlockRow<f32>],
+) -> (u32, u32) {
+    weights_block_with::<Pair<Pair<Avx2Single>>>(mvc, xs, registers, near, rows)
 }
 
 /// The values of one step of a kernel, for `h` corners, `e` edges and `t` triangles: far more
@@ -525,7 +542,7 @@ mod tests {
         let mut scratch = BatchScratch::default();
         let mut scalar_scratch = MvcScratch::default();
         let mut exact = vec![0.0; h];
-        for kernel in [single_kernel(), None] {
+        for kernel in single_kernels().map(Some).chain([None]) {
             let mut worst: f64 = 0.0;
             for block in xs.chunks(BLOCK) {
                 let mut points = [BlockRow::splat(0.0); 3];
