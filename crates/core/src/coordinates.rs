@@ -611,7 +611,9 @@ fn locate_block(
 }
 
 /// Tries `cell` on all lanes of `pending` at once and moves those inside it into `found`;
-/// returns whether there were any.
+/// returns whether there were any. The lanes are tested on whole registers, and a block that
+/// lies wholly in the cell, the usual case, takes its weights in one copy.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn take_lanes_inside(
     partition: &Partition,
     cell: u32,
@@ -620,17 +622,28 @@ fn take_lanes_inside(
     found: &mut BlockLocation,
 ) -> bool {
     let w = partition.barycentric_block(cell, points);
-    let before = *pending;
-    for l in lanes(before) {
-        if w.iter().all(|row| row[l] >= 0.0) {
+    let mut inside = [false; BLOCK];
+    for (l, inside) in inside.iter_mut().enumerate() {
+        *inside = w.iter().all(|row| row[l] >= 0.0);
+    }
+    let inside = inside
+        .iter()
+        .enumerate()
+        .fold(0, |bits, (l, &inside)| bits | u32::from(inside) << l);
+    let taken = inside & *pending;
+    if taken == u32::MAX {
+        found.cells = [cell; BLOCK];
+        found.weights = w;
+    } else {
+        for l in lanes(taken) {
             found.cells[l] = cell;
             for (to, from) in found.weights.iter_mut().zip(&w) {
                 to[l] = from[l];
             }
-            *pending &= !(1 << l);
         }
     }
-    *pending != before
+    *pending &= !taken;
+    taken != 0
 }
 
 /// Stores `found` into the lanes `stale` of a block: its `cells` and its rows (hull rows, then
@@ -793,8 +806,15 @@ mod tests {
             let mut partition = Partition::build(&points, &hull, &hull.interior_points());
             assert_eq!(partition.is_hull(), first_interior);
             let mvc = HullMvc::new(&hull, &points);
-            // Not a multiple of the block size, some vertices outside the hull.
-            let vertices: Vec<DVec3> = (0..CHUNK + 37).map(|_| random() * 2.2 - 1.1).collect();
+            // First three blocks in a cluster, each wholly in one cell; then random vertices,
+            // not a multiple of the block size, some outside the hull.
+            let cluster = DVec3::new(0.2, 0.1, -0.1);
+            let vertices: Vec<DVec3> = (0..3 * BLOCK + CHUNK + 37)
+                .map(|v| match v < 3 * BLOCK {
+                    true => cluster + random() * 1e-3,
+                    false => random() * 2.2 - 1.1,
+                })
+                .collect();
             let mut coordinates = Coordinates::compute(vertices.into(), &points, &mvc, &partition);
             assert!(coordinates.outside_count() > 0);
             let targets: Vec<DVec3> = points.iter().map(|&p| p * 1.5 + random() * 0.3).collect();
