@@ -653,23 +653,39 @@ fn take_lanes_inside(
 fn store_block(stale: u32, found: &BlockLocation, cells: &mut [u32], rows: &mut [BlockRow<f32>]) {
     let (hull_rows, cell_rows) = rows.split_at_mut(rows.len() - 4);
     let is_stale = |l: usize| stale >> l & 1 == 1;
+    // The whole block, as when the coordinates are computed: every lane replaced, with plain
+    // stores on whole registers.
+    let whole = stale == u32::MAX;
+    let factor_for = |old: u32, new: u32| match (old == NO_CELL, new == NO_CELL) {
+        (true, false) => 0.5,
+        (false, true) => 2.0,
+        _ => 1.0,
+    };
     let mut factor = [1.0f32; BLOCK];
-    for (l, (cell, factor)) in cells.iter_mut().zip(&mut factor).enumerate() {
-        let new = if is_stale(l) { found.cells[l] } else { *cell };
-        if (*cell == NO_CELL) != (new == NO_CELL) {
-            *factor = if *cell == NO_CELL { 0.5 } else { 2.0 };
-        }
+    let lanes = cells.iter_mut().zip(&mut factor).zip(&found.cells);
+    for (l, ((cell, factor), &found)) in lanes.enumerate() {
+        let new = if whole || is_stale(l) { found } else { *cell };
+        *factor = factor_for(*cell, new);
         *cell = new;
     }
-    // Four lanes per register, explicitly: plain loops over the lanes of each row became
-    // gathers and scatters across the rows, which cost several times more (measured).
-    let quads = |bits: u32| (0..BLOCK / 4).map(move |q| bits >> (4 * q));
-    for (row, weights) in cell_rows.iter_mut().zip(&found.weights) {
-        let lanes = row.chunks_exact_mut(4).zip(weights.chunks_exact(4));
-        for ((row, weights), bits) in lanes.zip(quads(stale)) {
-            let stale = BVec4A::new(bits & 1 != 0, bits & 2 != 0, bits & 4 != 0, bits & 8 != 0);
-            let new = DVec4::from_slice(weights).as_vec4() * 0.5;
-            Vec4::select(stale, new, Vec4::from_slice(row)).write_to_slice(row);
+    if whole {
+        for (row, weights) in cell_rows.iter_mut().zip(&found.weights) {
+            for (w, &new) in row.iter_mut().zip(weights.iter()) {
+                *w = new as f32 * 0.5;
+            }
+        }
+    } else {
+        // Four lanes per register, explicitly: plain loops over the lanes of each row became
+        // gathers and scatters across the rows, or masked stores, which cost several times
+        // more (measured).
+        let quads = |bits: u32| (0..BLOCK / 4).map(move |q| bits >> (4 * q));
+        for (row, weights) in cell_rows.iter_mut().zip(&found.weights) {
+            let lanes = row.chunks_exact_mut(4).zip(weights.chunks_exact(4));
+            for ((row, weights), bits) in lanes.zip(quads(stale)) {
+                let stale = BVec4A::new(bits & 1 != 0, bits & 2 != 0, bits & 4 != 0, bits & 8 != 0);
+                let new = DVec4::from_slice(weights).as_vec4() * 0.5;
+                Vec4::select(stale, new, Vec4::from_slice(row)).write_to_slice(row);
+            }
         }
     }
     if factor.iter().any(|&f| f != 1.0) {
