@@ -167,7 +167,7 @@ impl HullMvc {
         let registers = &mut scratch.single_registers;
         #[cfg(not(target_arch = "x86_64"))]
         let registers = &mut RegisterFile::default();
-        // SAFETY: `single_kernels` lists only a kernel whose features this CPU has.
+        // SAFETY: `single_kernels` lists only kernels whose features this CPU has.
         let (near_bits, outside_bits) = kernel.map_or((u32::MAX, 0), |k| unsafe {
             k(self, xs, registers, near, rows)
         });
@@ -219,56 +219,41 @@ impl HullMvc {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-fn weights_block_avx512(
-    mvc: &HullMvc,
-    xs: &BlockPoints,
-    registers: &mut RegisterFile<f64>,
-    near: f64,
-    rows: &mut [BlockRow<f64>],
-) -> (u32, u32) {
-    weights_block_with::<Pair<Pair<Avx512>>>(mvc, xs, registers, near, rows)
+/// Defines a kernel entry point: `weights_block_with` for one register type, compiled with the
+/// target features that type needs.
+macro_rules! kernel {
+    ($(#[$doc:meta])* $name:ident, $features:literal, $element:ty, $lanes:ty) => {
+        $(#[$doc])*
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        fn $name(
+            mvc: &HullMvc,
+            xs: &BlockPoints,
+            registers: &mut RegisterFile<$element>,
+            near: f64,
+            rows: &mut [BlockRow<$element>],
+        ) -> (u32, u32) {
+            weights_block_with::<$lanes>(mvc, xs, registers, near, rows)
+        }
+    };
 }
 
-/// Two registers per value, 32 lanes: one step per block.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-fn weights_block_avx512_single(
-    mvc: &HullMvc,
-    xs: &BlockPoints,
-    registers: &mut RegisterFile<f32>,
-    near: f64,
-    rows: &mut [BlockRow<f32>],
-) -> (u32, u32) {
-    weights_block_with::<Pair<Avx512Single>>(mvc, xs, registers, near, rows)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn weights_block_avx2(
-    mvc: &HullMvc,
-    xs: &BlockPoints,
-    registers: &mut RegisterFile<f64>,
-    near: f64,
-    rows: &mut [BlockRow<f64>],
-) -> (u32, u32) {
-    weights_block_with::<Pair<Avx2>>(mvc, xs, registers, near, rows)
-}
-
-/// Four registers per value, 32 lanes: one step per block, as on AVX-512. One and two registers
-/// measured 16% and 10% slower (bunny-sub2, one thread).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn weights_block_avx2_single(
-    mvc: &HullMvc,
-    xs: &BlockPoints,
-    registers: &mut RegisterFile<f32>,
-    near: f64,
-    rows: &mut [BlockRow<f32>],
-) -> (u32, u32) {
-    weights_block_with::<Pair<Pair<Avx2Single>>>(mvc, xs, registers, near, rows)
-}
+kernel!(
+    weights_block_avx512,
+    "avx512f,avx2,fma",
+    f64,
+    Pair<Pair<Avx512>>
+);
+kernel!(
+    /// Two registers per value, 32 lanes: one step per block.
+    weights_block_avx512_single, "avx512f,avx2,fma", f32, Pair<Avx512Single>
+);
+kernel!(weights_block_avx2, "avx2,fma", f64, Pair<Avx2>);
+kernel!(
+    /// Four registers per value, 32 lanes: one step per block, as on AVX-512. One and two
+    /// registers measured 16% and 10% slower (bunny-sub2, one thread).
+    weights_block_avx2_single, "avx2,fma", f32, Pair<Pair<Avx2Single>>
+);
 
 /// The values of one step of a kernel, for `h` corners, `e` edges and `t` triangles: far more
 /// than the CPU has registers, so they live in memory (in L1), typed so that each access is
