@@ -664,6 +664,9 @@ fn store_block(stale: u32, found: &BlockLocation, cells: &mut [u32], rows: &mut 
     let mut factor = [1.0f32; BLOCK];
     let lanes = cells.iter_mut().zip(&mut factor).zip(&found.cells);
     for (l, ((cell, factor), &found)) in lanes.enumerate() {
+        // `whole ||` changes no result (every lane is stale then), but it lets the compiler
+        // compile a separate, vectorised loop for whole blocks; without it this loop stays
+        // scalar (seen in the disassembly).
         let new = if whole || is_stale(l) { found } else { *cell };
         *factor = factor_for(*cell, new);
         *cell = new;
