@@ -121,6 +121,7 @@ fn bench_prints_the_table_1_columns() {
         "connectivity_ms",
         "gbc_ms",
         "total_ms",
+        "gbc_first_ms",
         "deform_ms",
         "drag_deform_ms",
         "insert_ms",

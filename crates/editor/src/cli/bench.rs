@@ -44,6 +44,9 @@ pub struct BenchRow {
     pub connectivity_ms: f64,
     pub gbc_ms: f64,
     pub total_ms: f64,
+    /// GBC of the first build, which writes memory the process has not used yet, as opening a
+    /// mesh does (`gbc_ms` is the median of all builds).
+    pub gbc_first_ms: f64,
     /// Eq. 2 for all vertices (f32 output, as uploaded to the GPU).
     pub deform_ms: f64,
     /// Eq. 2 plus vertex normals: the CPU work of one dragging frame before upload.
@@ -90,16 +93,20 @@ pub fn measure(
         .bounds()
         .ok_or_else(|| anyhow::anyhow!("{model}: the mesh has no vertices"))?;
     let points = benchmark_points(lo, hi, LAYOUT_SEED);
+    // One build at a time, each dropped before the next, as the editor drops a deformer once it
+    // has replaced it. Holding them all made every run write memory new to the process, which
+    // this VM's host backs on first touch (5-30 ms a build, measured here). The first build
+    // pays that, as opening a mesh does, and is reported on its own.
     let mut builds = Vec::new();
+    let mut deformer = None;
     for _ in 0..runs {
-        builds.push(Deformer::new(&mesh.positions, &points)?);
+        drop(deformer.take());
+        let built = Deformer::new(&mesh.positions, &points)?;
+        builds.push(built.timings());
+        deformer = Some(built);
     }
-    let deformer = builds.pop().ok_or_else(|| anyhow::anyhow!("no run"))?;
-    let builds: Vec<_> = builds
-        .iter()
-        .chain([&deformer])
-        .map(Deformer::timings)
-        .collect();
+    let deformer = deformer.ok_or_else(|| anyhow::anyhow!("no run"))?;
+    let gbc_first_ms = builds[0].gbc_ms;
     let connectivity_ms = median(builds.iter().map(|t| t.connectivity_ms).collect());
     let gbc_ms = median(builds.iter().map(|t| t.gbc_ms).collect());
     let total_ms = median(
@@ -130,6 +137,7 @@ pub fn measure(
         connectivity_ms,
         gbc_ms,
         total_ms,
+        gbc_first_ms,
         deform_ms: frame.deform_ms,
         deform_normals_ms: frame.deform_normals_ms,
         drag_start_ms: frame.drag_start_ms,
@@ -250,7 +258,7 @@ fn optional_ms(ms: Option<f64>) -> String {
 
 fn table(rows: &[BenchRow]) -> String {
     let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>11} {:>17} {:>10}\n",
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>11} {:>17} {:>10}\n",
         "Model",
         "Model points",
         "|Q|",
@@ -259,6 +267,7 @@ fn table(rows: &[BenchRow]) -> String {
         "Connectivity (ms)",
         "GBC (ms)",
         "Total (ms)",
+        "GBC first (ms)",
         "Deform (ms)",
         "Deform+normals (ms)",
         "Drag start (ms)",
@@ -272,7 +281,7 @@ fn table(rows: &[BenchRow]) -> String {
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1}\n",
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1}\n",
             r.model,
             r.model_points,
             r.q,
@@ -281,6 +290,7 @@ fn table(rows: &[BenchRow]) -> String {
             r.connectivity_ms,
             r.gbc_ms,
             r.total_ms,
+            r.gbc_first_ms,
             r.deform_ms,
             r.deform_normals_ms,
             r.drag_start_ms,
