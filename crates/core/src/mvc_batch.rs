@@ -12,8 +12,8 @@
 //!
 //! Divisions and square roots are the slowest instructions, so each point costs one division
 //! per pair of triangles and one for the normalisation, and an inverse square root per corner
-//! and per edge (inside [`angle_over_sine`]); except in `f64` on AVX2 the latter are
-//! Newton-refined estimates.
+//! and per edge seen at an obtuse angle (inside [`angle_over_sine`]); except in `f64` on AVX2
+//! the latter are Newton-refined estimates.
 
 #[cfg(target_arch = "x86_64")]
 use crate::angle_over_sine::angle_over_sine;
