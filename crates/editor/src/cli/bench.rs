@@ -28,8 +28,9 @@ pub struct BenchArgs {
     /// Print a JSON array instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Runs per figure; the median is reported.
-    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Runs per figure; the median is reported. Fifteen, because the first builds of a process
+    /// also fault in memory (the first, second and fourth, measured), which moved a median of 7.
+    #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u32).range(1..))]
     pub runs: u32,
 }
 
