@@ -445,12 +445,13 @@ impl ExactTerms<'_> {
 
 /// Up to [`BLOCK`] points as rows of x, y and z, padded with copies of the first.
 fn block_points(xs: &[DVec3]) -> BlockPoints {
-    let mut rows = [BlockRow::splat(0.0); 3];
-    let [x, y, z] = &mut rows;
-    let lanes = x.iter_mut().zip(y.iter_mut()).zip(z.iter_mut());
-    for (l, ((x, y), z)) in lanes.enumerate() {
-        let p = xs.get(l).or(xs.first()).copied().unwrap_or_default();
-        (*x, *y, *z) = (p.x, p.y, p.z);
+    let xs = &xs[..xs.len().min(BLOCK)];
+    let mut rows = match xs.first() {
+        Some(first) if xs.len() < BLOCK => [first.x, first.y, first.z].map(BlockRow::splat),
+        _ => [BlockRow::splat(0.0); 3],
+    };
+    for (l, p) in xs.iter().enumerate() {
+        (rows[0][l], rows[1][l], rows[2][l]) = (p.x, p.y, p.z);
     }
     rows
 }
