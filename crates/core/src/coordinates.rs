@@ -15,7 +15,7 @@
 //! demand by the `f64` kernels: storing them tripled the memory written by a build, which on big
 //! meshes cost more time than computing them.
 
-use crate::huge_pages::{filled_chunks, filled_vec};
+use crate::huge_pages::{Spare, filled_chunks, filled_vec_from};
 use crate::mvc::HullMvc;
 use crate::mvc_batch::{BLOCK, BatchScratch, BlockPoints, BlockRow, lanes, used_lanes};
 use crate::partition::Partition;
@@ -51,6 +51,20 @@ pub struct Coordinates {
     render_weights: Vec<BlockRow<f32>>,
 }
 
+/// The buffers of the last coordinates dropped, for the next ones computed: the editor replaces
+/// its coordinates on every edit that changes the hull.
+static SPARE_CELLS: Spare<u32> = Spare::new();
+static SPARE_OUTSIDE: Spare<bool> = Spare::new();
+static SPARE_RENDER_WEIGHTS: Spare<BlockRow<f32>> = Spare::new();
+
+impl Drop for Coordinates {
+    fn drop(&mut self) {
+        SPARE_CELLS.keep(std::mem::take(&mut self.cells));
+        SPARE_OUTSIDE.keep(std::mem::take(&mut self.outside));
+        SPARE_RENDER_WEIGHTS.keep(std::mem::take(&mut self.render_weights));
+    }
+}
+
 /// The mutable state of [`CHUNK`] consecutive vertices, one parallel work item.
 struct ChunkMut<'a> {
     cells: &'a mut [u32],
@@ -72,9 +86,9 @@ impl Coordinates {
             point_count: points.len(),
             hull: hull.clone(),
             partition: Partition::default(),
-            cells: filled_vec(n, NO_CELL),
+            cells: filled_vec_from(&SPARE_CELLS, n, NO_CELL),
             cell_corners: Vec::new(),
-            outside: filled_vec(n, false),
+            outside: filled_vec_from(&SPARE_OUTSIDE, n, false),
             render_weights: Vec::new(),
         };
         let seeds = coordinates.adopt(partition, &[]);
@@ -85,6 +99,7 @@ impl Coordinates {
             .zip(coordinates.outside.par_chunks_mut(CHUNK))
             .zip(vertices.par_chunks(CHUNK));
         coordinates.render_weights = filled_chunks(
+            &SPARE_RENDER_WEIGHTS,
             n.div_ceil(BLOCK) * (h + 4),
             CHUNK / BLOCK * (h + 4),
             BlockRow::splat(0.0),

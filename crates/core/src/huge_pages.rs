@@ -6,8 +6,47 @@
 //! bunny-sub2: ~50 ms of faults against ~45 ms of kernel). With 2 MiB pages it is ~50, but the
 //! kernel still clears each page when it is first touched, so the buffers are filled in parallel,
 //! and the biggest one chunk by chunk by the thread that then computes into it.
+//!
+//! A rebuild skips those faults where it can reuse the buffers of coordinates dropped before
+//! ([`Spare`]). On a VM whose host takes freed memory back, a fault also costs the host's work:
+//! building bunny-sub2 again and again as the bench does, the 1st, 2nd, 4th and 8th build of a
+//! process faulted (400-970 faults each, 23-37 ms against 15-24 ms for the others, measured);
+//! with spares only the first one did.
 
 use rayon::prelude::*;
+use std::sync::Mutex;
+
+/// The largest buffer of one type that its owner has dropped, kept for the next buffer of that
+/// type and about that size: a rebuild of a mesh's coordinates then writes memory the process
+/// has already touched. At most one buffer is kept, until one replaces it or the process ends.
+pub struct Spare<T>(Mutex<Vec<T>>);
+
+impl<T> Spare<T> {
+    pub const fn new() -> Self {
+        Self(Mutex::new(Vec::new()))
+    }
+
+    /// An empty buffer for `len` elements: the kept one if it holds `len` and at most a quarter
+    /// more (so a small mesh never holds a big mesh's memory), a new one otherwise.
+    fn take(&self, len: usize) -> Vec<T> {
+        if let Ok(mut kept) = self.0.lock()
+            && (len..=len + len / 4).contains(&kept.capacity())
+        {
+            return std::mem::take(&mut *kept);
+        }
+        Vec::with_capacity(len)
+    }
+
+    /// Keeps `v`'s memory, emptied, if it is larger than what is kept.
+    pub fn keep(&self, mut v: Vec<T>) {
+        if let Ok(mut kept) = self.0.lock()
+            && v.capacity() > kept.capacity()
+        {
+            v.clear();
+            *kept = v;
+        }
+    }
+}
 
 /// Huge page size on x86-64 and most aarch64 kernels; only used to round the advised range.
 #[cfg(target_os = "linux")]
@@ -15,17 +54,24 @@ const HUGE_PAGE_BYTES: usize = 2 << 20;
 
 /// `vec![value; len]`, asking the kernel for huge pages before the first write touches it.
 pub fn filled_vec<T: Clone + Send + Sync>(len: usize, value: T) -> Vec<T> {
-    let mut v = Vec::with_capacity(len);
+    filled_vec_from(&Spare::new(), len, value)
+}
+
+/// [`filled_vec`] in the memory `spare` keeps, where it fits.
+pub fn filled_vec_from<T: Clone + Send + Sync>(spare: &Spare<T>, len: usize, value: T) -> Vec<T> {
+    let mut v = spare.take(len);
     advise_huge_pages(&v);
     v.par_extend(rayon::iter::repeat_n(value, len));
     v
 }
 
-/// `vec![value; len]` whose chunks of `chunk_len` are filled and handed to `work` with one item
-/// of `items` each (and per-thread state from `init`), in parallel. A chunk is written first by
+/// `vec![value; len]`, in the memory `spare` keeps where it fits, whose chunks of `chunk_len` are
+/// filled and handed to `work` with one item of `items` each (and per-thread state from `init`),
+/// in parallel. A chunk is written first by
 /// the thread that then works on it, right before, so it is in that core's cache: with a separate
 /// fill, building the coordinates of bunny-sub2 took about a tenth longer (measured).
 pub fn filled_chunks<T, I, S>(
+    spare: &Spare<T>,
     len: usize,
     chunk_len: usize,
     value: T,
@@ -37,7 +83,7 @@ where
     T: Copy + Send + Sync,
     I: IndexedParallelIterator,
 {
-    let mut v = Vec::with_capacity(len);
+    let mut v = spare.take(len);
     advise_huge_pages(&v);
     let chunks = v.spare_capacity_mut()[..len].par_chunks_mut(chunk_len);
     // A shorter `items` would leave chunks uninitialised.
@@ -91,6 +137,7 @@ mod tests {
             let chunk_len = 1000;
             let items = (0..len.div_ceil(chunk_len)).into_par_iter();
             let v = filled_chunks(
+                &Spare::new(),
                 len,
                 chunk_len,
                 7u32,
@@ -112,7 +159,33 @@ mod tests {
     #[test]
     #[should_panic(expected = "one item per chunk")]
     fn filled_chunks_need_an_item_per_chunk() {
-        filled_chunks(10, 3, 0u8, (0..3).into_par_iter(), || (), |(), _, _| {});
+        let spare = Spare::new();
+        filled_chunks(
+            &spare,
+            10,
+            3,
+            0u8,
+            (0..3).into_par_iter(),
+            || (),
+            |(), _, _| {},
+        );
+    }
+
+    #[test]
+    fn a_spare_is_reused_refilled_and_never_for_a_much_smaller_buffer() {
+        let spare = Spare::new();
+        spare.keep(vec![9u32; 1000]);
+        let reused = filled_vec_from(&spare, 900, 7u32);
+        assert!(reused.capacity() == 1000 && reused.iter().all(|&x| x == 7));
+        let address = reused.as_ptr();
+        spare.keep(reused);
+        spare.keep(vec![5; 10]);
+        let too_small = filled_vec_from(&spare, 500, 7u32);
+        assert_eq!(too_small.capacity(), 500);
+        let items = (0..3).into_par_iter();
+        let chunked = filled_chunks(&spare, 950, 400, 3u32, items, || (), |(), _, _| {});
+        assert_eq!(chunked.as_ptr(), address);
+        assert!(chunked.len() == 950 && chunked.iter().all(|&x| x == 3));
     }
 
     #[test]
