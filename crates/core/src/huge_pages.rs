@@ -67,9 +67,9 @@ pub fn filled_vec_from<T: Clone + Send + Sync>(spare: &Spare<T>, len: usize, val
 
 /// `vec![value; len]`, in the memory `spare` keeps where it fits, whose chunks of `chunk_len` are
 /// filled and handed to `work` with one item of `items` each (and per-thread state from `init`),
-/// in parallel. A chunk is written first by
-/// the thread that then works on it, right before, so it is in that core's cache: with a separate
-/// fill, building the coordinates of bunny-sub2 took about a tenth longer (measured).
+/// in parallel. A chunk is written first by the thread that then works on it, right before, so
+/// it is in that core's cache: with a separate fill, building the coordinates of bunny-sub2 took
+/// about a tenth longer (measured).
 pub fn filled_chunks<T, I, S>(
     spare: &Spare<T>,
     len: usize,
@@ -159,9 +159,8 @@ mod tests {
     #[test]
     #[should_panic(expected = "one item per chunk")]
     fn filled_chunks_need_an_item_per_chunk() {
-        let spare = Spare::new();
         filled_chunks(
-            &spare,
+            &Spare::new(),
             10,
             3,
             0u8,

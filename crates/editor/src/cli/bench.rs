@@ -29,7 +29,8 @@ pub struct BenchArgs {
     #[arg(long)]
     pub json: bool,
     /// Runs per figure; the median is reported. Fifteen, because the first builds of a process
-    /// also fault in memory (the first, second and fourth, measured), which moved a median of 7.
+    /// also fault in memory (measured: the 1st, 2nd and 4th, until dropped coordinates left
+    /// their buffers for reuse; the 1st since), which moved a median of 7.
     #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u32).range(1..))]
     pub runs: u32,
 }
