@@ -669,8 +669,7 @@ fn take_lanes_inside(
 fn store_block(stale: u32, found: &BlockLocation, cells: &mut [u32], rows: &mut [BlockRow<f32>]) {
     let (hull_rows, cell_rows) = rows.split_at_mut(rows.len() - 4);
     let is_stale = |l: usize| stale >> l & 1 == 1;
-    // The whole block, as when the coordinates are computed: every lane replaced, with plain
-    // stores on whole registers.
+    // The whole block, as when the coordinates are computed: every lane replaced.
     let whole = stale == u32::MAX;
     let factor_for = |old: u32, new: u32| match (old == NO_CELL, new == NO_CELL) {
         (true, false) => 0.5,
@@ -687,24 +686,16 @@ fn store_block(stale: u32, found: &BlockLocation, cells: &mut [u32], rows: &mut 
         *factor = factor_for(*cell, new);
         *cell = new;
     }
-    if whole {
-        for (row, weights) in cell_rows.iter_mut().zip(&found.weights) {
-            for (w, &new) in row.iter_mut().zip(weights.iter()) {
-                *w = new as f32 * 0.5;
-            }
-        }
-    } else {
-        // Four lanes per register, explicitly: plain loops over the lanes of each row became
-        // gathers and scatters across the rows, or masked stores, which cost several times
-        // more (measured).
-        let quads = |bits: u32| (0..BLOCK / 4).map(move |q| bits >> (4 * q));
-        for (row, weights) in cell_rows.iter_mut().zip(&found.weights) {
-            let lanes = row.chunks_exact_mut(4).zip(weights.chunks_exact(4));
-            for ((row, weights), bits) in lanes.zip(quads(stale)) {
-                let stale = BVec4A::new(bits & 1 != 0, bits & 2 != 0, bits & 4 != 0, bits & 8 != 0);
-                let new = DVec4::from_slice(weights).as_vec4() * 0.5;
-                Vec4::select(stale, new, Vec4::from_slice(row)).write_to_slice(row);
-            }
+    // Four lanes per register, explicitly, whole blocks too: plain loops over the lanes of each
+    // row became gathers and scatters across the rows (seen in the AVX-512 disassembly even for
+    // whole blocks), or masked stores, which cost several times more (measured).
+    let quads = |bits: u32| (0..BLOCK / 4).map(move |q| bits >> (4 * q));
+    for (row, weights) in cell_rows.iter_mut().zip(&found.weights) {
+        let lanes = row.chunks_exact_mut(4).zip(weights.chunks_exact(4));
+        for ((row, weights), bits) in lanes.zip(quads(stale)) {
+            let stale = BVec4A::new(bits & 1 != 0, bits & 2 != 0, bits & 4 != 0, bits & 8 != 0);
+            let new = DVec4::from_slice(weights).as_vec4() * 0.5;
+            Vec4::select(stale, new, Vec4::from_slice(row)).write_to_slice(row);
         }
     }
     if factor.iter().any(|&f| f != 1.0) {
