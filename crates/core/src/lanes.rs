@@ -66,23 +66,6 @@ pub trait Lanes:
     fn bits(mask: Self::Mask) -> u32;
 }
 
-/// One AVX-512 register of 8 lanes.
-#[derive(Clone, Copy, Debug)]
-pub struct Avx512(__m512d);
-
-/// The 8 lane flags of an AVX-512 comparison.
-#[derive(Clone, Copy, Debug)]
-pub struct Mask8(__mmask8);
-
-/// One AVX-512 register of 16 `f32` lanes: half the precision, twice the lanes per instruction
-/// and shorter approximations, for weights that are stored in `f32` anyway.
-#[derive(Clone, Copy, Debug)]
-pub struct Avx512Single(__m512);
-
-/// The 16 lane flags of an AVX-512 `f32` comparison.
-#[derive(Clone, Copy, Debug)]
-pub struct Mask16(__mmask16);
-
 impl Avx512 {
     pub fn is_available() -> bool {
         is_x86_feature_detected!("avx512f") && Avx2::is_available()
@@ -107,29 +90,6 @@ macro_rules! binary {
             }
         }
     };
-}
-
-binary!(Avx512, Add, add, _mm512_add_pd);
-binary!(Avx512, Sub, sub, _mm512_sub_pd);
-binary!(Avx512, Mul, mul, _mm512_mul_pd);
-binary!(Avx512Single, Add, add, _mm512_add_ps);
-binary!(Avx512Single, Sub, sub, _mm512_sub_ps);
-binary!(Avx512Single, Mul, mul, _mm512_mul_ps);
-
-impl Neg for Avx512 {
-    type Output = Self;
-    #[inline(always)]
-    fn neg(self) -> Self {
-        self.flip_sign(Mask8(0xff))
-    }
-}
-
-impl Neg for Avx512Single {
-    type Output = Self;
-    #[inline(always)]
-    fn neg(self) -> Self {
-        self.flip_sign(Mask16(0xffff))
-    }
 }
 
 /// The bitwise operators of an AVX-512 mask, one bit per lane.
@@ -168,55 +128,156 @@ macro_rules! integer_mask {
         }
     };
 }
-integer_mask!(Mask8);
-integer_mask!(Mask16);
 
-// SAFETY (every `unsafe` block below): a value of `Avx512` or `Avx512Single` exists only inside
-// functions compiled with, and entered after detecting, that type's features; loads and stores
-// index checked slices.
-impl Lanes for Avx512 {
-    type Element = f64;
-    type Mask = Mask8;
-    const COUNT: usize = 8;
-    const EPSILON: f64 = f64::EPSILON;
+/// Defines an AVX-512 lane type and its mask. The `f64` and `f32` ones differ only in their
+/// intrinsics' suffix and the integer lanes that hold their sign bits, passed in, and in the
+/// methods `$methods`.
+macro_rules! avx512_lanes {
+    (
+        $(#[$doc:meta])* $ty:ident($register:ty), $(#[$mask_doc:meta])* $mask:ident($bits:ty),
+        $element:ty, $count:expr, $epsilon:expr,
+        [$set1:ident, $loadu:ident, $storeu:ident, $add:ident, $sub:ident, $mul:ident,
+         $fmadd:ident, $fnmadd:ident, $div:ident, $abs:ident, $min:ident, $max:ident,
+         $cmp_mask:ident, $blend:ident, $to_integer_bits:ident, $from_integer_bits:ident,
+         $set1_integer:ident, $sign_bit:expr, $mask_xor_integer:ident],
+        $($methods:tt)*
+    ) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug)]
+        pub struct $ty($register);
 
-    #[inline(always)]
-    fn splat(value: f64) -> Self {
-        Self(unsafe { _mm512_set1_pd(value) })
-    }
+        $(#[$mask_doc])*
+        #[derive(Clone, Copy, Debug)]
+        pub struct $mask($bits);
 
-    #[inline(always)]
-    fn load(values: &[f64]) -> Self {
-        let values = &values[..Self::COUNT];
-        Self(unsafe { _mm512_loadu_pd(values.as_ptr()) })
-    }
+        integer_mask!($mask);
+        binary!($ty, Add, add, $add);
+        binary!($ty, Sub, sub, $sub);
+        binary!($ty, Mul, mul, $mul);
 
-    #[inline(always)]
-    fn store(self, values: &mut [f64]) {
-        let values = &mut values[..Self::COUNT];
-        unsafe { _mm512_storeu_pd(values.as_mut_ptr(), self.0) }
-    }
+        impl Neg for $ty {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                self.flip_sign($mask(!0))
+            }
+        }
+
+        // SAFETY (every `unsafe` block): see the module documentation.
+        impl Lanes for $ty {
+            type Element = $element;
+            type Mask = $mask;
+            const COUNT: usize = $count;
+            const EPSILON: f64 = $epsilon;
+
+            #[inline(always)]
+            fn splat(value: f64) -> Self {
+                Self(unsafe { $set1(value as $element) })
+            }
+
+            #[inline(always)]
+            fn load(values: &[$element]) -> Self {
+                let values = &values[..Self::COUNT];
+                Self(unsafe { $loadu(values.as_ptr()) })
+            }
+
+            #[inline(always)]
+            fn store(self, values: &mut [$element]) {
+                let values = &mut values[..Self::COUNT];
+                unsafe { $storeu(values.as_mut_ptr(), self.0) }
+            }
+
+            #[inline(always)]
+            fn mul_add(self, b: Self, c: Self) -> Self {
+                Self(unsafe { $fmadd(self.0, b.0, c.0) })
+            }
+
+            #[inline(always)]
+            fn neg_mul_add(self, b: Self, c: Self) -> Self {
+                Self(unsafe { $fnmadd(self.0, b.0, c.0) })
+            }
+
+            /// A division. The estimate refined by Newton steps, as [`Lanes::inverse_sqrt`]
+            /// does, measured no faster: the kernel divides seven times per step.
+            #[inline(always)]
+            fn reciprocal(self) -> Self {
+                Self(unsafe { $div($set1(1.0), self.0) })
+            }
+
+            #[inline(always)]
+            fn abs(self) -> Self {
+                Self(unsafe { $abs(self.0) })
+            }
+
+            #[inline(always)]
+            fn min(self, other: Self) -> Self {
+                Self(unsafe { $min(self.0, other.0) })
+            }
+
+            #[inline(always)]
+            fn max(self, other: Self) -> Self {
+                Self(unsafe { $max(self.0, other.0) })
+            }
+
+            #[inline(always)]
+            fn lt(self, other: Self) -> $mask {
+                $mask(unsafe { $cmp_mask::<_CMP_LT_OQ>(self.0, other.0) })
+            }
+
+            #[inline(always)]
+            fn gt(self, other: Self) -> $mask {
+                $mask(unsafe { $cmp_mask::<_CMP_GT_OQ>(self.0, other.0) })
+            }
+
+            #[inline(always)]
+            fn le(self, other: Self) -> $mask {
+                $mask(unsafe { $cmp_mask::<_CMP_LE_OQ>(self.0, other.0) })
+            }
+
+            #[inline(always)]
+            fn is_finite(self) -> $mask {
+                self.abs().lt(Self::splat(f64::INFINITY))
+            }
+
+            #[inline(always)]
+            fn select(mask: $mask, yes: Self, no: Self) -> Self {
+                Self(unsafe { $blend(mask.0, no.0, yes.0) })
+            }
+
+            #[inline(always)]
+            fn flip_sign(self, mask: $mask) -> Self {
+                Self(unsafe {
+                    let bits = $to_integer_bits(self.0);
+                    let sign = $set1_integer($sign_bit);
+                    $from_integer_bits($mask_xor_integer(bits, mask.0, bits, sign))
+                })
+            }
+
+            #[inline(always)]
+            fn bits(mask: $mask) -> u32 {
+                u32::from(mask.0)
+            }
+
+            $($methods)*
+        }
+    };
+}
+
+avx512_lanes! {
+    /// One AVX-512 register of 8 `f64` lanes.
+    Avx512(__m512d),
+    /// The 8 lane flags of an AVX-512 `f64` comparison.
+    Mask8(__mmask8),
+    f64, 8, f64::EPSILON,
+    [_mm512_set1_pd, _mm512_loadu_pd, _mm512_storeu_pd, _mm512_add_pd, _mm512_sub_pd,
+     _mm512_mul_pd, _mm512_fmadd_pd, _mm512_fnmadd_pd, _mm512_div_pd, _mm512_abs_pd,
+     _mm512_min_pd, _mm512_max_pd, _mm512_cmp_pd_mask, _mm512_mask_blend_pd,
+     _mm512_castpd_si512, _mm512_castsi512_pd, _mm512_set1_epi64, i64::MIN,
+     _mm512_mask_xor_epi64],
 
     #[inline(always)]
     fn difference(minuend: f64, subtrahends: &[f64]) -> Self {
         Self::splat(minuend) - Self::load(subtrahends)
-    }
-
-    #[inline(always)]
-    fn mul_add(self, b: Self, c: Self) -> Self {
-        Self(unsafe { _mm512_fmadd_pd(self.0, b.0, c.0) })
-    }
-
-    #[inline(always)]
-    fn neg_mul_add(self, b: Self, c: Self) -> Self {
-        Self(unsafe { _mm512_fnmadd_pd(self.0, b.0, c.0) })
-    }
-
-    /// A division. The estimate refined by Newton steps, as [`Lanes::inverse_sqrt`] does,
-    /// measured no faster: the kernel divides seven times per step.
-    #[inline(always)]
-    fn reciprocal(self) -> Self {
-        Self(unsafe { _mm512_div_pd(_mm512_set1_pd(1.0), self.0) })
     }
 
     /// A 14-bit estimate and two Newton steps: 2⁻¹⁴ → 2⁻²⁷ → below 2⁻⁵³.
@@ -225,84 +286,20 @@ impl Lanes for Avx512 {
         let estimate = Self(unsafe { _mm512_rsqrt14_pd(self.0) });
         refine_inverse_sqrt(self, refine_inverse_sqrt(self, estimate))
     }
-
-    #[inline(always)]
-    fn abs(self) -> Self {
-        Self(unsafe { _mm512_abs_pd(self.0) })
-    }
-
-    #[inline(always)]
-    fn min(self, other: Self) -> Self {
-        Self(unsafe { _mm512_min_pd(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn max(self, other: Self) -> Self {
-        Self(unsafe { _mm512_max_pd(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn lt(self, other: Self) -> Mask8 {
-        Mask8(unsafe { _mm512_cmp_pd_mask::<_CMP_LT_OQ>(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn gt(self, other: Self) -> Mask8 {
-        Mask8(unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn le(self, other: Self) -> Mask8 {
-        Mask8(unsafe { _mm512_cmp_pd_mask::<_CMP_LE_OQ>(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn is_finite(self) -> Mask8 {
-        self.abs().lt(Self::splat(f64::INFINITY))
-    }
-
-    #[inline(always)]
-    fn select(mask: Mask8, yes: Self, no: Self) -> Self {
-        Self(unsafe { _mm512_mask_blend_pd(mask.0, no.0, yes.0) })
-    }
-
-    #[inline(always)]
-    fn flip_sign(self, mask: Mask8) -> Self {
-        Self(unsafe {
-            let bits = _mm512_castpd_si512(self.0);
-            let sign = _mm512_set1_epi64(i64::MIN);
-            _mm512_castsi512_pd(_mm512_mask_xor_epi64(bits, mask.0, bits, sign))
-        })
-    }
-
-    #[inline(always)]
-    fn bits(mask: Mask8) -> u32 {
-        u32::from(mask.0)
-    }
 }
 
-impl Lanes for Avx512Single {
-    type Element = f32;
-    type Mask = Mask16;
-    const COUNT: usize = 16;
-    const EPSILON: f64 = f32::EPSILON as f64;
-
-    #[inline(always)]
-    fn splat(value: f64) -> Self {
-        Self(unsafe { _mm512_set1_ps(value as f32) })
-    }
-
-    #[inline(always)]
-    fn load(values: &[f32]) -> Self {
-        let values = &values[..Self::COUNT];
-        Self(unsafe { _mm512_loadu_ps(values.as_ptr()) })
-    }
-
-    #[inline(always)]
-    fn store(self, values: &mut [f32]) {
-        let values = &mut values[..Self::COUNT];
-        unsafe { _mm512_storeu_ps(values.as_mut_ptr(), self.0) }
-    }
+avx512_lanes! {
+    /// One AVX-512 register of 16 `f32` lanes: half the precision, twice the lanes per
+    /// instruction and shorter approximations, for weights that are stored in `f32` anyway.
+    Avx512Single(__m512),
+    /// The 16 lane flags of an AVX-512 `f32` comparison.
+    Mask16(__mmask16),
+    f32, 16, f32::EPSILON as f64,
+    [_mm512_set1_ps, _mm512_loadu_ps, _mm512_storeu_ps, _mm512_add_ps, _mm512_sub_ps,
+     _mm512_mul_ps, _mm512_fmadd_ps, _mm512_fnmadd_ps, _mm512_div_ps, _mm512_abs_ps,
+     _mm512_min_ps, _mm512_max_ps, _mm512_cmp_ps_mask, _mm512_mask_blend_ps,
+     _mm512_castps_si512, _mm512_castsi512_ps, _mm512_set1_epi32, i32::MIN,
+     _mm512_mask_xor_epi32],
 
     #[inline(always)]
     fn difference(minuend: f64, subtrahends: &[f64]) -> Self {
@@ -315,79 +312,10 @@ impl Lanes for Avx512Single {
         })
     }
 
-    #[inline(always)]
-    fn mul_add(self, b: Self, c: Self) -> Self {
-        Self(unsafe { _mm512_fmadd_ps(self.0, b.0, c.0) })
-    }
-
-    #[inline(always)]
-    fn neg_mul_add(self, b: Self, c: Self) -> Self {
-        Self(unsafe { _mm512_fnmadd_ps(self.0, b.0, c.0) })
-    }
-
-    #[inline(always)]
-    fn reciprocal(self) -> Self {
-        Self(unsafe { _mm512_div_ps(_mm512_set1_ps(1.0), self.0) })
-    }
-
     /// The 14-bit estimate and one Newton step: 2⁻¹⁴ → 2⁻²⁷, below `f32`'s 2⁻²⁴.
     #[inline(always)]
     fn inverse_sqrt(self) -> Self {
         refine_inverse_sqrt(self, Self(unsafe { _mm512_rsqrt14_ps(self.0) }))
-    }
-
-    #[inline(always)]
-    fn abs(self) -> Self {
-        Self(unsafe { _mm512_abs_ps(self.0) })
-    }
-
-    #[inline(always)]
-    fn min(self, other: Self) -> Self {
-        Self(unsafe { _mm512_min_ps(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn max(self, other: Self) -> Self {
-        Self(unsafe { _mm512_max_ps(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn lt(self, other: Self) -> Mask16 {
-        Mask16(unsafe { _mm512_cmp_ps_mask::<_CMP_LT_OQ>(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn gt(self, other: Self) -> Mask16 {
-        Mask16(unsafe { _mm512_cmp_ps_mask::<_CMP_GT_OQ>(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn le(self, other: Self) -> Mask16 {
-        Mask16(unsafe { _mm512_cmp_ps_mask::<_CMP_LE_OQ>(self.0, other.0) })
-    }
-
-    #[inline(always)]
-    fn is_finite(self) -> Mask16 {
-        self.abs().lt(Self::splat(f64::INFINITY))
-    }
-
-    #[inline(always)]
-    fn select(mask: Mask16, yes: Self, no: Self) -> Self {
-        Self(unsafe { _mm512_mask_blend_ps(mask.0, no.0, yes.0) })
-    }
-
-    #[inline(always)]
-    fn flip_sign(self, mask: Mask16) -> Self {
-        Self(unsafe {
-            let bits = _mm512_castps_si512(self.0);
-            let sign = _mm512_set1_epi32(i32::MIN);
-            _mm512_castsi512_ps(_mm512_mask_xor_epi32(bits, mask.0, bits, sign))
-        })
-    }
-
-    #[inline(always)]
-    fn bits(mask: Mask16) -> u32 {
-        u32::from(mask.0)
     }
 }
 
