@@ -129,17 +129,16 @@ macro_rules! integer_mask {
     };
 }
 
-/// Defines an AVX-512 lane type and its mask. The `f64` and `f32` ones differ only in their
-/// intrinsics' suffix and the integer lanes that hold their sign bits, passed in, and in the
-/// methods `$methods`.
-macro_rules! avx512_lanes {
+/// Defines a lane type, its mask type and its arithmetic, and implements [`Lanes`] for it: the
+/// methods written alike for every register type, from the intrinsics passed in, and
+/// `$methods`, which differ between AVX-512 (whose comparisons give bit masks) and AVX2 (whose
+/// comparisons give lanes of all-ones or all-zeros). The mask's operators come from the caller.
+macro_rules! lanes_type {
     (
         $(#[$doc:meta])* $ty:ident($register:ty), $(#[$mask_doc:meta])* $mask:ident($bits:ty),
         $element:ty, $count:expr, $epsilon:expr,
         [$set1:ident, $loadu:ident, $storeu:ident, $add:ident, $sub:ident, $mul:ident,
-         $fmadd:ident, $fnmadd:ident, $div:ident, $abs:ident, $min:ident, $max:ident,
-         $cmp_mask:ident, $blend:ident, $to_integer_bits:ident, $from_integer_bits:ident,
-         $set1_integer:ident, $sign_bit:expr, $mask_xor_integer:ident],
+         $fmadd:ident, $fnmadd:ident, $div:ident, $min:ident, $max:ident, $cmp:ident],
         $($methods:tt)*
     ) => {
         $(#[$doc])*
@@ -150,18 +149,9 @@ macro_rules! avx512_lanes {
         #[derive(Clone, Copy, Debug)]
         pub struct $mask($bits);
 
-        integer_mask!($mask);
         binary!($ty, Add, add, $add);
         binary!($ty, Sub, sub, $sub);
         binary!($ty, Mul, mul, $mul);
-
-        impl Neg for $ty {
-            type Output = Self;
-            #[inline(always)]
-            fn neg(self) -> Self {
-                self.flip_sign($mask(!0))
-            }
-        }
 
         // SAFETY (every `unsafe` block): see the module documentation.
         impl Lanes for $ty {
@@ -197,16 +187,12 @@ macro_rules! avx512_lanes {
                 Self(unsafe { $fnmadd(self.0, b.0, c.0) })
             }
 
-            /// A division. The estimate refined by Newton steps, as [`Lanes::inverse_sqrt`]
-            /// does, measured no faster: the kernel divides seven times per step.
+            /// A division. On AVX-512 the estimate refined by Newton steps, as
+            /// [`Lanes::inverse_sqrt`] does, measured no faster, in `f64` and in `f32`: the
+            /// kernel divides seven times per step.
             #[inline(always)]
             fn reciprocal(self) -> Self {
                 Self(unsafe { $div($set1(1.0), self.0) })
-            }
-
-            #[inline(always)]
-            fn abs(self) -> Self {
-                Self(unsafe { $abs(self.0) })
             }
 
             #[inline(always)]
@@ -221,22 +207,61 @@ macro_rules! avx512_lanes {
 
             #[inline(always)]
             fn lt(self, other: Self) -> $mask {
-                $mask(unsafe { $cmp_mask::<_CMP_LT_OQ>(self.0, other.0) })
+                $mask(unsafe { $cmp::<_CMP_LT_OQ>(self.0, other.0) })
             }
 
             #[inline(always)]
             fn gt(self, other: Self) -> $mask {
-                $mask(unsafe { $cmp_mask::<_CMP_GT_OQ>(self.0, other.0) })
+                $mask(unsafe { $cmp::<_CMP_GT_OQ>(self.0, other.0) })
             }
 
             #[inline(always)]
             fn le(self, other: Self) -> $mask {
-                $mask(unsafe { $cmp_mask::<_CMP_LE_OQ>(self.0, other.0) })
+                $mask(unsafe { $cmp::<_CMP_LE_OQ>(self.0, other.0) })
             }
 
             #[inline(always)]
             fn is_finite(self) -> $mask {
                 self.abs().lt(Self::splat(f64::INFINITY))
+            }
+
+            $($methods)*
+        }
+    };
+}
+
+/// Defines an AVX-512 lane type and its mask. The `f64` and `f32` ones differ only in their
+/// intrinsics' suffix and the integer lanes that hold their sign bits, passed in, and in the
+/// methods `$methods`.
+macro_rules! avx512_lanes {
+    (
+        $(#[$doc:meta])* $ty:ident($register:ty), $(#[$mask_doc:meta])* $mask:ident($bits:ty),
+        $element:ty, $count:expr, $epsilon:expr,
+        [$set1:ident, $loadu:ident, $storeu:ident, $add:ident, $sub:ident, $mul:ident,
+         $fmadd:ident, $fnmadd:ident, $div:ident, $abs:ident, $min:ident, $max:ident,
+         $cmp_mask:ident, $blend:ident, $to_integer_bits:ident, $from_integer_bits:ident,
+         $set1_integer:ident, $sign_bit:expr, $mask_xor_integer:ident],
+        $($methods:tt)*
+    ) => {
+        integer_mask!($mask);
+
+        impl Neg for $ty {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                self.flip_sign($mask(!0))
+            }
+        }
+
+        lanes_type! {
+            $(#[$doc])* $ty($register), $(#[$mask_doc])* $mask($bits),
+            $element, $count, $epsilon,
+            [$set1, $loadu, $storeu, $add, $sub, $mul, $fmadd, $fnmadd, $div, $min, $max,
+             $cmp_mask],
+
+            #[inline(always)]
+            fn abs(self) -> Self {
+                Self(unsafe { $abs(self.0) })
             }
 
             #[inline(always)]
@@ -331,17 +356,6 @@ macro_rules! avx2_lanes {
          $from_integer_bits:ident],
         $($methods:tt)*
     ) => {
-        $(#[$doc])*
-        #[derive(Clone, Copy, Debug)]
-        pub struct $ty($register);
-
-        $(#[$mask_doc])*
-        #[derive(Clone, Copy, Debug)]
-        pub struct $mask($register);
-
-        binary!($ty, Add, add, $add);
-        binary!($ty, Sub, sub, $sub);
-        binary!($ty, Mul, mul, $mul);
         binary!($mask, BitAnd, bitand, $and);
         binary!($mask, BitOr, bitor, $or);
         binary!($mask, BitXor, bitxor, $xor);
@@ -364,78 +378,14 @@ macro_rules! avx2_lanes {
             }
         }
 
-        // SAFETY (every `unsafe` block): see the module documentation.
-        impl Lanes for $ty {
-            type Element = $element;
-            type Mask = $mask;
-            const COUNT: usize = $count;
-            const EPSILON: f64 = $epsilon;
-
-            #[inline(always)]
-            fn splat(value: f64) -> Self {
-                Self(unsafe { $set1(value as $element) })
-            }
-
-            #[inline(always)]
-            fn load(values: &[$element]) -> Self {
-                let values = &values[..Self::COUNT];
-                Self(unsafe { $loadu(values.as_ptr()) })
-            }
-
-            #[inline(always)]
-            fn store(self, values: &mut [$element]) {
-                let values = &mut values[..Self::COUNT];
-                unsafe { $storeu(values.as_mut_ptr(), self.0) }
-            }
-
-            #[inline(always)]
-            fn mul_add(self, b: Self, c: Self) -> Self {
-                Self(unsafe { $fmadd(self.0, b.0, c.0) })
-            }
-
-            #[inline(always)]
-            fn neg_mul_add(self, b: Self, c: Self) -> Self {
-                Self(unsafe { $fnmadd(self.0, b.0, c.0) })
-            }
-
-            #[inline(always)]
-            fn reciprocal(self) -> Self {
-                Self(unsafe { $div($set1(1.0), self.0) })
-            }
+        lanes_type! {
+            $(#[$doc])* $ty($register), $(#[$mask_doc])* $mask($register),
+            $element, $count, $epsilon,
+            [$set1, $loadu, $storeu, $add, $sub, $mul, $fmadd, $fnmadd, $div, $min, $max, $cmp],
 
             #[inline(always)]
             fn abs(self) -> Self {
                 Self(unsafe { $andnot($set1(-0.0), self.0) })
-            }
-
-            #[inline(always)]
-            fn min(self, other: Self) -> Self {
-                Self(unsafe { $min(self.0, other.0) })
-            }
-
-            #[inline(always)]
-            fn max(self, other: Self) -> Self {
-                Self(unsafe { $max(self.0, other.0) })
-            }
-
-            #[inline(always)]
-            fn lt(self, other: Self) -> $mask {
-                $mask(unsafe { $cmp::<_CMP_LT_OQ>(self.0, other.0) })
-            }
-
-            #[inline(always)]
-            fn gt(self, other: Self) -> $mask {
-                $mask(unsafe { $cmp::<_CMP_GT_OQ>(self.0, other.0) })
-            }
-
-            #[inline(always)]
-            fn le(self, other: Self) -> $mask {
-                $mask(unsafe { $cmp::<_CMP_LE_OQ>(self.0, other.0) })
-            }
-
-            #[inline(always)]
-            fn is_finite(self) -> $mask {
-                self.abs().lt(Self::splat(f64::INFINITY))
             }
 
             #[inline(always)]
