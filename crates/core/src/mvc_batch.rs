@@ -99,17 +99,28 @@ fn kernels() -> impl Iterator<Item = Kernel<f64>> {
     std::iter::empty()
 }
 
-/// The `f32` kernels this CPU runs, fastest first.
+/// The `f32` kernels this CPU runs, fastest first, each with the name of its registers.
 #[cfg(target_arch = "x86_64")]
-fn single_kernels() -> impl Iterator<Item = Kernel<f32>> {
-    let avx512 = Avx512::is_available().then_some(weights_block_avx512_single as Kernel<f32>);
-    let avx2 = Avx2::is_available().then_some(weights_block_avx2_single as Kernel<f32>);
+fn single_kernels() -> impl Iterator<Item = (&'static str, Kernel<f32>)> {
+    let avx512 = Avx512::is_available()
+        .then_some(("AVX-512 f32", weights_block_avx512_single as Kernel<f32>));
+    let avx2 =
+        Avx2::is_available().then_some(("AVX2+FMA f32", weights_block_avx2_single as Kernel<f32>));
     avx512.into_iter().chain(avx2)
 }
 
 #[cfg(not(target_arch = "x86_64"))]
-fn single_kernels() -> impl Iterator<Item = Kernel<f32>> {
+fn single_kernels() -> impl Iterator<Item = (&'static str, Kernel<f32>)> {
     std::iter::empty()
+}
+
+/// What [`HullMvc::weights_block_f32`] computes on, on this CPU: the registers picked at run
+/// time, which set its speed (`cagefree bench` reports it, so figures from different machines
+/// are compared knowing it).
+pub fn single_precision_kernel() -> &'static str {
+    single_kernels()
+        .next()
+        .map_or("scalar f64", |(name, _)| name)
 }
 
 /// The lanes whose bit is set, ascending.
@@ -151,7 +162,8 @@ impl HullMvc {
         scratch: &mut BatchScratch,
         rows: &mut [BlockRow<f32>],
     ) -> u32 {
-        self.weights_block_f32_using(single_kernels().next(), xs, count, scratch, rows)
+        let kernel = single_kernels().next().map(|(_, kernel)| kernel);
+        self.weights_block_f32_using(kernel, xs, count, scratch, rows)
     }
 
     fn weights_block_f32_using(
@@ -527,7 +539,10 @@ mod tests {
         let mut scratch = BatchScratch::default();
         let mut scalar_scratch = MvcScratch::default();
         let mut exact = vec![0.0; h];
-        for kernel in single_kernels().map(Some).chain([None]) {
+        for kernel in single_kernels()
+            .map(|(_, kernel)| Some(kernel))
+            .chain([None])
+        {
             let mut worst: f64 = 0.0;
             for block in xs.chunks(BLOCK) {
                 let mut points = [BlockRow::splat(0.0); 3];

@@ -129,6 +129,11 @@ fn bench_prints_the_table_1_columns() {
     ] {
         assert!(!row[key].is_null(), "missing {key} in {row}");
     }
+    let kernels = ["AVX-512 f32", "AVX2+FMA f32", "scalar f64"];
+    assert!(
+        kernels.iter().any(|&k| row["hull_kernel"] == k),
+        "hull_kernel in {row}"
+    );
     assert_eq!(
         (
             row["model_points"].as_u64(),

@@ -8,6 +8,7 @@ use crate::default_model::{TEAPOT_NAME, teapot};
 use crate::render::{AdapterChoice, HeadlessRenderer};
 use cagefree_core::io::read_mesh;
 use cagefree_core::layout::benchmark_points;
+use cagefree_core::mvc_batch::single_precision_kernel;
 use cagefree_core::normals::VertexNormals;
 use cagefree_core::packed_normal::PACKED_Z;
 use cagefree_core::point_drag::PointDrag;
@@ -70,6 +71,8 @@ pub struct BenchRow {
     /// Inserting the first interior point (partition 1 was the hull: every vertex gets a cell).
     pub insert_first_ms: f64,
     pub coordinates_mib: f64,
+    /// The registers the hull weights were computed on, picked at run time for this CPU.
+    pub hull_kernel: &'static str,
 }
 
 fn median(mut samples: Vec<f64>) -> f64 {
@@ -150,6 +153,7 @@ pub fn measure(
         insert_ms,
         insert_first_ms,
         coordinates_mib: deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0),
+        hull_kernel: single_precision_kernel(),
     })
 }
 
@@ -260,7 +264,7 @@ fn optional_ms(ms: Option<f64>) -> String {
 
 fn table(rows: &[BenchRow]) -> String {
     let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>11} {:>17} {:>10}\n",
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>11} {:>17} {:>10} {:>13}\n",
         "Model",
         "Model points",
         "|Q|",
@@ -279,11 +283,12 @@ fn table(rows: &[BenchRow]) -> String {
         "Drag frame (ms)",
         "Insert (ms)",
         "Insert first (ms)",
-        "Coords MiB"
+        "Coords MiB",
+        "Hull kernel"
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1}\n",
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1} {:>13}\n",
             r.model,
             r.model_points,
             r.q,
@@ -302,7 +307,8 @@ fn table(rows: &[BenchRow]) -> String {
             optional_ms(r.drag_frame_ms),
             r.insert_ms,
             r.insert_first_ms,
-            r.coordinates_mib
+            r.coordinates_mib,
+            r.hull_kernel
         ));
     }
     text
