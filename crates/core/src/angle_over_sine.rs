@@ -8,7 +8,7 @@
 //! replaced an arctangent with octant folding, a range reduction, a division and the square root
 //! of the sine: the hull kernel went from 29 to 24 ms on bunny-sub2 (measured).
 
-use crate::lanes::Lanes;
+use crate::lanes::{Lanes, horner};
 use std::f64::consts::PI;
 
 /// `g(x) ≈ Σ G[k] xᵏ` on `[0, 1]`, lowest degree first: a Chebyshev fit of degree 19, within
@@ -71,14 +71,6 @@ pub fn angle_over_sine<V: Lanes>(cosine: V, sine_squared: V) -> V {
     // Not finite where the sine is 0, a lane only an obtuse angle would select.
     let obtuse = V::splat(PI).mul_add(sine_squared.inverse_sqrt(), -g);
     V::select(is_obtuse, obtuse, g)
-}
-
-/// `Σ cₖ zᵏ` for the coefficients `cₖ`, lowest degree first.
-#[inline(always)]
-fn horner<'a, V: Lanes>(coefficients: impl DoubleEndedIterator<Item = &'a f64>, z: V) -> V {
-    let mut highest_first = coefficients.rev();
-    let last = V::splat(highest_first.next().copied().unwrap_or(0.0));
-    highest_first.fold(last, |sum, &c| sum.mul_add(z, V::splat(c)))
 }
 
 #[cfg(test)]

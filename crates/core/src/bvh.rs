@@ -63,7 +63,7 @@ fn triangle_bounds(positions: &[DVec3], triangle: [u32; 3]) -> (DVec3, DVec3) {
 
 /// Bits per axis of a Morton code: 30 bits with the triangle index fit one `u64` sort key, and
 /// a 1024^3 grid separates the triangles of a million-triangle mesh well enough for picking.
-const MORTON_BITS_PER_AXIS: u32 = 10;
+pub(crate) const MORTON_BITS_PER_AXIS: u32 = 10;
 
 /// Spreads the low 10 bits of `value` to every third bit, so that three of them interleave.
 fn spread_bits(value: u32) -> u32 {
@@ -77,7 +77,7 @@ fn spread_bits(value: u32) -> u32 {
 /// The Morton code of `point` on a grid over the box from `min` with `cells_per_unit` cells
 /// per unit along each axis. A non-finite point (a triangle with a dangling index) still gets a
 /// cell: `min` drops a NaN and `as` saturates.
-fn morton_code(point: DVec3, min: DVec3, cells_per_unit: DVec3) -> u32 {
+pub(crate) fn morton_code(point: DVec3, min: DVec3, cells_per_unit: DVec3) -> u32 {
     let last_cell = f64::from((1u32 << MORTON_BITS_PER_AXIS) - 1);
     let cell = ((point - min) * cells_per_unit).min(DVec3::splat(last_cell));
     (spread_bits(cell.x as u32) << 2)

@@ -459,7 +459,7 @@ impl ExactTerms<'_> {
 }
 
 /// Up to [`BLOCK`] points as rows of x, y and z, padded with copies of the first.
-fn block_points(xs: &[DVec3]) -> BlockPoints {
+pub(crate) fn block_points(xs: &[DVec3]) -> BlockPoints {
     let xs = &xs[..xs.len().min(BLOCK)];
     let mut rows = match xs.first() {
         Some(first) if xs.len() < BLOCK => [first.x, first.y, first.z].map(BlockRow::splat),

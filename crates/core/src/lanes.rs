@@ -51,6 +51,9 @@ pub trait Lanes:
     fn reciprocal(self) -> Self;
     /// `1 / √self` within a few ulp; NaN or infinite where `self` is 0 (callers mask those).
     fn inverse_sqrt(self) -> Self;
+    /// `self · 2^k`, exactly, for integer-valued `k`, where `self` and the result are normal
+    /// numbers (callers clamp: on AVX2 this adds `k` to the exponent bits).
+    fn times_power_of_two(self, k: Self) -> Self;
     fn abs(self) -> Self;
     fn min(self, other: Self) -> Self;
     fn max(self, other: Self) -> Self;
@@ -240,7 +243,7 @@ macro_rules! avx512_lanes {
         [$set1:ident, $loadu:ident, $storeu:ident, $add:ident, $sub:ident, $mul:ident,
          $fmadd:ident, $fnmadd:ident, $div:ident, $abs:ident, $min:ident, $max:ident,
          $cmp_mask:ident, $blend:ident, $to_integer_bits:ident, $from_integer_bits:ident,
-         $set1_integer:ident, $sign_bit:expr, $mask_xor_integer:ident],
+         $set1_integer:ident, $sign_bit:expr, $mask_xor_integer:ident, $scalef:ident],
         $($methods:tt)*
     ) => {
         integer_mask!($mask);
@@ -283,6 +286,11 @@ macro_rules! avx512_lanes {
                 u32::from(mask.0)
             }
 
+            #[inline(always)]
+            fn times_power_of_two(self, k: Self) -> Self {
+                Self(unsafe { $scalef(self.0, k.0) })
+            }
+
             $($methods)*
         }
     };
@@ -298,7 +306,7 @@ avx512_lanes! {
      _mm512_mul_pd, _mm512_fmadd_pd, _mm512_fnmadd_pd, _mm512_div_pd, _mm512_abs_pd,
      _mm512_min_pd, _mm512_max_pd, _mm512_cmp_pd_mask, _mm512_mask_blend_pd,
      _mm512_castpd_si512, _mm512_castsi512_pd, _mm512_set1_epi64, i64::MIN,
-     _mm512_mask_xor_epi64],
+     _mm512_mask_xor_epi64, _mm512_scalef_pd],
 
     #[inline(always)]
     fn difference(minuend: f64, subtrahends: &[f64]) -> Self {
@@ -324,7 +332,7 @@ avx512_lanes! {
      _mm512_mul_ps, _mm512_fmadd_ps, _mm512_fnmadd_ps, _mm512_div_ps, _mm512_abs_ps,
      _mm512_min_ps, _mm512_max_ps, _mm512_cmp_ps_mask, _mm512_mask_blend_ps,
      _mm512_castps_si512, _mm512_castsi512_ps, _mm512_set1_epi32, i32::MIN,
-     _mm512_mask_xor_epi32],
+     _mm512_mask_xor_epi32, _mm512_scalef_ps],
 
     #[inline(always)]
     fn difference(minuend: f64, subtrahends: &[f64]) -> Self {
@@ -429,6 +437,15 @@ avx2_lanes! {
     fn inverse_sqrt(self) -> Self {
         Self(unsafe { _mm256_sqrt_pd(self.0) }).reciprocal()
     }
+
+    #[inline(always)]
+    fn times_power_of_two(self, k: Self) -> Self {
+        Self(unsafe {
+            let k = _mm256_cvtepi32_epi64(_mm256_cvtpd_epi32(k.0));
+            let bits = _mm256_add_epi64(_mm256_castpd_si256(self.0), _mm256_slli_epi64::<52>(k));
+            _mm256_castsi256_pd(bits)
+        })
+    }
 }
 
 avx2_lanes! {
@@ -457,6 +474,23 @@ avx2_lanes! {
     fn inverse_sqrt(self) -> Self {
         refine_inverse_sqrt(self, Self(unsafe { _mm256_rsqrt_ps(self.0) }))
     }
+
+    #[inline(always)]
+    fn times_power_of_two(self, k: Self) -> Self {
+        Self(unsafe {
+            let k = _mm256_cvtps_epi32(k.0);
+            let bits = _mm256_add_epi32(_mm256_castps_si256(self.0), _mm256_slli_epi32::<23>(k));
+            _mm256_castsi256_ps(bits)
+        })
+    }
+}
+
+/// `Σ cₖ zᵏ` for the coefficients `cₖ`, lowest degree first, by Horner's scheme.
+#[inline(always)]
+pub fn horner<'a, V: Lanes>(coefficients: impl DoubleEndedIterator<Item = &'a f64>, z: V) -> V {
+    let mut highest_first = coefficients.rev();
+    let last = V::splat(highest_first.next().copied().unwrap_or(0.0));
+    highest_first.fold(last, |sum, &c| sum.mul_add(z, V::splat(c)))
 }
 
 /// One Newton step `y += y (½ − ½ x y²)` towards `1 / √x` from the estimate `y`: it squares
@@ -554,6 +588,14 @@ impl<V: Lanes> Lanes for Pair<V> {
     #[inline(always)]
     fn inverse_sqrt(self) -> Self {
         Self(self.0.inverse_sqrt(), self.1.inverse_sqrt())
+    }
+
+    #[inline(always)]
+    fn times_power_of_two(self, k: Self) -> Self {
+        Self(
+            self.0.times_power_of_two(k.0),
+            self.1.times_power_of_two(k.1),
+        )
     }
 
     #[inline(always)]

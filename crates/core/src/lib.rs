@@ -28,6 +28,7 @@ pub mod partition;
 pub mod point_drag;
 pub mod predicates;
 pub mod ray;
+pub mod smooth;
 pub mod tetrahedron;
 pub mod vertex_order;
 

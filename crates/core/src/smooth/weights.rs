@@ -1,0 +1,98 @@
+//! The smooth coordinates of every mesh vertex as eq. 2 reads them: dense, `f32`, blocked.
+//!
+//! Per block of [`BLOCK`] vertices, one row of the block's `α_i` per control point `i`, in
+//! control-point order (hull points' rows hold `½ mvc + ½ lme`, interior points' `½ lme`). A
+//! drag of point `k` reads row `k` of each block, 4 bytes a vertex, as the paper's mode reads
+//! a hull point's row; the whole eq. 2 reads `m` rows (the paper's mode reads `h + 4` and a cell
+//! id). Computed like the paper's coordinates: in parallel chunks, written first by the thread
+//! that computes them, in huge pages.
+
+use crate::huge_pages::{Spare, filled_chunks, filled_vec_from};
+use crate::mvc_batch::{BLOCK, BlockRow};
+use crate::smooth::coordinates::{CHUNK, SmoothCoordinates, SmoothScratch};
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// The buffers of the last weights dropped, for the next ones computed (as the paper's
+/// coordinates keep theirs: the editor replaces its weights on every edit).
+static SPARE_ROWS: Spare<BlockRow<f32>> = Spare::new();
+static SPARE_OUTSIDE: Spare<bool> = Spare::new();
+
+/// The stored smooth coordinates of a mesh.
+#[derive(Clone, Debug, Default)]
+pub struct SmoothWeights {
+    point_count: usize,
+    vertex_count: usize,
+    outside: Vec<bool>,
+    rows: Vec<BlockRow<f32>>,
+}
+
+impl SmoothWeights {
+    /// The coordinates of `vertices`, in parallel.
+    pub fn compute(vertices: &[DVec3], coordinates: &SmoothCoordinates) -> Self {
+        let (n, m) = (vertices.len(), coordinates.point_count());
+        let mut outside = filled_vec_from(&SPARE_OUTSIDE, n, false);
+        let items = outside
+            .par_chunks_mut(CHUNK)
+            .zip(vertices.par_chunks(CHUNK));
+        let rows = filled_chunks(
+            &SPARE_ROWS,
+            n.div_ceil(BLOCK) * m,
+            CHUNK / BLOCK * m,
+            BlockRow::splat(0.0),
+            items,
+            SmoothScratch::default,
+            |scratch, rows, (outside, xs)| {
+                coordinates.chunk_weights(xs, scratch, rows, outside);
+            },
+        );
+        Self {
+            point_count: m,
+            vertex_count: n,
+            outside,
+            rows,
+        }
+    }
+
+    pub fn vertex_count(&self) -> usize {
+        self.vertex_count
+    }
+
+    pub fn point_count(&self) -> usize {
+        self.point_count
+    }
+
+    /// Number of vertices outside the hull of the control points.
+    pub fn outside_count(&self) -> usize {
+        self.outside.iter().filter(|&&o| o).count()
+    }
+
+    /// `α_point` of every vertex (a heatmap, or what a drag of the point adds up).
+    pub fn column(&self, point: usize) -> Vec<f32> {
+        let mut column: Vec<f32> = self
+            .rows
+            .par_chunks(self.point_count)
+            .flat_map_iter(|block| block[point].0)
+            .collect();
+        column.truncate(self.vertex_count);
+        column
+    }
+
+    /// The weights of vertex `vertex`, one per control point.
+    pub fn row(&self, vertex: usize) -> Vec<f32> {
+        let block = &self.rows[vertex / BLOCK * self.point_count..][..self.point_count];
+        block.iter().map(|row| row[vertex % BLOCK]).collect()
+    }
+
+    /// Heap bytes held.
+    pub fn memory_bytes(&self) -> usize {
+        self.rows.capacity() * size_of::<BlockRow<f32>>() + self.outside.capacity()
+    }
+}
+
+impl Drop for SmoothWeights {
+    fn drop(&mut self) {
+        SPARE_ROWS.keep(std::mem::take(&mut self.rows));
+        SPARE_OUTSIDE.keep(std::mem::take(&mut self.outside));
+    }
+}
