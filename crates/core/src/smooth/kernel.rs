@@ -83,6 +83,8 @@ fn select3<V: Lanes>(mask: V::Mask, a: Vec3s<V>, b: Vec3s<V>) -> Vec3s<V> {
 struct Search<V: Lanes> {
     base: Vec3s<V>,
     step: Vec3s<V>,
+    /// The fraction of the step the width bound guarantees, `min(1, 1 / (W |δ|))`.
+    floor: V,
     t: V,
     highest: V,
     sum: V,
@@ -313,6 +315,7 @@ fn solve_group<V: Lanes<Element = f64>>(
     let mut search = Search {
         base: lambda,
         step: lambda,
+        floor: V::splat(1.0),
         t: V::splat(1.0),
         highest: V::splat(0.0),
         sum: V::splat(1.0),
@@ -421,13 +424,21 @@ fn solve_group<V: Lanes<Element = f64>>(
         // the fraction `1 / (W |δ|)` that decreases log Z by the width bound (see `newton`),
         // which is taken untried. A whole step longer than that is tried.
         let halved = search.t * V::splat(0.5);
-        let floor = (t.width_squared * dot(&search.step, &search.step)).inverse_sqrt();
-        let tried = halved.gt(floor);
-        let long = (t.width_squared * dot(&newton, &newton)).gt(V::splat(1.0));
+        let tried = halved.gt(search.floor);
+        // The global width bound W |δ| for the width along δ: one operation instead of one per
+        // node, and at γ = 16 the exact width saved no evaluation.
+        let bound_squared = t.width_squared * dot(&newton, &newton);
+        let long = bound_squared.gt(V::splat(1.0));
+        let floor = V::select(long, bound_squared.inverse_sqrt(), V::splat(1.0));
         search = Search {
             base: select3(accepted, lambda, search.base),
             step: select3(accepted, newton, search.step),
-            t: V::select(accepted, V::splat(1.0), V::select(tried, halved, floor)),
+            floor: V::select(accepted, floor, search.floor),
+            t: V::select(
+                accepted,
+                V::splat(1.0),
+                V::select(tried, halved, search.floor),
+            ),
             highest: V::select(accepted, highest, search.highest),
             sum: V::select(accepted, total, search.sum),
             decrement_squared: V::select(accepted, decrement_squared, search.decrement_squared),

@@ -8,8 +8,10 @@ use crate::smooth::lme::{LmeScratch, LocalMaxEntropy};
 use glam::DVec3;
 
 /// Evaluations (Newton steps and line-search trials) after which the kernel leaves a lane to
-/// the scalar path.
-pub(crate) const KERNEL_EVALUATIONS: usize = 24;
+/// the scalar path: most lanes take 3 to 6, those of large localities up to about 40, and the
+/// kernel runs them faster than the scalar path would even while the group's other lanes
+/// wait.
+pub(crate) const KERNEL_EVALUATIONS: usize = 64;
 
 /// `W |Δλ|` below which the kernel updates the last evaluation's exponentials by a polynomial
 /// instead of evaluating them afresh.

@@ -9,11 +9,13 @@ use glam::DVec3;
 /// that the mesh bends without creases (the README shows γ = 1, 2 and 4 side by side).
 pub const DEFAULT_LOCALITY: f64 = 2.0;
 
-/// The largest γ accepted. Beyond it the coordinates are already the piecewise-linear ones on
-/// the Delaunay tetrahedra to within the `f32` weights' precision, and the Newton solves get
-/// slow (log Z becomes a maximum of affine functions, which Newton's method steps through
-/// slowly).
-pub const MAX_LOCALITY: f64 = 64.0;
+/// The largest γ accepted. Beyond it the Newton solves slow down sharply: as γ grows `log Z`
+/// tends to a maximum of affine functions, whose minimiser lies farther from any start, and
+/// far from it Newton's quadratic model is poor, so the line search takes short steps
+/// (bunny-sub2 with the bench's points: γ = 8 took 1.7 times the CPU time of γ = 2, γ = 16 five
+/// times, γ = 64 five hundred times). At γ = 8 an interior point's weight is already below
+/// 1e-9 on a third of the mesh.
+pub const MAX_LOCALITY: f64 = 8.0;
 
 /// `β` for the control points `points` (at least two, distinct) and locality `locality`.
 pub fn beta(points: &[DVec3], locality: f64) -> Result<f64, SmoothError> {
