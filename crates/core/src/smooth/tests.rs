@@ -385,6 +385,30 @@ fn within_1e_12_of_faces_edges_and_corners_the_solves_converge_finite() {
     }
 }
 
+/// The bound between a kernel's certified weights at `x` and the scalar path's: both
+/// certificates (the kernel's is [`CERTIFIED_L1`]), the rounding of both final evaluations (at
+/// the scalar path's `λ`; the kernel's is within the certificates of it) and the rounding of the
+/// kernel's updates. `None` where the scalar path's weights are not certified (next to the
+/// hull boundary), which the kernel's never are either.
+fn kernel_bound(lme: &LocalMaxEntropy, points: &[DVec3], x: DVec3) -> Option<f64> {
+    let (_, solution) = lme_weights(lme, x);
+    let scalar_bound = solution.error_bound?;
+    let offsets: Vec<DVec3> = points.iter().map(|&q| q - x).collect();
+    let problem = Problem {
+        offsets: &offsets,
+        beta: lme.beta(),
+        dims: 3,
+        width: lme.diagonal(),
+        tolerance: 0.0,
+    };
+    let rounding = evaluation_rounding(&problem, solution.lambda);
+    Some(CERTIFIED_L1 + scalar_bound + 2.0 * rounding + UPDATE_ROUNDING)
+}
+
+fn l1_distance(row: &[f64], rows: &[BlockRow<f64>], lane: usize) -> f64 {
+    row.iter().zip(rows).map(|(a, r)| (a - r[lane]).abs()).sum()
+}
+
 #[test]
 fn every_kernel_matches_the_scalar_path_within_the_derived_bound() {
     let mut rng = fastrand::Rng::with_seed(8);
@@ -394,87 +418,126 @@ fn every_kernel_matches_the_scalar_path_within_the_derived_bound() {
     let diagonal = diagonal(&points);
     let m = points.len();
     let hull = ConvexHull::new(&points).unwrap();
-    // Inside, outside, and at distances from 1e-13 to 1e-2 diagonals of the hull's triangles.
-    let mut xs: Vec<DVec3> = (0..600).map(|_| (random(&mut rng) - 0.5) * 2.4).collect();
+    // Inside (along a random walk, so that blocks start from their neighbours' solutions, and
+    // scattered), outside, and at distances from 1e-13 to 1e-2 diagonals of the hull.
+    let mut walker = DVec3::ZERO;
+    let mut xs: Vec<DVec3> = (0..640)
+        .map(|_| {
+            walker = (walker + (random(&mut rng) - 0.5) * 0.05).clamp(-DVec3::ONE, DVec3::ONE);
+            walker
+        })
+        .collect();
+    xs.extend((0..300).map(|_| (random(&mut rng) - 0.5) * 2.4));
     for t in &hull.triangles {
         let [a, b, c] = t.map(|v| points[v as usize]);
         let n = (b - a).cross(c - a).normalize();
         for k in 2..=13 {
-            let x = (a + b + c) / 3.0 - n * (diagonal * 10f64.powi(-k));
-            xs.push(x);
+            xs.push((a + b + c) / 3.0 - n * (diagonal * 10f64.powi(-k)));
         }
     }
     let mut tested = Vec::new();
     for (name, kernel) in every_kernel() {
-        let mut kept = 0;
-        let mut scratch = LmeBatchScratch::default();
+        let (mut kept, mut scratch) = (0, LmeBatchScratch::default());
         for block in xs.chunks(BLOCK) {
             let mut rows = vec![BlockRow::splat(f64::NAN); m];
-            let used = used_lanes(block.len());
-            let left = lme.kernel_lanes(
-                Some(kernel),
-                &block_points(block),
-                used,
-                &mut scratch,
-                &mut rows,
-            );
+            let (xs_block, used) = (block_points(block), used_lanes(block.len()));
+            // The same start for the block path below.
+            let mut same_start = scratch.clone();
+            let left = lme.kernel_lanes(Some(kernel), &xs_block, used, &mut scratch, &mut rows);
             for l in lanes(used & !left) {
                 kept += 1;
                 let x = block[l];
-                let (scalar, solution) = lme_weights(lme, x);
-                let scalar_bound = solution
-                    .error_bound
-                    .expect("the scalar path certifies it too");
-                // The rounding of one evaluation (at the scalar path's λ, the kernel's within
-                // the certificates).
-                let offsets: Vec<DVec3> = points.iter().map(|&q| q - x).collect();
-                let problem = Problem {
-                    offsets: &offsets,
-                    beta: lme.beta(),
-                    dims: 3,
-                    width: diagonal,
-                    tolerance: 0.0,
-                };
-                let rounding = evaluation_rounding(&problem, solution.lambda);
-                let bound = CERTIFIED_L1 + scalar_bound + 2.0 * rounding + UPDATE_ROUNDING;
-                let l1: f64 = scalar
-                    .iter()
-                    .zip(&rows)
-                    .map(|(a, row)| (a - row[l]).abs())
-                    .sum();
+                let bound = kernel_bound(lme, &points, x).expect("the scalar path certifies it");
+                let l1 = l1_distance(&lme_weights(lme, x).0, &rows, l);
                 assert!(l1 <= bound, "{name} at {x}: {l1} > {bound}");
+            }
+            // With the scalar path for the lanes the kernel leaves, those are its own.
+            let count = block.len();
+            lme.weights_block_using(Some(kernel), &xs_block, count, &mut same_start, &mut rows);
+            for l in lanes(left) {
+                assert_eq!(l1_distance(&lme_weights(lme, block[l]).0, &rows, l), 0.0);
             }
         }
         // The kernel keeps the points well inside (the test compares something).
-        assert!(kept > xs.len() / 3, "{name} kept {kept} of {}", xs.len());
+        assert!(kept > xs.len() / 2, "{name} kept {kept} of {}", xs.len());
         tested.push(name);
     }
-    // The block path, on each kernel and on none: the lanes left are the scalar path's own.
+    // α on each kernel and on none: half the hull kernel's bound (1e-12 per weight, tested in
+    // `mvc_batch`) and half the one above (0 where the kernel leaves the lane, as it does all
+    // that the scalar path does not certify).
     let paths = every_kernel().map(|(_, kernel)| Some(kernel)).chain([None]);
+    let h = coordinates.hull_mvc().columns().len() as f64;
     for kernel in paths {
         let mut scratch = SmoothScratch::default();
         for block in xs.chunks(BLOCK) {
             let mut rows = vec![BlockRow::splat(f64::NAN); m];
+            let xs_block = block_points(block);
             coordinates.weights_block_using(
                 kernel,
-                &block_points(block),
+                &xs_block,
                 block.len(),
                 &mut scratch,
                 &mut rows,
             );
             for (l, &x) in block.iter().enumerate() {
-                let scalar = alpha(&coordinates, x);
-                let l1: f64 = scalar
-                    .iter()
-                    .zip(&rows)
-                    .map(|(a, row)| (a - row[l]).abs())
-                    .sum();
-                assert!(l1 <= 1e-11, "{x}: {l1}");
+                let l1 = l1_distance(&alpha(&coordinates, x), &rows, l);
+                let inside =
+                    lme.faces.near_face(x, lme.band()).is_none() && lme.nearest_point(x) == x;
+                let lme_bound = inside.then(|| kernel_bound(lme, &points, x)).flatten();
+                let bound = 0.5 * h * 1e-12 + 0.5 * lme_bound.unwrap_or(0.0);
+                assert!(l1 <= bound, "{x}: {l1} > {bound}");
             }
         }
     }
     // Which register types ran, so a run on a CPU without AVX-512 shows it was not tested.
     eprintln!("kernels compared with the scalar path: {tested:?}");
+}
+
+#[test]
+fn the_results_do_not_depend_on_the_threads_or_the_run() {
+    let mut rng = fastrand::Rng::with_seed(12);
+    let points = layout(&mut rng, 6);
+    let coordinates = smooth(&points, 2.0);
+    let xs: Vec<DVec3> = (0..5000).map(|_| (random(&mut rng) - 0.5) * 2.0).collect();
+    let first = coordinates.weights_of(&xs);
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let again = one_thread.install(|| coordinates.weights_of(&xs));
+    assert!(
+        first
+            .iter()
+            .zip(&again)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
+    let (stored, stored_again) = (
+        SmoothWeights::compute(&xs, &coordinates),
+        one_thread.install(|| SmoothWeights::compute(&xs, &coordinates)),
+    );
+    for point in 0..points.len() {
+        assert_eq!(stored.column(point), stored_again.column(point));
+    }
+}
+
+#[test]
+fn at_a_hull_corner_its_coordinate_is_1_and_every_other_0() {
+    let mut rng = fastrand::Rng::with_seed(13);
+    let points = layout(&mut rng, 5);
+    let hull = ConvexHull::new(&points).unwrap();
+    let coordinates = smooth(&points, 2.0);
+    for (i, &q) in points
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| hull.is_vertex[i])
+    {
+        for (j, &w) in alpha(&coordinates, q).iter().enumerate() {
+            assert!(
+                (w - f64::from(u8::from(i == j))).abs() < 1e-12,
+                "point {i}: {w} at {j}"
+            );
+        }
+    }
 }
 
 #[test]
