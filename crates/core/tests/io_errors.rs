@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use cagefree_core::io::{MeshFormat, MeshIoError, read_mesh, read_mesh_bytes};
+use cagefree_core::io::{MeshFormat, MeshIoError, Place, read_mesh, read_mesh_bytes};
 
 fn read_error(bytes: &[u8], format: MeshFormat) -> MeshIoError {
     let error = read_mesh_bytes(bytes, format, "input-name").expect_err("the input is invalid");
@@ -85,9 +85,10 @@ fn bad_indices() {
     assert!(matches!(
         read_error(obj, MeshFormat::Obj),
         MeshIoError::IndexOutOfRange {
-            triangle: 0,
-            index: 3,
+            place: Place::Line(4),
+            index: 4,
             vertex_count: 3,
+            first_index: 1,
             ..
         }
     ));
@@ -109,7 +110,7 @@ property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_he
     assert!(matches!(
         read_error(ply, MeshFormat::Ply),
         MeshIoError::IndexOutOfRange {
-            triangle: 1,
+            place: Place::Face(1),
             index: 3,
             ..
         }

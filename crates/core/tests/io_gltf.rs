@@ -1,7 +1,9 @@
 //! glTF documents built here: scenes, node transforms, primitive modes, buffer sources.
 
 use base64::Engine as _;
-use cagefree_core::io::{MeshFormat, MeshIoError, read_mesh, read_mesh_bytes};
+use cagefree_core::io::{
+    MeshFormat, MeshIoError, read_mesh, read_mesh_and_inputs, read_mesh_bytes,
+};
 use glam::DVec3;
 
 /// Binary data of the test document: accessor byte ranges, in this order.
@@ -243,4 +245,91 @@ fn missing_position_bounds_are_accepted_but_not_other_problems() {
     let error = read_mesh_bytes(json.as_bytes(), MeshFormat::Gltf, "scene.gltf").unwrap_err();
     assert!(matches!(error, MeshIoError::Malformed { .. }), "{error}");
     assert!(error.to_string().contains("material"), "{error}");
+}
+
+/// Adds an image with the given URI to a document from [`document`].
+fn with_image(json: &str, uri: &str) -> String {
+    json.replacen(
+        r#""buffers""#,
+        &format!(r#""images": [{{"uri": "{uri}"}}], "buffers""#),
+        1,
+    )
+}
+
+#[test]
+fn uris_that_leave_the_folder_are_refused() {
+    let outer = tempfile::tempdir().unwrap();
+    let folder = outer.path().join("model");
+    std::fs::create_dir(&folder).unwrap();
+    let (json, bytes) = document("data.bin");
+    // A real file outside the glTF's folder, which must not be read.
+    std::fs::write(outer.path().join("data.bin"), &bytes).unwrap();
+    std::fs::write(folder.join("data.bin"), &bytes).unwrap();
+    let path = folder.join("scene.gltf");
+    let escapes = [
+        "../data.bin",
+        "../../../../etc/passwd",
+        "%2e%2e/data.bin",
+        "%2E%2E%2Fdata.bin",
+        "sub/../../data.bin",
+        "..\\\\data.bin",
+        "/etc/passwd",
+        "%2Fetc%2Fpasswd",
+        "file:///etc/passwd",
+        "C:/Windows/win.ini",
+    ];
+    for uri in escapes {
+        let buffer = json.replace(r#""uri": "data.bin""#, &format!(r#""uri": "{uri}""#));
+        let image = with_image(&json, uri);
+        for (what, text) in [("buffer", buffer), ("image", image)] {
+            std::fs::write(&path, &text).unwrap();
+            let error = read_mesh(&path).unwrap_err();
+            assert!(
+                matches!(error, MeshIoError::UriOutsideFolder { .. }),
+                "{what} {uri}: {error}"
+            );
+            assert!(
+                error.to_string().contains("outside the glTF's folder"),
+                "{error}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_files_of_a_gltf_are_listed_with_it() {
+    let folder = tempfile::tempdir().unwrap();
+    let (json, bytes) = document("bin/data%20one.bin");
+    std::fs::create_dir(folder.path().join("bin")).unwrap();
+    std::fs::write(folder.path().join("bin/data one.bin"), bytes).unwrap();
+    let json = with_image(&json, "textures/wood.png");
+    let path = folder.path().join("scene.gltf");
+    std::fs::write(&path, json).unwrap();
+    let (mesh, inputs) = read_mesh_and_inputs(&path).unwrap();
+    assert_eq!(mesh.positions, expected_positions());
+    assert_eq!(
+        inputs,
+        [
+            path.clone(),
+            folder.path().join("bin/data one.bin"),
+            folder.path().join("textures/wood.png"),
+        ]
+    );
+}
+
+#[test]
+fn a_buffer_file_is_read_only_as_far_as_its_byte_length() {
+    let folder = tempfile::tempdir().unwrap();
+    let (json, mut bytes) = document("data.bin");
+    let length = bytes.len();
+    bytes.extend([0xAB; 1000]);
+    std::fs::write(folder.path().join("data.bin"), &bytes).unwrap();
+    let path = folder.path().join("scene.gltf");
+    std::fs::write(&path, &json).unwrap();
+    assert_eq!(read_mesh(&path).unwrap().positions, expected_positions());
+
+    std::fs::write(folder.path().join("data.bin"), &bytes[..length - 1]).unwrap();
+    let error = read_mesh(&path).unwrap_err();
+    assert!(matches!(error, MeshIoError::Truncated { .. }), "{error}");
+    assert!(error.to_string().contains("data.bin"), "{error}");
 }

@@ -187,7 +187,7 @@ fn extension_is_case_insensitive() {
 fn writes_leave_only_the_target_file() {
     let folder = tempfile::tempdir().unwrap();
     let mesh = tetrahedron();
-    for format in MeshFormat::WRITABLE {
+    for format in MeshFormat::ALL {
         let path = folder.path().join(format!("mesh.{}", format.extension()));
         std::fs::write(&path, b"old contents").unwrap();
         write_mesh(&path, &mesh, None).unwrap();
@@ -198,7 +198,17 @@ fn writes_leave_only_the_target_file() {
         .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
-    assert_eq!(names, ["mesh.glb", "mesh.obj", "mesh.ply", "mesh.stl"]);
+    assert_eq!(
+        names,
+        [
+            "mesh.glb",
+            "mesh.gltf",
+            "mesh.obj",
+            "mesh.off",
+            "mesh.ply",
+            "mesh.stl"
+        ]
+    );
 }
 
 #[test]
@@ -224,13 +234,13 @@ fn colors_need_a_format_that_holds_them_and_one_per_vertex() {
     let folder = tempfile::tempdir().unwrap();
     let mesh = tetrahedron();
     let colors = colors(&mesh);
-    for name in ["mesh.obj", "mesh.stl"] {
+    for name in ["mesh.obj", "mesh.stl", "mesh.off"] {
         let error = write_mesh(&folder.path().join(name), &mesh, Some(&colors)).unwrap_err();
         assert!(
             matches!(error, MeshIoError::ColorsUnsupported { .. }),
             "{error}"
         );
-        assert!(error.to_string().contains(".ply or .glb"), "{error}");
+        assert!(error.to_string().contains(".ply, .gltf or .glb"), "{error}");
     }
     let error = write_mesh(&folder.path().join("mesh.ply"), &mesh, Some(&colors[1..])).unwrap_err();
     assert!(
@@ -246,19 +256,32 @@ fn colors_need_a_format_that_holds_them_and_one_per_vertex() {
     );
 }
 
+/// Every format read is written too, so `deform` takes any extension that a scene's mesh may
+/// have, and the unknown-extension message lists exactly those.
 #[test]
-fn gltf_and_off_are_not_written() {
+fn gltf_and_off_are_written_and_read_back() {
     let folder = tempfile::tempdir().unwrap();
-    for name in ["mesh.gltf", "mesh.off"] {
-        let error = write_mesh(&folder.path().join(name), &tetrahedron(), None).unwrap_err();
-        assert!(
-            matches!(error, MeshIoError::WriteUnsupported { .. }),
-            "{error}"
-        );
-    }
+    let mesh = tetrahedron();
+    let off = read_mesh(&written(folder.path(), "mesh.off", &mesh, None)).unwrap();
+    assert_eq!(off, mesh);
+    let gltf = read_mesh(&written(folder.path(), "mesh.gltf", &mesh, None)).unwrap();
+    assert_eq!(gltf.positions, in_f32(&mesh));
+    assert_eq!(gltf.triangles, mesh.triangles);
+    let text = std::fs::read_to_string(folder.path().join("mesh.gltf")).unwrap();
+    assert!(
+        text.contains("data:application/octet-stream;base64,"),
+        "{text}"
+    );
+
     let error = write_mesh(&folder.path().join("mesh.xyz"), &tetrahedron(), None).unwrap_err();
     assert!(
         matches!(error, MeshIoError::UnknownExtension { .. }),
+        "{error}"
+    );
+    assert!(
+        error
+            .to_string()
+            .contains("use one of .obj, .ply, .gltf, .glb, .stl or .off"),
         "{error}"
     );
 }

@@ -1,109 +1,178 @@
 //! The one error type of mesh reading and writing. Every variant names the file, what is wrong
 //! and what the user can do about it, because these messages end up in the editor's status bar.
 
+use std::fmt;
 use std::io;
+use std::path::PathBuf;
 
 use super::MeshFormat;
+use super::format::extension_list;
 
 #[derive(Debug, thiserror::Error)]
 pub enum MeshIoError {
     #[error(
-        "{file}: unknown mesh file extension {extension:?}; use one of .obj, .ply, .gltf, .glb, .stl, .off"
+        "{}: unknown mesh file extension {extension:?}; use one of {}",
+        file.display(),
+        extension_list(MeshFormat::ALL)
     )]
-    UnknownExtension { file: String, extension: String },
+    UnknownExtension { file: PathBuf, extension: String },
 
-    #[error("cannot read {file}: {source}; check that the file exists and is readable")]
+    #[error(
+        "cannot read {}: {source}; check that the file exists and is readable",
+        file.display()
+    )]
     Read {
-        file: String,
+        file: PathBuf,
         #[source]
         source: io::Error,
     },
 
-    #[error("cannot write {file}: {source}; check that the folder exists and is writable")]
+    #[error("{} is {kind}, not a file; give the path of a mesh file", file.display())]
+    NotAFile { file: PathBuf, kind: &'static str },
+
+    #[error(
+        "cannot write {}: {source}; check that the folder exists and is writable",
+        file.display()
+    )]
     Write {
-        file: String,
+        file: PathBuf,
         #[source]
         source: io::Error,
     },
 
-    #[error("{file} is not a valid {format} file: {detail}; repair it or export it again")]
+    #[error(
+        "{} is not a valid {format} file: {detail}; repair it or export it again",
+        file.display()
+    )]
     Malformed {
-        file: String,
+        file: PathBuf,
         format: MeshFormat,
         detail: String,
     },
 
     #[error(
-        "{file} is truncated: {detail}; the {format} file was cut short (interrupted copy or download), get a complete copy"
+        "{} is truncated: {detail}; the {format} file was cut short (interrupted copy or download), get a complete copy",
+        file.display()
     )]
     Truncated {
-        file: String,
+        file: PathBuf,
         format: MeshFormat,
         detail: String,
     },
 
-    #[error("{file} uses {feature}, which cagefree does not read; {fix}")]
+    #[error("{} uses {feature}, which cagefree does not read; {fix}", file.display())]
     Unsupported {
-        file: String,
+        file: PathBuf,
         feature: String,
         fix: String,
     },
 
     #[error(
-        "{file}: triangle {triangle} refers to vertex {index} (counting from 0), but there are only {vertex_count} vertices; fix the face indices"
+        "{} refers to the file {uri:?}, outside the glTF's folder; like glTF viewers, cagefree reads only files in the glTF's folder or below it: move the file there and give its relative path",
+        file.display()
+    )]
+    UriOutsideFolder { file: PathBuf, uri: String },
+
+    #[error(
+        "{}, {place}: vertex index {index} is past the last vertex (the mesh has {vertex_count} vertices, numbered from {first_index}); fix that face's indices",
+        file.display()
     )]
     IndexOutOfRange {
-        file: String,
-        triangle: usize,
+        file: PathBuf,
+        /// Where the face is: the file's line, or its face or triangle number.
+        place: Place,
+        /// The index as the file writes it.
         index: i64,
         vertex_count: usize,
+        /// 1 for OBJ, 0 for the other formats and for meshes in memory.
+        first_index: u8,
     },
 
     #[error(
-        "{file}: vertex {vertex} has a non-finite coordinate {position:?}; remove or repair that vertex"
+        "{}: vertex {vertex} (counting from 0) has a non-finite coordinate {position:?}; remove or repair that vertex",
+        file.display()
     )]
     NonFiniteCoordinate {
-        file: String,
+        file: PathBuf,
         vertex: usize,
         position: [f64; 3],
     },
 
-    #[error("{file} contains no vertices; choose a file that contains a triangle mesh")]
-    NoVertices { file: String },
-
     #[error(
-        "{file} contains no triangles (a point cloud or line set cannot be deformed as a surface); export the surface as triangles or polygons"
+        "{}: vertex {vertex} (counting from 0) lies at {position:?}, outside the range of the 32-bit floats {format} stores (±3.4e38); write {}, which keep 64-bit coordinates",
+        file.display(),
+        extension_list(MeshFormat::ALL.into_iter().filter(|f| !f.stores_f32()))
     )]
-    NoTriangles { file: String },
+    OutsideF32Range {
+        file: PathBuf,
+        format: MeshFormat,
+        vertex: usize,
+        position: [f64; 3],
+    },
 
     #[error(
-        "{file} has {count} vertices, more than 32-bit indices address; simplify the mesh first"
+        "{} contains no vertices; choose a file that contains a triangle mesh",
+        file.display()
     )]
-    TooManyVertices { file: String, count: usize },
+    NoVertices { file: PathBuf },
 
     #[error(
-        "{file}: {format} files cannot store vertex colours; write .ply or .glb to keep colours"
+        "{} contains no triangles (a point cloud or line set cannot be deformed as a surface); export the surface as triangles or polygons",
+        file.display()
     )]
-    ColorsUnsupported { file: String, format: MeshFormat },
+    NoTriangles { file: PathBuf },
 
     #[error(
-        "{file}: got {colors} vertex colours for {vertices} vertices; pass exactly one colour per vertex"
+        "{} has {count} vertices, more than 32-bit indices address; simplify the mesh first",
+        file.display()
+    )]
+    TooManyVertices { file: PathBuf, count: usize },
+
+    #[error(
+        "{}: {format} files cannot store vertex colours; write {} to keep colours",
+        file.display(),
+        extension_list(MeshFormat::ALL.into_iter().filter(|f| f.holds_vertex_colors()))
+    )]
+    ColorsUnsupported { file: PathBuf, format: MeshFormat },
+
+    #[error(
+        "{}: got {colors} vertex colours for {vertices} vertices; pass exactly one colour per vertex",
+        file.display()
     )]
     ColorCountMismatch {
-        file: String,
+        file: PathBuf,
         colors: usize,
         vertices: usize,
     },
 
     #[error(
-        "{file}: cagefree does not write {format} files; write .obj, .ply, .glb or .stl instead"
+        "{}: the mesh is too large for {format} ({detail}); write .ply or .obj instead",
+        file.display()
     )]
-    WriteUnsupported { file: String, format: MeshFormat },
-
-    #[error("{file}: the mesh is too large for {format} ({detail}); write .ply or .obj instead")]
     TooLargeToWrite {
-        file: String,
+        file: PathBuf,
         format: MeshFormat,
         detail: String,
     },
+}
+
+/// Where in a mesh file a face is, in the file's own terms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Place {
+    /// A line of a text file, counting from 1 as editors do.
+    Line(usize),
+    /// A face of the file (PLY), counting from 0 as the format does.
+    Face(usize),
+    /// A triangle after polygons are split (glTF, meshes in memory), counting from 0.
+    Triangle(usize),
+}
+
+impl fmt::Display for Place {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Line(line) => write!(f, "line {line}"),
+            Self::Face(face) => write!(f, "face {face} (counting from 0)"),
+            Self::Triangle(triangle) => write!(f, "triangle {triangle} (counting from 0)"),
+        }
+    }
 }

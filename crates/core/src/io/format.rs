@@ -16,7 +16,7 @@ pub enum MeshFormat {
 }
 
 impl MeshFormat {
-    /// Every format, in the order file dialogs list them.
+    /// Every format, in the order file dialogs list them; each is read and written.
     pub const ALL: [Self; 6] = [
         Self::Obj,
         Self::Ply,
@@ -25,9 +25,6 @@ impl MeshFormat {
         Self::Stl,
         Self::Off,
     ];
-
-    /// The formats [`super::write_mesh`] writes (glTF is written as GLB, OFF not at all).
-    pub const WRITABLE: [Self; 4] = [Self::Obj, Self::Ply, Self::Glb, Self::Stl];
 
     /// The format named by the path's extension, compared case-insensitively (`BUNNY.PLY` is PLY).
     pub fn from_path(path: &Path) -> Result<Self, MeshIoError> {
@@ -39,7 +36,7 @@ impl MeshFormat {
             .into_iter()
             .find(|format| format.extension() == extension)
             .ok_or_else(|| MeshIoError::UnknownExtension {
-                file: path.display().to_string(),
+                file: path.to_owned(),
                 extension,
             })
     }
@@ -58,7 +55,25 @@ impl MeshFormat {
 
     /// Whether [`super::write_mesh`] can store per-vertex colours in this format.
     pub fn holds_vertex_colors(self) -> bool {
-        matches!(self, Self::Ply | Self::Glb)
+        matches!(self, Self::Ply | Self::Gltf | Self::Glb)
+    }
+
+    /// Whether the format stores coordinates as 32-bit floats, so that writing it narrows them.
+    pub fn stores_f32(self) -> bool {
+        matches!(self, Self::Gltf | Self::Glb | Self::Stl)
+    }
+}
+
+/// The extensions of `formats` for a message: `.ply, .gltf or .glb`.
+pub(crate) fn extension_list(formats: impl IntoIterator<Item = MeshFormat>) -> String {
+    let names: Vec<String> = formats
+        .into_iter()
+        .map(|format| format!(".{}", format.extension()))
+        .collect();
+    match names.split_last() {
+        None => String::new(),
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
     }
 }
 

@@ -1,4 +1,5 @@
-//! glTF 2.0, as `.gltf` (JSON, buffers as data URIs or files beside it) or `.glb` in, GLB out.
+//! glTF 2.0, as `.gltf` (JSON, buffers as data URIs or files in its folder) or `.glb`, in and
+//! out.
 //!
 //! Reads every triangle primitive (triangles, strips, fans) of every mesh in the default scene
 //! (the first scene when none is marked default), with node transforms applied. The vertices are
@@ -10,51 +11,54 @@
 
 use std::borrow::Cow;
 use std::collections::BTreeMap;
-use std::io::Write;
-use std::path::Path;
+use std::io::{BufRead, Read, Write};
+use std::path::{Path, PathBuf};
 
 use ::gltf::accessor::{DataType, Dimensions};
 use ::gltf::buffer::Source;
 use ::gltf::json;
 use ::gltf::mesh::Mode;
-use ::gltf::{Accessor, Gltf, Semantic};
+use ::gltf::{Accessor, Document, Gltf, Semantic};
 use base64::Engine as _;
 use glam::{DMat4, Mat4, Vec3};
 use json::accessor::{ComponentType, Type};
 use json::buffer::Target;
 use json::validation::Checked::Valid;
 use json::validation::USize64;
+use serde::Deserialize as _;
 
-use super::{MeshFormat, MeshIoError, write_failed};
+use super::input_file::open_regular_file;
+use super::{MeshFormat, MeshIoError, Place, open_failed, write_failed};
 use crate::Mesh;
 
 const GLB_MAGIC: &[u8; 4] = b"glTF";
 const GLB_HEADER_BYTES: usize = 12;
 
+/// Reads the mesh, and lists the external files (buffers and images) that the document's URIs
+/// name, each checked to lie in the document's folder.
 pub(super) fn read(
-    bytes: &[u8],
+    input: &mut dyn BufRead,
+    input_bytes: u64,
     format: MeshFormat,
-    file: &str,
+    file: &Path,
     folder: Option<&Path>,
-) -> Result<Mesh, MeshIoError> {
+) -> Result<(Mesh, Vec<PathBuf>), MeshIoError> {
     let malformed = |detail: String| MeshIoError::Malformed {
         file: file.to_owned(),
         format,
         detail,
     };
-    check_glb_header(bytes, format, file)?;
-    let gltf = Gltf::from_slice_without_validation(bytes).map_err(|error| match error {
-        ::gltf::Error::Binary(
-            ::gltf::binary::Error::Length { .. } | ::gltf::binary::Error::ChunkLength { .. },
-        ) => MeshIoError::Truncated {
-            file: file.to_owned(),
-            format,
-            detail: error.to_string(),
-        },
-        other => malformed(other.to_string()),
-    })?;
+    let gltf = read_document(input, input_bytes, format, file)?;
     validate_document(&gltf, format, file)?;
-    let buffers = load_buffers(&gltf, format, file, folder)?;
+    let (buffers, mut external_files) = load_buffers(&gltf, format, file, folder)?;
+    for image in gltf.images() {
+        if let ::gltf::image::Source::Uri { uri, .. } = image.source()
+            && !uri.starts_with("data:")
+        {
+            let relative = relative_path(uri, file)?;
+            external_files.extend(folder.map(|folder| folder.join(relative)));
+        }
+    }
     let scene = gltf
         .default_scene()
         .or_else(|| gltf.scenes().next())
@@ -84,13 +88,67 @@ pub(super) fn read(
         pending.extend(node.children().map(|child| (child, world_from_node)));
         pending[first_child..].reverse();
     }
-    Ok(mesh)
+    Ok((mesh, external_files))
+}
+
+/// Parses the JSON document or the GLB container, reading no further than it ends: a GLB's
+/// header gives its length, and JSON ends with its closing brace; what follows is ignored.
+fn read_document(
+    input: &mut dyn BufRead,
+    input_bytes: u64,
+    format: MeshFormat,
+    file: &Path,
+) -> Result<Gltf, MeshIoError> {
+    let read_failed = |source| MeshIoError::Read {
+        file: file.to_owned(),
+        source,
+    };
+    let mut header = Vec::with_capacity(GLB_HEADER_BYTES);
+    (&mut *input)
+        .take(GLB_HEADER_BYTES as u64)
+        .read_to_end(&mut header)
+        .map_err(read_failed)?;
+    if !header.starts_with(GLB_MAGIC) {
+        let mut json = std::io::Cursor::new(header).chain(input);
+        let root = json::Root::deserialize(&mut serde_json::Deserializer::from_reader(&mut json))
+            .map_err(|error| MeshIoError::Malformed {
+            file: file.to_owned(),
+            format,
+            detail: error.to_string(),
+        })?;
+        return Ok(Gltf {
+            document: Document::from_json_without_validation(root),
+            blob: None,
+        });
+    }
+    let length = check_glb_header(&header, input_bytes, format, file)?;
+    let mut bytes = header;
+    // The length is at most the file's (checked), so this reserves no more than it holds.
+    bytes.reserve_exact(length - GLB_HEADER_BYTES);
+    input
+        .take((length - GLB_HEADER_BYTES) as u64)
+        .read_to_end(&mut bytes)
+        .map_err(read_failed)?;
+    Gltf::from_slice_without_validation(&bytes).map_err(|error| match error {
+        ::gltf::Error::Binary(
+            ::gltf::binary::Error::Length { .. } | ::gltf::binary::Error::ChunkLength { .. },
+        ) => MeshIoError::Truncated {
+            file: file.to_owned(),
+            format,
+            detail: error.to_string(),
+        },
+        other => MeshIoError::Malformed {
+            file: file.to_owned(),
+            format,
+            detail: other.to_string(),
+        },
+    })
 }
 
 /// The gltf crate's validation (every index in range, every enum known), which makes its
 /// document accessors safe to call, minus one rule: POSITION accessors without `min`/`max`
 /// bounds are accepted, as those are only a hint that some exporters leave out.
-fn validate_document(gltf: &Gltf, format: MeshFormat, file: &str) -> Result<(), MeshIoError> {
+fn validate_document(gltf: &Gltf, format: MeshFormat, file: &Path) -> Result<(), MeshIoError> {
     use json::validation::{Error, Validate};
 
     let root = gltf.document.as_json();
@@ -149,19 +207,22 @@ fn validate_document(gltf: &Gltf, format: MeshFormat, file: &str) -> Result<(), 
     })
 }
 
-/// The gltf crate subtracts the 12-byte header from the header's length field unchecked.
-fn check_glb_header(bytes: &[u8], format: MeshFormat, file: &str) -> Result<(), MeshIoError> {
-    if !bytes.starts_with(GLB_MAGIC) {
-        return Ok(());
-    }
-    let length = bytes
+/// The total length a GLB header gives, checked against the header's own size (the gltf crate
+/// subtracts it unchecked) and the bytes there are.
+fn check_glb_header(
+    header: &[u8],
+    input_bytes: u64,
+    format: MeshFormat,
+    file: &Path,
+) -> Result<usize, MeshIoError> {
+    let length = header
         .get(8..GLB_HEADER_BYTES)
         .and_then(|length| length.try_into().ok())
         .map(u32::from_le_bytes)
         .ok_or_else(|| MeshIoError::Truncated {
             file: file.to_owned(),
             format,
-            detail: format!("{} bytes, shorter than the GLB header", bytes.len()),
+            detail: format!("{} bytes, shorter than the GLB header", header.len()),
         })?;
     if (length as usize) < GLB_HEADER_BYTES {
         return Err(MeshIoError::Malformed {
@@ -170,23 +231,34 @@ fn check_glb_header(bytes: &[u8], format: MeshFormat, file: &str) -> Result<(), 
             detail: format!("the GLB header gives a total length of {length} bytes"),
         });
     }
-    Ok(())
+    if u64::from(length) > input_bytes {
+        return Err(MeshIoError::Truncated {
+            file: file.to_owned(),
+            format,
+            detail: format!(
+                "the GLB header gives a length of {length} bytes, but the file has {input_bytes}"
+            ),
+        });
+    }
+    Ok(length as usize)
 }
 
-/// The bytes of every buffer: the GLB binary chunk, a base64 data URI, or (when reading from a
-/// folder) a file beside the document.
+/// The bytes of every buffer (the GLB binary chunk, a base64 data URI, or when reading from a
+/// folder a file in it), and the buffer files read.
 fn load_buffers<'g>(
     gltf: &'g Gltf,
     format: MeshFormat,
-    file: &str,
+    file: &Path,
     folder: Option<&Path>,
-) -> Result<Vec<Cow<'g, [u8]>>, MeshIoError> {
+) -> Result<(Vec<Cow<'g, [u8]>>, Vec<PathBuf>), MeshIoError> {
     let malformed = |detail: String| MeshIoError::Malformed {
         file: file.to_owned(),
         format,
         detail,
     };
-    gltf.buffers()
+    let mut files = Vec::new();
+    let buffers = gltf
+        .buffers()
         .map(|buffer| {
             let index = buffer.index();
             let data: Cow<'g, [u8]> = match buffer.source() {
@@ -195,11 +267,27 @@ fn load_buffers<'g>(
                         "buffer {index} refers to the GLB binary chunk, which is missing"
                     ))
                 })?),
-                Source::Uri(uri) => Cow::Owned(load_uri(uri, file, folder).map_err(|error| {
-                    error.unwrap_or_else(|| {
+                Source::Uri(uri) if uri.starts_with("data:") => {
+                    Cow::Owned(decode_data_uri(uri).ok_or_else(|| {
                         malformed(format!("buffer {index} has an invalid data URI"))
-                    })
-                })?),
+                    })?)
+                }
+                Source::Uri(uri) => {
+                    let relative = relative_path(uri, file)?;
+                    let Some(folder) = folder else {
+                        return Err(MeshIoError::Unsupported {
+                            file: file.to_owned(),
+                            feature: format!(
+                                "an external buffer file ({uri}) but was not read from a folder"
+                            ),
+                            fix: "read it from its file, or export it as .glb".to_owned(),
+                        });
+                    };
+                    let path = folder.join(relative);
+                    let data = read_buffer_file(&path, buffer.length(), format)?;
+                    files.push(path);
+                    Cow::Owned(data)
+                }
             };
             if data.len() < buffer.length() {
                 return Err(MeshIoError::Truncated {
@@ -214,33 +302,63 @@ fn load_buffers<'g>(
             }
             Ok(data)
         })
-        .collect()
+        .collect::<Result<_, _>>()?;
+    Ok((buffers, files))
 }
 
-/// Decodes a `data:...;base64,` URI or reads a relative file. `Err(None)` means a malformed
-/// data URI.
-fn load_uri(uri: &str, file: &str, folder: Option<&Path>) -> Result<Vec<u8>, Option<MeshIoError>> {
-    if let Some(data) = uri.strip_prefix("data:") {
-        let (_, encoded) = data.split_once(";base64,").ok_or(None)?;
-        return base64::engine::general_purpose::STANDARD
-            .decode(encoded)
-            .map_err(|_| None);
-    }
-    let Some(folder) = folder else {
-        return Err(Some(MeshIoError::Unsupported {
+fn decode_data_uri(uri: &str) -> Option<Vec<u8>> {
+    let (_, encoded) = uri.strip_prefix("data:")?.split_once(";base64,")?;
+    base64::engine::general_purpose::STANDARD
+        .decode(encoded)
+        .ok()
+}
+
+/// The file path a relative URI names. Like glTF viewers, refuses a URI that leaves the
+/// document's folder: absolute paths, other schemes (`file:`, `http:`, a drive letter) and `..`,
+/// also when percent-encoded (`%2e%2e`), so that a downloaded model cannot make cagefree read,
+/// or a command overwrite, a file elsewhere.
+fn relative_path(uri: &str, file: &Path) -> Result<PathBuf, MeshIoError> {
+    let decoded = percent_encoding::percent_decode_str(uri).decode_utf8_lossy();
+    let mut parts = decoded.split(['/', '\\']);
+    let first = parts.clone().next().unwrap_or_default();
+    let leaves_folder = decoded.is_empty()
+        || first.is_empty()
+        || first.contains(':')
+        || parts.any(|part| part == "..");
+    if leaves_folder {
+        return Err(MeshIoError::UriOutsideFolder {
             file: file.to_owned(),
-            feature: format!("an external buffer file ({uri}) but was not read from a folder"),
-            fix: "read it from its file, or export it as .glb".to_owned(),
-        }));
-    };
-    let relative = percent_encoding::percent_decode_str(uri).decode_utf8_lossy();
-    let path = folder.join(relative.as_ref());
-    std::fs::read(&path).map_err(|source| {
-        Some(MeshIoError::Read {
-            file: path.display().to_string(),
+            uri: uri.to_owned(),
+        });
+    }
+    Ok(PathBuf::from(decoded.as_ref()))
+}
+
+/// The first `length` bytes of a buffer file, which must be a regular file that long.
+fn read_buffer_file(
+    path: &Path,
+    length: usize,
+    format: MeshFormat,
+) -> Result<Vec<u8>, MeshIoError> {
+    let (buffer_file, file_bytes) = open_regular_file(path).map_err(open_failed(path))?;
+    if file_bytes < length as u64 {
+        return Err(MeshIoError::Truncated {
+            file: path.to_owned(),
+            format,
+            detail: format!(
+                "the glTF buffer declares {length} bytes, but the file has {file_bytes}"
+            ),
+        });
+    }
+    let mut data = Vec::with_capacity(length);
+    buffer_file
+        .take(length as u64)
+        .read_to_end(&mut data)
+        .map_err(|source| MeshIoError::Read {
+            file: path.to_owned(),
             source,
-        })
-    })
+        })?;
+    Ok(data)
 }
 
 /// What can be wrong with one primitive; turned into a [`MeshIoError`] by the caller, which
@@ -259,7 +377,7 @@ enum PrimitiveError {
 }
 
 impl PrimitiveError {
-    fn into_mesh_io_error(self, file: &str, format: MeshFormat) -> MeshIoError {
+    fn into_mesh_io_error(self, file: &Path, format: MeshFormat) -> MeshIoError {
         let file = file.to_owned();
         match self {
             Self::Malformed(detail) => MeshIoError::Malformed {
@@ -278,9 +396,10 @@ impl PrimitiveError {
                 vertex_count,
             } => MeshIoError::IndexOutOfRange {
                 file,
-                triangle,
+                place: Place::Triangle(triangle),
                 index: index.into(),
                 vertex_count,
+                first_index: 0,
             },
         }
     }
@@ -464,14 +583,17 @@ fn accessor_elements<'b>(
     Ok((0..count).map(move |i| &accessor_bytes[i * stride..i * stride + element_bytes]))
 }
 
-/// Writes one GLB: a single mesh, node and scene; `f32` positions (all glTF allows) with the
-/// min/max the spec requires, `u32` indices, and the optional colours as `COLOR_0`, converted
-/// from sRGB to the linear float RGB glTF specifies so that viewers show the colours given.
-pub(super) fn write_glb(
+/// Writes one glTF document: a single mesh, node and scene; `f32` positions (all glTF allows)
+/// with the min/max the spec requires, `u32` indices, and the optional colours as `COLOR_0`,
+/// converted from sRGB to the linear float RGB glTF specifies so that viewers show the colours
+/// given. GLB puts the data in its binary chunk; `.gltf` embeds it as a base64 data URI, so the
+/// file stands alone and is replaced in one atomic write like every other format.
+pub(super) fn write(
     out: &mut dyn Write,
     mesh: &Mesh,
     vertex_colors: Option<&[[u8; 3]]>,
-    file: &str,
+    format: MeshFormat,
+    file: &Path,
 ) -> Result<(), MeshIoError> {
     let mut document = GlbBuilder::default();
     let positions: Vec<Vec3> = mesh.positions.iter().map(|p| p.as_vec3()).collect();
@@ -497,7 +619,7 @@ pub(super) fn write_glb(
         );
     }
     let indices = document.push_indices(mesh.triangles.iter().flatten().copied());
-    let (root, bin) = document.finish(json::mesh::Primitive {
+    let (mut root, bin) = document.finish(json::mesh::Primitive {
         attributes,
         extensions: None,
         extras: Default::default(),
@@ -506,10 +628,14 @@ pub(super) fn write_glb(
         mode: Valid(Mode::Triangles),
         targets: None,
     });
+    let json_failed = |error: json::Error| write_failed(file)(std::io::Error::other(error));
 
-    let json_bytes = root
-        .to_vec()
-        .map_err(|error| write_failed(file)(std::io::Error::other(error)))?;
+    if format == MeshFormat::Gltf {
+        let encoded = base64::engine::general_purpose::STANDARD.encode(&bin);
+        root.buffers[0].uri = Some(format!("data:application/octet-stream;base64,{encoded}"));
+        return root.to_writer_pretty(out).map_err(json_failed);
+    }
+    let json_bytes = root.to_vec().map_err(json_failed)?;
     // The header, two chunk headers and the two chunks, each padded to 4 bytes.
     let total_bytes = (GLB_HEADER_BYTES + 16) as u64
         + json_bytes.len().next_multiple_of(4) as u64

@@ -4,15 +4,17 @@
 //! Hand-written rather than tobj: tobj renumbers vertices per object in order of first use and
 //! drops unused ones, which breaks "row `i` of the coordinates is vertex `i` of the file".
 
-use std::io::Write;
+use std::io::{BufRead, Write};
+use std::path::Path;
 
 use glam::DVec3;
 
-use super::{MeshFormat, MeshIoError, write_failed};
+use super::lines::Lines;
+use super::{MeshFormat, MeshIoError, Place, write_failed};
 use crate::Mesh;
 
 /// Parses `v x y z [w | r g b]` and `f a b c ...` lines; polygons become triangle fans.
-pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
+pub(super) fn read(input: &mut dyn BufRead, file: &Path) -> Result<Mesh, MeshIoError> {
     let malformed = |line_number: usize, detail: String| MeshIoError::Malformed {
         file: file.to_owned(),
         format: MeshFormat::Obj,
@@ -20,8 +22,15 @@ pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
     };
     let mut mesh = Mesh::default();
     let mut corners = Vec::new();
-    for (line_index, line) in bytes.split(|&byte| byte == b'\n').enumerate() {
-        let line_number = line_index + 1;
+    // A face may name a vertex defined further down, so an index past the vertices read so far
+    // is checked at the end. Kept: each line whose index exceeds every earlier one, since the
+    // first bad line is among them, whatever the final vertex count.
+    let mut forward_references: Vec<(usize, u32)> = Vec::new();
+    let mut lines = Lines::new(input, 1);
+    while let Some((line_number, line)) = lines
+        .next_line()
+        .map_err(|error| error.into_mesh_io_error(file, MeshFormat::Obj))?
+    {
         let statement = line.split(|&byte| byte == b'#').next().unwrap_or_default();
         let mut tokens = statement
             .split(|byte| byte.is_ascii_whitespace())
@@ -48,6 +57,12 @@ pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
                 for token in tokens {
                     let corner = resolve_corner(token, mesh.positions.len())
                         .map_err(|detail| malformed(line_number, detail))?;
+                    let is_new_maximum = forward_references
+                        .last()
+                        .is_none_or(|&(_, largest)| corner > largest);
+                    if corner as usize >= mesh.positions.len() && is_new_maximum {
+                        forward_references.push((line_number, corner));
+                    }
                     corners.push(corner);
                 }
                 if corners.len() < 3 {
@@ -65,6 +80,20 @@ pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
             }
             _ => {}
         }
+    }
+    let vertex_count = mesh.positions.len();
+    if let Some(&(line, corner)) = forward_references
+        .iter()
+        .find(|&&(_, corner)| corner as usize >= vertex_count)
+    {
+        return Err(MeshIoError::IndexOutOfRange {
+            file: file.to_owned(),
+            place: Place::Line(line),
+            // Only indices counted from the front (1-based) can reach past the end.
+            index: i64::from(corner) + 1,
+            vertex_count,
+            first_index: 1,
+        });
     }
     Ok(mesh)
 }
@@ -93,7 +122,7 @@ fn parse_token<T: std::str::FromStr>(token: &[u8]) -> Option<T> {
 
 /// Writes `v` lines at full `f64` precision (Rust prints the shortest text that reads back to
 /// the same number) and 1-based `f` lines.
-pub(super) fn write(out: &mut dyn Write, mesh: &Mesh, file: &str) -> Result<(), MeshIoError> {
+pub(super) fn write(out: &mut dyn Write, mesh: &Mesh, file: &Path) -> Result<(), MeshIoError> {
     let write_all = |out: &mut dyn Write| -> std::io::Result<()> {
         writeln!(
             out,

@@ -1,16 +1,26 @@
-//! Object File Format (Geomview OFF, as CGAL and many datasets write it), read only.
+//! Object File Format (Geomview OFF, as CGAL and many datasets write it), ascii in and out.
 //!
 //! Small enough to write by hand. Line based: each vertex line starts with `x y z` and each face
 //! line with `n i_1 ... i_n`; whatever follows (normals, colours, texture coordinates of the
 //! `NOFF`, `COFF`, `STOFF` variants) is skipped, which avoids having to know how many colour
 //! components a given exporter writes.
 
+use std::io::{BufRead, Write};
+use std::path::Path;
+
 use glam::DVec3;
 
-use super::{MeshFormat, MeshIoError};
+use super::lines::Lines;
+use super::{MeshFormat, MeshIoError, Place, write_failed};
 use crate::Mesh;
 
-pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
+/// Reads the vertices and faces the header counts, and nothing after them: whatever follows
+/// the last face (a trailing comment, padding) is ignored.
+pub(super) fn read(
+    input: &mut dyn BufRead,
+    input_bytes: u64,
+    file: &Path,
+) -> Result<Mesh, MeshIoError> {
     let malformed = |line_number: usize, detail: String| MeshIoError::Malformed {
         file: file.to_owned(),
         format: MeshFormat::Off,
@@ -21,17 +31,25 @@ pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
         format: MeshFormat::Off,
         detail,
     };
-    let mut lines = bytes
-        .split(|&byte| byte == b'\n')
-        .enumerate()
-        .map(|(line_index, line)| (line_index + 1, tokens(line)))
-        .filter(|(_, tokens)| !tokens.is_empty());
+    let mut lines = Lines::new(input, 1);
+    // The next line that holds something other than a comment, as its number and tokens.
+    let mut next = || -> Result<Option<(usize, Vec<Vec<u8>>)>, MeshIoError> {
+        while let Some((number, line)) = lines
+            .next_line()
+            .map_err(|error| error.into_mesh_io_error(file, MeshFormat::Off))?
+        {
+            let tokens = tokens(line);
+            if !tokens.is_empty() {
+                return Ok(Some((number, tokens)));
+            }
+        }
+        Ok(None)
+    };
 
-    let (header_line, header) = lines
-        .next()
-        .ok_or_else(|| truncated("the file has no OFF header".to_owned()))?;
-    let keyword = header[0];
-    check_keyword(keyword, header.get(1).copied(), file).map_err(|detail| {
+    let (header_line, header) =
+        next()?.ok_or_else(|| truncated("the file has no OFF header".to_owned()))?;
+    let keyword = &header[0];
+    check_keyword(keyword, header.get(1).map(Vec::as_slice), file).map_err(|detail| {
         detail.unwrap_or_else(|| {
             malformed(
                 header_line,
@@ -46,7 +64,7 @@ pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
     let (counts_line, counts) = if header.len() > 1 {
         (header_line, header[1..].to_vec())
     } else {
-        lines.next().ok_or_else(|| {
+        next()?.ok_or_else(|| {
             truncated("the file ends before the vertex and face counts".to_owned())
         })?
     };
@@ -61,18 +79,19 @@ pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
 
     // Every vertex line takes at least 6 bytes ("0 0 0\n"), every face line 8: a header that
     // claims more than the file can hold must not reserve memory for it.
+    let input_bytes = usize::try_from(input_bytes).unwrap_or(usize::MAX);
     let mut mesh = Mesh {
-        positions: Vec::with_capacity(vertex_count.min(bytes.len() / 6)),
-        triangles: Vec::with_capacity(face_count.min(bytes.len() / 8)),
+        positions: Vec::with_capacity(vertex_count.min(input_bytes / 6)),
+        triangles: Vec::with_capacity(face_count.min(input_bytes / 8)),
     };
     for vertex in 0..vertex_count {
-        let (line_number, values) = lines.next().ok_or_else(|| {
+        let (line_number, values) = next()?.ok_or_else(|| {
             truncated(format!(
                 "the header declares {vertex_count} vertices, but the file ends after {vertex}"
             ))
         })?;
         let coordinates = values.get(..3).and_then(|xyz| {
-            let [x, y, z] = [0, 1, 2].map(|i| parse::<f64>(xyz[i]));
+            let [x, y, z] = [0, 1, 2].map(|i| parse::<f64>(&xyz[i]));
             Some(DVec3::new(x?, y?, z?))
         });
         mesh.positions.push(coordinates.ok_or_else(|| {
@@ -83,12 +102,22 @@ pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
         })?);
     }
     for face in 0..face_count {
-        let (line_number, values) = lines.next().ok_or_else(|| {
+        let (line_number, values) = next()?.ok_or_else(|| {
             truncated(format!(
                 "the header declares {face_count} faces, but the file ends after {face}"
             ))
         })?;
         let corners = parse_face(&values).map_err(|detail| malformed(line_number, detail))?;
+        // OFF lists every vertex before the faces, so each index is checked where it stands.
+        if let Some(&index) = corners.iter().find(|&&i| i as usize >= vertex_count) {
+            return Err(MeshIoError::IndexOutOfRange {
+                file: file.to_owned(),
+                place: Place::Line(line_number),
+                index: index.into(),
+                vertex_count,
+                first_index: 0,
+            });
+        }
         mesh.triangles.extend(
             corners[2..]
                 .iter()
@@ -99,13 +128,34 @@ pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
     Ok(mesh)
 }
 
+/// Writes ascii OFF with the coordinates at full `f64` precision (the shortest text that reads
+/// back to the same number).
+pub(super) fn write(out: &mut dyn Write, mesh: &Mesh, file: &Path) -> Result<(), MeshIoError> {
+    let write_all = |out: &mut dyn Write| -> std::io::Result<()> {
+        writeln!(
+            out,
+            "OFF\n{} {} 0",
+            mesh.vertex_count(),
+            mesh.triangles.len()
+        )?;
+        for p in &mesh.positions {
+            writeln!(out, "{} {} {}", p.x, p.y, p.z)?;
+        }
+        for [a, b, c] in &mesh.triangles {
+            writeln!(out, "3 {a} {b} {c}")?;
+        }
+        Ok(())
+    };
+    write_all(out).map_err(write_failed(file))
+}
+
 /// Accepts `OFF` with the optional `ST`, `C`, `N` prefixes. Fails with `Some(error)` for OFF
 /// that cagefree does not read (`4OFF`/`nOFF`, which are not 3-D, and binary OFF) and with
 /// `None` when the keyword is not OFF at all.
 fn check_keyword(
     keyword: &[u8],
     next: Option<&[u8]>,
-    file: &str,
+    file: &Path,
 ) -> Result<(), Option<MeshIoError>> {
     let unsupported = |feature: &str| {
         Err(Some(MeshIoError::Unsupported {
@@ -128,8 +178,8 @@ fn check_keyword(
 }
 
 /// The 0-based corners of a face line `n i_1 ... i_n [colour]`, at least three.
-fn parse_face(values: &[&[u8]]) -> Result<Vec<u32>, String> {
-    let corner_count = parse::<usize>(values[0])
+fn parse_face(values: &[Vec<u8>]) -> Result<Vec<u32>, String> {
+    let corner_count = parse::<usize>(&values[0])
         .ok_or_else(|| "a face line must start with its corner count".to_owned())?;
     if corner_count < 3 {
         return Err(format!(
@@ -156,12 +206,13 @@ fn parse_face(values: &[&[u8]]) -> Result<Vec<u32>, String> {
 }
 
 /// The whitespace-separated tokens of a line, without its `#` comment.
-fn tokens(line: &[u8]) -> Vec<&[u8]> {
+fn tokens(line: &[u8]) -> Vec<Vec<u8>> {
     line.split(|&byte| byte == b'#')
         .next()
         .unwrap_or_default()
         .split(|byte| byte.is_ascii_whitespace())
         .filter(|token| !token.is_empty())
+        .map(<[u8]>::to_vec)
         .collect()
 }
 

@@ -1,13 +1,21 @@
 //! Stanford PLY: ascii and binary of either byte order in, binary little endian out.
 //!
-//! Read with ply-rs-bw, the maintained fork of ply-rs: it is fuzzed upstream, has no `unsafe`,
-//! caps its preallocation, and can parse straight into our own element types (no per-vertex
-//! property map), which keeps the 557k-vertex models well under a second. Before parsing, the
-//! header's element counts are checked against the bytes that follow it, so a header that claims
-//! 10^12 faces fails at once instead of looping. Written by hand: the binary layout is a few
-//! lines, and ply-rs-bw's writer would need a copy of the whole mesh in its element type.
+//! Binary bodies are read with ply-rs-bw, the maintained fork of ply-rs: it is fuzzed upstream,
+//! has no `unsafe`, caps its preallocation, and parses straight into our own element types (no
+//! per-vertex property map), which keeps the 557k-vertex models well under a second. Its header
+//! grammar checks each header line; the header is read here line by line so that every error
+//! names its line and what the line should say, and ascii bodies are parsed here for the same
+//! reason (the crate reports both as debug dumps, and its ascii grammar has no `nan`, which is
+//! then refused as a non-finite coordinate like in the other formats).
+//!
+//! Before the body is read, the header's element counts are checked against the bytes that
+//! follow it, so a header that claims 10^12 faces fails at once instead of looping. Reading stops
+//! after the elements the header declares: anything after them is ignored. Written by hand: the
+//! binary layout is a few lines, and ply-rs-bw's writer would need a copy of the whole mesh in
+//! its element type.
 
-use std::io::Write;
+use std::io::{BufRead, Read, Write};
+use std::path::Path;
 
 use glam::DVec3;
 use ply_rs_bw::parser::{ParseError, Parser, Reader};
@@ -15,7 +23,8 @@ use ply_rs_bw::ply::{
     ElementDef, Encoding, Header, PropertyAccess, PropertyAccessResult, PropertyType, ScalarType,
 };
 
-use super::{MeshFormat, MeshIoError, write_failed};
+use super::lines::Lines;
+use super::{MeshFormat, MeshIoError, Place, write_failed};
 use crate::Mesh;
 
 const VERTEX_ELEMENT: &str = "vertex";
@@ -24,63 +33,159 @@ const COORDINATE_PROPERTIES: [&str; 3] = ["x", "y", "z"];
 /// `vertex_indices` is the common name; some exporters (and the PLY paper's example) write
 /// `vertex_index`.
 const INDEX_PROPERTIES: [&str; 2] = ["vertex_indices", "vertex_index"];
+/// Header lines are short keyword lines; a longer one means this is not a PLY header, and the
+/// limit keeps a huge file without line breaks from being read into one line.
+const MAX_HEADER_LINE_BYTES: u64 = 64 * 1024;
 
-pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
-    let parse_failed = |error: ParseError| {
-        let format = MeshFormat::Ply;
-        let file = file.to_owned();
-        let detail = error.to_string();
-        if error.kind() == std::io::ErrorKind::UnexpectedEof {
-            MeshIoError::Truncated {
-                file,
-                format,
-                detail,
-            }
-        } else {
-            MeshIoError::Malformed {
-                file,
-                format,
-                detail,
-            }
-        }
-    };
-    let mut reader = Reader::new(bytes);
-    let header = Parser::<Skipped>::new()
-        .read_header(&mut reader)
-        .map_err(parse_failed)?;
-    check_header(&header, reader.get_ref().len(), file)?;
-
+pub(super) fn read(
+    input: &mut dyn BufRead,
+    input_bytes: u64,
+    file: &Path,
+) -> Result<Mesh, MeshIoError> {
+    let (header, header_lines, header_bytes) = read_header(input, file)?;
+    check_header(&header, input_bytes.saturating_sub(header_bytes), file)?;
+    let vertex_count = header
+        .elements
+        .get(VERTEX_ELEMENT)
+        .map(|vertex| vertex.count);
     let mut mesh = Mesh::default();
-    for element in header.elements.values() {
-        match element.name.as_str() {
-            VERTEX_ELEMENT => {
-                let vertices = Parser::<PlyVertex>::new()
-                    .read_payload_for_element(&mut reader, element, &header)
-                    .map_err(parse_failed)?;
-                mesh.positions = vertices.into_iter().map(|vertex| vertex.0).collect();
-            }
-            FACE_ELEMENT => {
-                let faces = Parser::<PlyFace>::new()
-                    .read_payload_for_element(&mut reader, element, &header)
-                    .map_err(parse_failed)?;
-                mesh.triangles.reserve(faces.len());
-                for (face, corners) in faces.iter().enumerate() {
-                    push_fan(&mut mesh.triangles, corners.as_slice(), face, file)?;
-                }
-            }
-            _ => {
-                Parser::<Skipped>::new()
-                    .read_payload_for_element(&mut reader, element, &header)
-                    .map_err(parse_failed)?;
-            }
-        }
+    let mut faces = FaceSink {
+        triangles: &mut mesh.triangles,
+        vertex_count,
+        face: 0,
+        file,
+    };
+    if header.encoding == Encoding::Ascii {
+        read_ascii_body(
+            input,
+            &header,
+            header_lines + 1,
+            &mut mesh.positions,
+            &mut faces,
+            file,
+        )?;
+    } else {
+        read_binary_body(input, &header, &mut mesh.positions, &mut faces, file)?;
     }
     Ok(mesh)
 }
 
+fn malformed(file: &Path, detail: String) -> MeshIoError {
+    MeshIoError::Malformed {
+        file: file.to_owned(),
+        format: MeshFormat::Ply,
+        detail,
+    }
+}
+
+/// Reads the header through `end_header`: the header, its line count and its length in bytes.
+/// Each line is checked on its own first (the crate's grammar, then the order of the keywords),
+/// so that an error names the line and says what it should be; the crate then builds the header
+/// from the lines.
+fn read_header(input: &mut dyn BufRead, file: &Path) -> Result<(Header, usize, u64), MeshIoError> {
+    let grammar = Parser::<Skipped>::new();
+    let mut header_text = Vec::new();
+    let mut raw = Vec::new();
+    let (mut has_format, mut has_element) = (false, false);
+    for line_number in 1.. {
+        raw.clear();
+        (&mut *input)
+            .take(MAX_HEADER_LINE_BYTES)
+            .read_until(b'\n', &mut raw)
+            .map_err(|source| MeshIoError::Read {
+                file: file.to_owned(),
+                source,
+            })?;
+        header_text.extend_from_slice(&raw);
+        let complete = raw.ends_with(b"\n");
+        if !complete && raw.len() as u64 == MAX_HEADER_LINE_BYTES {
+            return Err(malformed(
+                file,
+                format!(
+                    "header line {line_number} is longer than {MAX_HEADER_LINE_BYTES} bytes, so this is not a PLY header"
+                ),
+            ));
+        }
+        let text = String::from_utf8_lossy(&raw);
+        let text = text.trim_end_matches(['\n', '\r']);
+        if line_number == 1 && !(text == "ply" || !complete && "ply".starts_with(text)) {
+            return Err(malformed(
+                file,
+                format!(
+                    "header line 1 {:?}: expected `ply`, the first line of every PLY file",
+                    text.chars().take(40).collect::<String>()
+                ),
+            ));
+        }
+        if !complete {
+            return Err(MeshIoError::Truncated {
+                file: file.to_owned(),
+                format: MeshFormat::Ply,
+                detail: format!(
+                    "the header stops at line {line_number} ({text:?}) before `end_header`"
+                ),
+            });
+        }
+        let keyword = text.split_ascii_whitespace().next().unwrap_or_default();
+        let expected = match keyword {
+            _ if grammar.read_header_line(text).is_err() => {
+                Some(expected_header_line(keyword))
+            }
+            _ if line_number == 1 => None,
+            "ply" => Some("one `ply` line, at the start".to_owned()),
+            "format" if has_format => Some("one `format` line, not two".to_owned()),
+            "property" if !has_element => {
+                Some("an `element` line before the first `property`".to_owned())
+            }
+            "end_header" if !has_format => Some(
+                "a `format ascii 1.0` or `format binary_little_endian 1.0` line before `end_header`"
+                    .to_owned(),
+            ),
+            _ => None,
+        };
+        if let Some(expected) = expected {
+            return Err(malformed(
+                file,
+                format!("header line {line_number} {text:?}: expected {expected}"),
+            ));
+        }
+        has_format |= keyword == "format";
+        has_element |= keyword == "element";
+        if keyword == "end_header" {
+            let header = grammar
+                .read_header(&mut Reader::new(header_text.as_slice()))
+                .map_err(|error| malformed(file, one_line(&error)))?;
+            return Ok((header, line_number, header_text.len() as u64));
+        }
+    }
+    unreachable!("the header loop returns at `end_header`, an error or the end of the file")
+}
+
+/// A ply-rs-bw error message on one line (the crate indents details on lines of their own).
+fn one_line(error: &ParseError) -> String {
+    error
+        .to_string()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// What a header line that the PLY grammar refused should have said, by its first word.
+fn expected_header_line(keyword: &str) -> String {
+    match keyword {
+        "format" => "`format ascii 1.0`, `format binary_little_endian 1.0` or `format binary_big_endian 1.0`".to_owned(),
+        "element" => "`element <name> <count>`, with a count of 0 or more".to_owned(),
+        "property" => "`property <type> <name>` or `property list <count type> <item type> <name>`, with types char, uchar, short, ushort, int, uint, float, double (or int8 ... float64)".to_owned(),
+        "" => "a header keyword, not an empty line".to_owned(),
+        other => format!(
+            "one of the header keywords format, comment, obj_info, element, property, end_header, not {other:?}"
+        ),
+    }
+}
+
 /// Checks that the vertex element has scalar `x y z`, that faces index with integers, and that
 /// the declared element counts fit in the bytes after the header.
-fn check_header(header: &Header, payload_bytes: usize, file: &str) -> Result<(), MeshIoError> {
+fn check_header(header: &Header, payload_bytes: u64, file: &Path) -> Result<(), MeshIoError> {
     let malformed = |detail: String| MeshIoError::Malformed {
         file: file.to_owned(),
         format: MeshFormat::Ply,
@@ -125,7 +230,7 @@ fn check_header(header: &Header, payload_bytes: usize, file: &str) -> Result<(),
         needed_bytes += element.count as u128 * entry_bytes as u128;
     }
     let slack = u128::from(header.encoding == Encoding::Ascii);
-    if needed_bytes > payload_bytes as u128 + slack {
+    if needed_bytes > u128::from(payload_bytes) + slack {
         return Err(MeshIoError::Truncated {
             file: file.to_owned(),
             format: MeshFormat::Ply,
@@ -165,42 +270,223 @@ fn scalar_bytes(scalar: &ScalarType) -> usize {
     }
 }
 
-/// Appends the fan triangulation of one polygon, rejecting indices that are negative or too
-/// large for `u32` (the upper bound against the vertex count is checked by `validate_mesh`).
-fn push_fan(
-    triangles: &mut Vec<[u32; 3]>,
-    corners: &[i64],
-    face: usize,
-    file: &str,
+/// Reads a binary body with ply-rs-bw, element by element in the header's order.
+fn read_binary_body(
+    input: &mut dyn BufRead,
+    header: &Header,
+    positions: &mut Vec<DVec3>,
+    faces: &mut FaceSink<'_>,
+    file: &Path,
 ) -> Result<(), MeshIoError> {
-    let malformed = |detail: String| MeshIoError::Malformed {
-        file: file.to_owned(),
-        format: MeshFormat::Ply,
-        detail: format!("face {face} {detail}"),
-    };
-    let index = |corner: i64| {
-        u32::try_from(corner)
-            .map_err(|_| malformed(format!("has the invalid vertex index {corner}")))
-    };
-    let [first, second, rest @ ..] = corners else {
-        return Err(malformed(format!(
-            "has {} corners; a face needs at least 3",
-            corners.len()
-        )));
-    };
-    if rest.is_empty() {
-        return Err(malformed(
-            "has 2 corners; a face needs at least 3".to_owned(),
-        ));
-    }
-    let first = index(*first)?;
-    let mut previous = index(*second)?;
-    for &corner in rest {
-        let next = index(corner)?;
-        triangles.push([first, previous, next]);
-        previous = next;
+    let mut reader = Reader::new(input);
+    for element in header.elements.values() {
+        let failed = |error: ParseError| {
+            if error.kind() == std::io::ErrorKind::UnexpectedEof {
+                MeshIoError::Truncated {
+                    file: file.to_owned(),
+                    format: MeshFormat::Ply,
+                    detail: format!(
+                        "the file ends inside the {} `{}` entries the header declares",
+                        element.count, element.name
+                    ),
+                }
+            } else {
+                malformed(
+                    file,
+                    format!("in the `{}` element: {}", element.name, one_line(&error)),
+                )
+            }
+        };
+        match element.name.as_str() {
+            VERTEX_ELEMENT => {
+                let vertices = Parser::<PlyVertex>::new()
+                    .read_payload_for_element(&mut reader, element, header)
+                    .map_err(failed)?;
+                positions.extend(vertices.into_iter().map(|vertex| vertex.0));
+            }
+            FACE_ELEMENT => {
+                let read = Parser::<PlyFace>::new()
+                    .read_payload_for_element(&mut reader, element, header)
+                    .map_err(failed)?;
+                faces.triangles.reserve(read.len());
+                for face in &read {
+                    faces.push(face.as_slice())?;
+                }
+            }
+            _ => {
+                Parser::<Skipped>::new()
+                    .read_payload_for_element(&mut reader, element, header)
+                    .map_err(failed)?;
+            }
+        }
     }
     Ok(())
+}
+
+/// Reads an ascii body: one entry per line (blank lines skipped), the properties' values in the
+/// header's order, separated by white space.
+fn read_ascii_body(
+    input: &mut dyn BufRead,
+    header: &Header,
+    first_line: usize,
+    positions: &mut Vec<DVec3>,
+    faces: &mut FaceSink<'_>,
+    file: &Path,
+) -> Result<(), MeshIoError> {
+    let mut lines = Lines::new(input, first_line);
+    let mut corners = Vec::new();
+    for element in header.elements.values() {
+        let name = element.name.as_str();
+        for entry in 0..element.count {
+            let (line_number, line) = loop {
+                let line = lines
+                    .next_line()
+                    .map_err(|error| error.into_mesh_io_error(file, MeshFormat::Ply))?;
+                match line {
+                    Some((_, text)) if text.trim_ascii().is_empty() => {}
+                    Some(line) => break line,
+                    None => {
+                        return Err(MeshIoError::Truncated {
+                            file: file.to_owned(),
+                            format: MeshFormat::Ply,
+                            detail: format!(
+                                "the header declares {} `{name}` entries, but the file ends after {entry}",
+                                element.count
+                            ),
+                        });
+                    }
+                }
+            };
+            let mut tokens = line
+                .split(|byte| byte.is_ascii_whitespace())
+                .filter(|token| !token.is_empty());
+            let mut vertex = PlyVertex::new();
+            corners.clear();
+            for property in element.properties.values() {
+                let mut next = |expected: &'static str| {
+                    let token = tokens.next();
+                    let found = token.map_or("the end of the line".to_owned(), |token| {
+                        format!("{:?}", String::from_utf8_lossy(token))
+                    });
+                    let error = move || {
+                        malformed(
+                            file,
+                            format!(
+                                "line {line_number}: expected {expected} for the property `{}` of {name} {entry} (counting from 0), found {found}",
+                                property.name
+                            ),
+                        )
+                    };
+                    (token.unwrap_or_default(), error)
+                };
+                match &property.data_type {
+                    PropertyType::Scalar(scalar) => {
+                        let (token, error) = next(expected_scalar(scalar));
+                        let value = parse_scalar(token, scalar).ok_or_else(error)?;
+                        if name == VERTEX_ELEMENT {
+                            vertex.set(&property.name, value);
+                        }
+                    }
+                    PropertyType::List(_, item) => {
+                        let (token, error) = next("the list's length");
+                        let length: usize = parse_token(token).ok_or_else(error)?;
+                        let is_corners = name == FACE_ELEMENT
+                            && INDEX_PROPERTIES.contains(&property.name.as_str());
+                        for _ in 0..length {
+                            let (token, error) = next(expected_scalar(item));
+                            let value = parse_scalar(token, item).ok_or_else(error)?;
+                            if is_corners {
+                                // Integer types only (check_header); exact in f64 up to 2^53.
+                                corners.push(value as i64);
+                            }
+                        }
+                    }
+                }
+            }
+            match name {
+                VERTEX_ELEMENT => positions.push(vertex.0),
+                FACE_ELEMENT => faces.push(&corners)?,
+                _ => {}
+            }
+        }
+    }
+    Ok(())
+}
+
+fn expected_scalar(scalar: &ScalarType) -> &'static str {
+    match scalar {
+        ScalarType::Float | ScalarType::Double => "a number",
+        _ => "an integer",
+    }
+}
+
+/// An ascii value of the given type: floats take `nan` and `inf` (refused later as non-finite
+/// coordinates, with the vertex named), integers must be integers.
+fn parse_scalar(token: &[u8], scalar: &ScalarType) -> Option<f64> {
+    match scalar {
+        ScalarType::Float | ScalarType::Double => parse_token(token),
+        _ => parse_token::<i64>(token).map(|integer| integer as f64),
+    }
+}
+
+fn parse_token<T: std::str::FromStr>(token: &[u8]) -> Option<T> {
+    std::str::from_utf8(token).ok()?.parse().ok()
+}
+
+/// Where faces go: fan-triangulated into the mesh, each corner checked against the vertex
+/// count the header declares (faces may come before the vertices in the file).
+struct FaceSink<'a> {
+    triangles: &'a mut Vec<[u32; 3]>,
+    /// `None` without a vertex element, which `validate_mesh` reports.
+    vertex_count: Option<usize>,
+    /// The number of the next face, counting from 0 as PLY does.
+    face: usize,
+    file: &'a Path,
+}
+
+impl FaceSink<'_> {
+    fn push(&mut self, corners: &[i64]) -> Result<(), MeshIoError> {
+        let face = self.face;
+        self.face += 1;
+        let file = self.file;
+        let face_error = |detail: String| malformed(file, format!("face {face} {detail}"));
+        let vertex_count = self.vertex_count.filter(|&count| count > 0);
+        let index = |corner: i64| {
+            let index = u32::try_from(corner)
+                .map_err(|_| face_error(format!("has the invalid vertex index {corner}")))?;
+            match vertex_count {
+                Some(vertex_count) if index as usize >= vertex_count => {
+                    Err(MeshIoError::IndexOutOfRange {
+                        file: file.to_owned(),
+                        place: Place::Face(face),
+                        index: corner,
+                        vertex_count,
+                        first_index: 0,
+                    })
+                }
+                _ => Ok(index),
+            }
+        };
+        let [first, second, rest @ ..] = corners else {
+            return Err(face_error(format!(
+                "has {} corners; a face needs at least 3",
+                corners.len()
+            )));
+        };
+        if rest.is_empty() {
+            return Err(face_error(
+                "has 2 corners; a face needs at least 3".to_owned(),
+            ));
+        }
+        let first = index(*first)?;
+        let mut previous = index(*second)?;
+        for &corner in rest {
+            let next = index(corner)?;
+            self.triangles.push([first, previous, next]);
+            previous = next;
+        }
+        Ok(())
+    }
 }
 
 /// Elements other than vertices and faces (edges, materials, ...): parsed to stay in step with
@@ -320,7 +606,7 @@ pub(super) fn write(
     out: &mut dyn Write,
     mesh: &Mesh,
     vertex_colors: Option<&[[u8; 3]]>,
-    file: &str,
+    file: &Path,
 ) -> Result<(), MeshIoError> {
     let index_type = if mesh.vertex_count() <= i32::MAX as usize {
         "int"

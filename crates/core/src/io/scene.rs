@@ -10,9 +10,15 @@ use crate::atomic_file::write_atomically;
 use crate::handles::HandleMode;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
+use super::input_file::{OpenError, open_regular_file};
+
 pub const SCENE_VERSION: u32 = 1;
+
+/// The UTF-8 byte-order mark some Windows editors (Notepad) put at the start of a text file.
+const BYTE_ORDER_MARK: &str = "\u{feff}";
 
 /// One control point: where it was placed and where it has been dragged.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,29 +46,46 @@ pub struct Scene {
 
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    #[error("cannot read scene {file}: {source}; check that the file exists and is readable")]
+    #[error(
+        "cannot read scene {}: {source}; check that the file exists and is readable",
+        file.display()
+    )]
     Read {
-        file: String,
+        file: PathBuf,
         #[source]
         source: std::io::Error,
     },
-    #[error("cannot write scene {file}: {source}; check that the folder exists and is writable")]
+    #[error("scene {} is {kind}, not a file; give the path of a scene file (.json)", file.display())]
+    NotAFile { file: PathBuf, kind: &'static str },
+    #[error(
+        "cannot write scene {}: {source}; check that the folder exists and is writable",
+        file.display()
+    )]
     Write {
-        file: String,
+        file: PathBuf,
         #[source]
         source: std::io::Error,
     },
-    #[error("scene {file}, line {line}, column {column}: {problem}; fix the JSON there")]
+    #[error(
+        "scene {}, line {line}, column {column}: {problem}; fix the JSON there",
+        file.display()
+    )]
     Syntax {
-        file: String,
+        file: PathBuf,
         line: usize,
         column: usize,
         problem: String,
     },
     #[error(
-        "scene {file}: \"version\" is {found}, but this cagefree reads version {SCENE_VERSION}; save the scene with a matching cagefree"
+        "scene {}: \"version\" is {found}, but this cagefree reads version {SCENE_VERSION}; save the scene with a matching cagefree",
+        file.display()
     )]
-    Version { file: String, found: u32 },
+    Version { file: PathBuf, found: u32 },
+    #[error(
+        "scene {}: \"mesh\" is empty; set it to the mesh file's path, relative to the scene's folder",
+        file.display()
+    )]
+    EmptyMeshPath { file: PathBuf },
 }
 
 #[derive(Serialize, Deserialize)]
@@ -85,33 +108,51 @@ struct PointFile {
 }
 
 impl Scene {
+    /// Reads a scene file. Only a regular file is read (a FIFO or device is refused), and only
+    /// up to the end of its JSON: trailing white space is fine, anything else an error there.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read {
-            file: file.clone(),
-            source,
+        let (file, _) = open_regular_file(path).map_err(|error| match error {
+            OpenError::Io(source) => SceneError::Read {
+                file: path.to_owned(),
+                source,
+            },
+            OpenError::NotAFile(kind) => SceneError::NotAFile {
+                file: path.to_owned(),
+                kind,
+            },
         })?;
-        Self::parse(&text, path)
+        let mut reader = BufReader::new(file);
+        let starts_with_mark = reader
+            .fill_buf()
+            .map_err(|source| SceneError::Read {
+                file: path.to_owned(),
+                source,
+            })?
+            .starts_with(BYTE_ORDER_MARK.as_bytes());
+        if starts_with_mark {
+            reader.consume(BYTE_ORDER_MARK.len());
+        }
+        let raw = serde_json::from_reader(reader).map_err(syntax_error(path))?;
+        Self::from_file(raw, path)
     }
 
     /// Parses scene JSON as if read from `path` (which resolves the mesh path).
     pub fn parse(text: &str, path: &Path) -> Result<Self, SceneError> {
-        let file = path.display().to_string();
-        let raw: SceneFile = serde_json::from_str(text).map_err(|error| SceneError::Syntax {
-            file: file.clone(),
-            line: error.line(),
-            column: error.column(),
-            problem: error
-                .to_string()
-                .split(" at line")
-                .next()
-                .unwrap_or_default()
-                .to_owned(),
-        })?;
+        let text = text.strip_prefix(BYTE_ORDER_MARK).unwrap_or(text);
+        let raw = serde_json::from_str(text).map_err(syntax_error(path))?;
+        Self::from_file(raw, path)
+    }
+
+    fn from_file(raw: SceneFile, path: &Path) -> Result<Self, SceneError> {
         if raw.version != SCENE_VERSION {
             return Err(SceneError::Version {
-                file,
+                file: path.to_owned(),
                 found: raw.version,
+            });
+        }
+        if raw.mesh.as_os_str().is_empty() {
+            return Err(SceneError::EmptyMeshPath {
+                file: path.to_owned(),
             });
         }
         // JSON has no NaN or infinity (serde_json rejects out-of-range numbers), so every
@@ -151,7 +192,7 @@ impl Scene {
                 .collect(),
         };
         let write_failed = |source| SceneError::Write {
-            file: path.display().to_string(),
+            file: path.to_owned(),
             source,
         };
         let json = serde_json::to_string_pretty(&raw).map_err(|e| write_failed(e.into()))?;
@@ -164,6 +205,21 @@ impl Scene {
 
     pub fn deformed_points(&self) -> Vec<DVec3> {
         self.control_points.iter().map(|p| p.deformed).collect()
+    }
+}
+
+/// Turns a serde_json error into one that names the scene and the place in it.
+fn syntax_error(path: &Path) -> impl Fn(serde_json::Error) -> SceneError + '_ {
+    move |error| SceneError::Syntax {
+        file: path.to_owned(),
+        line: error.line(),
+        column: error.column(),
+        problem: error
+            .to_string()
+            .split(" at line")
+            .next()
+            .unwrap_or_default()
+            .to_owned(),
     }
 }
 
@@ -227,5 +283,42 @@ mod tests {
             r#"{"version": 1, "mesh": "a.obj", "control_points": [{"rest": [1, 2, 1e999]}]}"#,
         );
         assert!(huge.contains("out of range"), "{huge}");
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_accepted_in_files_and_text() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("notepad.json");
+        let text = "\u{feff}{\"version\": 1, \"mesh\": \"a.obj\"}";
+        std::fs::write(&path, text).unwrap();
+        let scene = Scene::load(&path).unwrap();
+        assert_eq!(scene.mesh_path, dir.path().join("a.obj"));
+        assert_eq!(Scene::parse(text, &path).unwrap(), scene);
+    }
+
+    #[test]
+    fn an_empty_mesh_path_is_named() {
+        let error = parse_error(r#"{"version": 1, "mesh": ""}"#);
+        assert!(
+            error.contains("bad.json") && error.contains("\"mesh\" is empty"),
+            "{error}"
+        );
+    }
+
+    #[test]
+    fn data_after_the_json_is_an_error_at_its_place_and_folders_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("padded.json");
+        std::fs::write(&path, "{\"version\": 1, \"mesh\": \"a.obj\"}\n\0\0\0").unwrap();
+        let file = std::fs::OpenOptions::new().write(true).open(&path).unwrap();
+        file.set_len(1 << 40).unwrap();
+        let error = Scene::load(&path).unwrap_err();
+        assert!(
+            matches!(error, SceneError::Syntax { line: 2, .. }),
+            "{error}"
+        );
+        let error = Scene::load(dir.path()).unwrap_err();
+        assert!(matches!(error, SceneError::NotAFile { .. }), "{error}");
+        assert!(error.to_string().contains("a directory"), "{error}");
     }
 }

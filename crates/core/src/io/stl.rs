@@ -7,13 +7,16 @@
 //! Read by hand, written with stl_io. stl_io decides "ascii" by a leading `solid `, but many
 //! binary exporters start their free-text 80-byte header with `solid` too; here a file whose
 //! size matches the binary layout is binary, whatever its header says. The ascii reader takes
-//! `solid` without a name, several solids and CRLF line ends.
+//! `solid` without a name, several solids and any line ends (LF, CRLF, CR). Data after a binary
+//! STL's declared triangles is ignored.
 
 use std::collections::HashMap;
-use std::io::Write;
+use std::io::{self, BufRead, Read, Write};
+use std::path::Path;
 
 use glam::{DVec3, Vec3};
 
+use super::lines::{LineError, Lines};
 use super::{MeshFormat, MeshIoError, write_failed};
 use crate::Mesh;
 
@@ -22,43 +25,78 @@ const BINARY_PREFIX_BYTES: usize = BINARY_HEADER_BYTES + 4;
 /// Normal and three corners as `f32`, then a 2-byte attribute.
 const BINARY_TRIANGLE_BYTES: usize = 50;
 
-pub(super) fn read(bytes: &[u8], file: &str) -> Result<Mesh, MeshIoError> {
-    let declared_binary_size = declared_triangle_count(bytes)
+/// Reads binary STL's declared triangles and nothing after them; ascii STL to its end.
+pub(super) fn read(
+    input: &mut dyn BufRead,
+    input_bytes: u64,
+    file: &Path,
+) -> Result<Mesh, MeshIoError> {
+    let read_failed = |source| MeshIoError::Read {
+        file: file.to_owned(),
+        source,
+    };
+    let mut prefix = Vec::with_capacity(BINARY_PREFIX_BYTES);
+    (&mut *input)
+        .take(BINARY_PREFIX_BYTES as u64)
+        .read_to_end(&mut prefix)
+        .map_err(read_failed)?;
+    let declared_count = declared_triangle_count(&prefix);
+    let declared_binary_size = declared_count
         .map(|count| BINARY_PREFIX_BYTES as u64 + BINARY_TRIANGLE_BYTES as u64 * u64::from(count));
-    let is_ascii = bytes.starts_with(b"solid") && declared_binary_size != Some(bytes.len() as u64);
+    let is_ascii = prefix.starts_with(b"solid") && declared_binary_size != Some(input_bytes);
     let corners = if is_ascii {
-        read_ascii_corners(bytes, file)?
+        read_ascii_corners(&mut io::Cursor::new(&prefix).chain(input), file).map_err(|error| {
+            // A binary STL may start its free-text header with `solid` too.
+            let binary_size = declared_binary_size.map_or(String::new(), |size| {
+                format!(", and its {input_bytes} bytes are not the {size} bytes of the triangles its binary header would declare")
+            });
+            match error {
+                AsciiError::Line(LineError::Binary(line)) => MeshIoError::Malformed {
+                    file: file.to_owned(),
+                    format: MeshFormat::Stl,
+                    detail: format!("the file starts like ascii STL (`solid`) but line {line} holds binary data{binary_size}"),
+                },
+                AsciiError::Line(error) => error.into_mesh_io_error(file, MeshFormat::Stl),
+                AsciiError::Mesh(error) => error,
+            }
+        })?
     } else {
-        read_binary_corners(bytes, file)?
+        read_binary_corners(&prefix, input, input_bytes, file)?
     };
     Ok(weld(&corners))
 }
 
-fn declared_triangle_count(bytes: &[u8]) -> Option<u32> {
-    let count = bytes.get(BINARY_HEADER_BYTES..BINARY_PREFIX_BYTES)?;
+fn declared_triangle_count(prefix: &[u8]) -> Option<u32> {
+    let count = prefix.get(BINARY_HEADER_BYTES..BINARY_PREFIX_BYTES)?;
     Some(u32::from_le_bytes(count.try_into().ok()?))
 }
 
-fn read_binary_corners(bytes: &[u8], file: &str) -> Result<Vec<Vec3>, MeshIoError> {
+fn read_binary_corners(
+    prefix: &[u8],
+    input: &mut dyn BufRead,
+    input_bytes: u64,
+    file: &Path,
+) -> Result<Vec<Vec3>, MeshIoError> {
     let truncated = |detail: String| MeshIoError::Truncated {
         file: file.to_owned(),
         format: MeshFormat::Stl,
         detail,
     };
-    let count = declared_triangle_count(bytes).ok_or_else(|| {
+    let count = declared_triangle_count(prefix).ok_or_else(|| {
         truncated(format!(
             "{} bytes, shorter than the {BINARY_PREFIX_BYTES}-byte binary STL header",
-            bytes.len()
+            prefix.len()
         ))
     })?;
-    let triangle_bytes = &bytes[BINARY_PREFIX_BYTES..];
-    let count = count as usize;
-    if triangle_bytes.len() / BINARY_TRIANGLE_BYTES < count {
-        return Err(truncated(format!(
-            "the header declares {count} triangles ({} bytes), but only {} bytes follow it",
-            count as u64 * BINARY_TRIANGLE_BYTES as u64,
-            triangle_bytes.len()
-        )));
+    let triangle_bytes = input_bytes.saturating_sub(BINARY_PREFIX_BYTES as u64);
+    let needed_bytes = u64::from(count) * BINARY_TRIANGLE_BYTES as u64;
+    let short = || {
+        truncated(format!(
+            "the header declares {count} triangles ({needed_bytes} bytes), but only {triangle_bytes} bytes follow it"
+        ))
+    };
+    if triangle_bytes < needed_bytes {
+        return Err(short());
     }
     let f32_at = |record: &[u8], offset: usize| {
         f32::from_le_bytes([
@@ -68,36 +106,54 @@ fn read_binary_corners(bytes: &[u8], file: &str) -> Result<Vec<Vec3>, MeshIoErro
             record[offset + 3],
         ])
     };
-    Ok(triangle_bytes
-        .chunks_exact(BINARY_TRIANGLE_BYTES)
-        .take(count)
-        .flat_map(|record| {
-            // Bytes 0..12 hold the facet normal, which the mesh recomputes anyway.
-            [12, 24, 36].map(|offset| {
-                Vec3::new(
-                    f32_at(record, offset),
-                    f32_at(record, offset + 4),
-                    f32_at(record, offset + 8),
-                )
-            })
-        })
-        .collect())
+    // The count is bounded by the file's size (checked above), so this reserves no more than
+    // the file can hold.
+    let mut corners = Vec::with_capacity(3 * count as usize);
+    let mut record = [0u8; BINARY_TRIANGLE_BYTES];
+    for _ in 0..count {
+        input.read_exact(&mut record).map_err(|error| {
+            if error.kind() == io::ErrorKind::UnexpectedEof {
+                short()
+            } else {
+                MeshIoError::Read {
+                    file: file.to_owned(),
+                    source: error,
+                }
+            }
+        })?;
+        // Bytes 0..12 hold the facet normal, which the mesh recomputes anyway.
+        corners.extend([12, 24, 36].map(|offset| {
+            Vec3::new(
+                f32_at(&record, offset),
+                f32_at(&record, offset + 4),
+                f32_at(&record, offset + 8),
+            )
+        }));
+    }
+    Ok(corners)
+}
+
+enum AsciiError {
+    Line(LineError),
+    Mesh(MeshIoError),
 }
 
 /// Collects the `vertex x y z` corners of every `outer loop ... endloop`, checking that each
 /// loop has three and that the file ends with `endsolid`. Line based: only a line's first token
 /// is a keyword, so solid names never are.
-fn read_ascii_corners(bytes: &[u8], file: &str) -> Result<Vec<Vec3>, MeshIoError> {
-    let malformed = |line_number: usize, detail: String| MeshIoError::Malformed {
-        file: file.to_owned(),
-        format: MeshFormat::Stl,
-        detail: format!("line {line_number}: {detail}"),
+fn read_ascii_corners(input: &mut dyn BufRead, file: &Path) -> Result<Vec<Vec3>, AsciiError> {
+    let malformed = |line_number: usize, detail: String| {
+        AsciiError::Mesh(MeshIoError::Malformed {
+            file: file.to_owned(),
+            format: MeshFormat::Stl,
+            detail: format!("line {line_number}: {detail}"),
+        })
     };
     let mut corners = Vec::new();
     let mut loop_corners = 0;
     let mut ended = false;
-    for (line_index, line) in bytes.split(|&byte| byte == b'\n').enumerate() {
-        let line_number = line_index + 1;
+    let mut lines = Lines::new(input, 1);
+    while let Some((line_number, line)) = lines.next_line().map_err(AsciiError::Line)? {
         let mut tokens = line
             .split(|byte| byte.is_ascii_whitespace())
             .filter(|token| !token.is_empty());
@@ -134,14 +190,14 @@ fn read_ascii_corners(bytes: &[u8], file: &str) -> Result<Vec<Vec3>, MeshIoError
         }
     }
     if !ended || !corners.len().is_multiple_of(3) {
-        return Err(MeshIoError::Truncated {
+        return Err(AsciiError::Mesh(MeshIoError::Truncated {
             file: file.to_owned(),
             format: MeshFormat::Stl,
             detail: format!(
                 "the ascii STL stops after {} corners without `endsolid`",
                 corners.len()
             ),
-        });
+        }));
     }
     Ok(corners)
 }
@@ -170,7 +226,7 @@ fn weld(corners: &[Vec3]) -> Mesh {
 }
 
 /// Writes binary STL with facet normals from the corners' cross product (`f32`, as STL stores).
-pub(super) fn write(mut out: &mut dyn Write, mesh: &Mesh, file: &str) -> Result<(), MeshIoError> {
+pub(super) fn write(mut out: &mut dyn Write, mesh: &Mesh, file: &Path) -> Result<(), MeshIoError> {
     if u32::try_from(mesh.triangles.len()).is_err() {
         return Err(MeshIoError::TooLargeToWrite {
             file: file.to_owned(),
