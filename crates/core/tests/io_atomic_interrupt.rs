@@ -1,7 +1,7 @@
 //! An atomic write that a stop signal interrupts keeps the old file and leaves no temporary.
 //! Alone in its test binary: `remove_unfinished` stops every write in the process.
 
-use std::io::{self, Write as _};
+use std::io;
 
 use cagefree_core::atomic_file::{remove_unfinished, write_atomically};
 

@@ -193,3 +193,355 @@ fn bad_input_gives_one_line_naming_the_file_and_the_problem() {
         "{line}"
     );
 }
+
+/// Runs `cagefree <command> --scene <scene> --out <out>`.
+fn write_command(command: &str, scene: &Path, out: &Path) -> Output {
+    cagefree(&[
+        command,
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
+/// The teapot copied into `dir`, with a scene beside it that names the copy.
+fn scene_with_local_mesh(dir: &Path) -> (PathBuf, PathBuf) {
+    let mesh = dir.join("teapot.obj");
+    std::fs::copy(teapot_path(), &mesh).unwrap();
+    let scene = write_scene(dir, "paper");
+    let text = std::fs::read_to_string(&scene).unwrap().replace(
+        &format!("{:?}", teapot_path().display().to_string()),
+        "\"teapot.obj\"",
+    );
+    std::fs::write(&scene, text).unwrap();
+    (scene, mesh)
+}
+
+#[test]
+fn coords_writes_only_npy() {
+    let dir = tempfile::tempdir().unwrap();
+    let (scene, mesh) = scene_with_local_mesh(dir.path());
+    let scene_before = std::fs::read(&scene).unwrap();
+    let mesh_before = std::fs::read(&mesh).unwrap();
+    for out in [&scene, &mesh, &dir.path().join("alpha.txt")] {
+        let output = write_command("coords", &scene, out);
+        assert!(!output.status.success(), "{output:?}");
+        let line = stderr_line(&output);
+        assert!(line.contains("only as .npy"), "{line}");
+    }
+    assert_eq!(std::fs::read(&scene).unwrap(), scene_before);
+    assert_eq!(std::fs::read(&mesh).unwrap(), mesh_before);
+    let output = write_command("coords", &scene, &dir.path().join("ALPHA.NPY"));
+    assert!(output.status.success(), "{output:?}");
+}
+
+/// The same file under another name (hard link, symbolic link, `..` in the path) is refused as
+/// an output before any work, and the input is left as it was.
+#[cfg(unix)]
+#[test]
+fn writing_commands_refuse_their_inputs_under_any_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let (scene, mesh) = scene_with_local_mesh(dir.path());
+    let scene_before = std::fs::read(&scene).unwrap();
+    let mesh_before = std::fs::read(&mesh).unwrap();
+    let hard_link_to_scene = dir.path().join("scene-alias.npy");
+    std::fs::hard_link(&scene, &hard_link_to_scene).unwrap();
+    let symlink_to_mesh = dir.path().join("link.obj");
+    std::os::unix::fs::symlink(&mesh, &symlink_to_mesh).unwrap();
+    std::fs::create_dir(dir.path().join("sub")).unwrap();
+    let dotted_mesh = dir.path().join("sub/../teapot.obj");
+    let cases: [(&str, &Path, &str); 4] = [
+        ("coords", &hard_link_to_scene, "the scene"),
+        ("deform", &mesh, "the scene's mesh"),
+        ("deform", &symlink_to_mesh, "the scene's mesh"),
+        ("deform", &dotted_mesh, "the scene's mesh"),
+    ];
+    for (command, out, role) in cases {
+        let output = write_command(command, &scene, out);
+        assert!(!output.status.success(), "{command} {out:?}: {output:?}");
+        let line = stderr_line(&output);
+        assert!(
+            line.contains(role) && line.contains("choose another --out"),
+            "{line}"
+        );
+    }
+    assert_eq!(std::fs::read(&scene).unwrap(), scene_before);
+    assert_eq!(std::fs::read(&mesh).unwrap(), mesh_before);
+    assert!(
+        std::fs::symlink_metadata(&symlink_to_mesh)
+            .unwrap()
+            .is_symlink()
+    );
+}
+
+/// A glTF's buffer and image files are inputs too.
+#[test]
+fn writing_commands_refuse_the_files_of_a_gltf_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    // One triangle inside the scene's hull, its buffer in a file named like a mesh.
+    let corners: [[f32; 3]; 3] = [[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0]];
+    let mut buffer: Vec<u8> = corners
+        .iter()
+        .flatten()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    buffer.extend([0u32, 1, 2].iter().flat_map(|i| i.to_le_bytes()));
+    std::fs::write(dir.path().join("buffer.ply"), &buffer).unwrap();
+    std::fs::write(dir.path().join("wood.png"), b"not read").unwrap();
+    let gltf = serde_json::json!({
+        "asset": {"version": "2.0"},
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
+            {"bufferView": 1, "componentType": 5125, "count": 3, "type": "SCALAR"}
+        ],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": 36},
+            {"buffer": 0, "byteOffset": 36, "byteLength": 12}
+        ],
+        "buffers": [{"byteLength": 48, "uri": "buffer.ply"}],
+        "images": [{"uri": "wood.png"}]
+    });
+    std::fs::write(dir.path().join("triangle.gltf"), gltf.to_string()).unwrap();
+    let scene = write_scene(dir.path(), "paper");
+    let text = std::fs::read_to_string(&scene).unwrap().replace(
+        &format!("{:?}", teapot_path().display().to_string()),
+        "\"triangle.gltf\"",
+    );
+    std::fs::write(&scene, text).unwrap();
+
+    for (command, name) in [("deform", "buffer.ply"), ("render", "wood.png")] {
+        let out = dir.path().join(name);
+        let before = std::fs::read(&out).unwrap();
+        let output = write_command(command, &scene, &out);
+        assert!(!output.status.success(), "{output:?}");
+        let line = stderr_line(&output);
+        assert!(line.contains("a file of the scene's mesh"), "{line}");
+        assert_eq!(std::fs::read(&out).unwrap(), before);
+    }
+    let output = write_command("deform", &scene, &dir.path().join("deformed.ply"));
+    assert!(output.status.success(), "{output:?}");
+}
+
+#[test]
+fn deform_writes_every_format_it_lists_and_lists_every_format_it_writes() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "paper");
+    let output = write_command("deform", &scene, &dir.path().join("out.xyz"));
+    let line = stderr_line(&output);
+    let listed = line
+        .split("use one of ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("{line}"));
+    let extensions: Vec<&str> = listed
+        .split([',', ' '])
+        .filter(|word| word.starts_with('.'))
+        .collect();
+    assert_eq!(
+        extensions,
+        [".obj", ".ply", ".gltf", ".glb", ".stl", ".off"]
+    );
+    for extension in extensions {
+        let out = dir.path().join(format!("deformed{extension}"));
+        let output = write_command("deform", &scene, &out);
+        assert!(output.status.success(), "{extension}: {output:?}");
+        assert_eq!(
+            cagefree_core::io::read_mesh(&out).unwrap().triangles.len(),
+            992
+        );
+    }
+}
+
+#[test]
+fn deform_refuses_a_pose_beyond_f32_where_the_format_stores_f32() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "paper");
+    let text = std::fs::read_to_string(&scene)
+        .unwrap()
+        .replace("\"deformed\": [0, 5, 0]", "\"deformed\": [0, 1e100, 0]");
+    std::fs::write(&scene, text).unwrap();
+    for extension in ["glb", "gltf", "stl"] {
+        let out = dir.path().join(format!("huge.{extension}"));
+        std::fs::write(&out, "old").unwrap();
+        let output = write_command("deform", &scene, &out);
+        assert!(!output.status.success(), "{output:?}");
+        let line = stderr_line(&output);
+        assert!(
+            line.contains("vertex") && line.contains("outside the range of the 32-bit floats"),
+            "{line}"
+        );
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "old");
+    }
+    let output = write_command("deform", &scene, &dir.path().join("huge.ply"));
+    assert!(output.status.success(), "{output:?}");
+}
+
+#[test]
+fn render_writes_jpeg_for_jpg_and_refuses_other_extensions() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "paper");
+    let out = dir.path().join("shot.jpg");
+    let output = cagefree(&[
+        "render",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--size",
+        "64x48",
+    ]);
+    assert!(output.status.success(), "{output:?}");
+    let bytes = std::fs::read(&out).unwrap();
+    assert_eq!(
+        &bytes[..3],
+        [0xFF, 0xD8, 0xFF],
+        "JPEG's start-of-image marker"
+    );
+    let decoded = image::load_from_memory(&bytes).unwrap();
+    assert_eq!((decoded.width(), decoded.height()), (64, 48));
+
+    let output = write_command("render", &scene, &dir.path().join("shot.bmp"));
+    let line = stderr_line(&output);
+    assert!(line.contains(".png or .jpg or .jpeg"), "{line}");
+}
+
+#[test]
+fn scenes_with_a_byte_order_mark_read_and_an_empty_mesh_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "paper");
+    let text = std::fs::read_to_string(&scene).unwrap();
+    std::fs::write(&scene, format!("\u{feff}{text}")).unwrap();
+    let output = cagefree(&["info", "--scene", scene.to_str().unwrap()]);
+    assert!(output.status.success(), "{output:?}");
+
+    std::fs::write(&scene, r#"{"version": 1, "mesh": ""}"#).unwrap();
+    let output = cagefree(&["info", "--scene", scene.to_str().unwrap()]);
+    let line = stderr_line(&output);
+    assert!(line.contains("\"mesh\" is empty"), "{line}");
+}
+
+/// A scene on a generated grid mesh big enough that writing its coordinates takes a while.
+#[cfg(unix)]
+fn large_scene(dir: &Path, side: u32) -> PathBuf {
+    let vertex =
+        |i: u32, j: u32| glam::DVec3::new(f64::from(i), f64::from(j), 0.3 * f64::from((i + j) % 7));
+    let mesh = cagefree_core::Mesh {
+        positions: (0..side)
+            .flat_map(|j| (0..side).map(move |i| vertex(i, j)))
+            .collect(),
+        triangles: (0..side - 1)
+            .flat_map(|j| {
+                (0..side - 1).flat_map(move |i| {
+                    let corner = j * side + i;
+                    [
+                        [corner, corner + 1, corner + side],
+                        [corner + 1, corner + side + 1, corner + side],
+                    ]
+                })
+            })
+            .collect(),
+    };
+    let mesh_path = dir.join("grid.ply");
+    cagefree_core::io::write_mesh(&mesh_path, &mesh, None).unwrap();
+    let (low, high) = (-1.0, f64::from(side));
+    let mut points: Vec<String> = (0..8)
+        .map(|k| {
+            let pick = |bit: u32| if k >> bit & 1 == 1 { high } else { low };
+            format!(
+                "{{\"rest\": [{}, {}, {}]}}",
+                pick(0),
+                pick(1),
+                3.0 * pick(2) / high
+            )
+        })
+        .collect();
+    let mut rng = fastrand::Rng::with_seed(16);
+    points.extend((0..24).map(|_| {
+        let mut inside = |scale: f64| rng.f64() * scale * 0.8 + scale * 0.1;
+        format!(
+            "{{\"rest\": [{}, {}, {}]}}",
+            inside(high),
+            inside(high),
+            inside(3.0)
+        )
+    }));
+    let scene = dir.join("large.json");
+    let json = format!(
+        r#"{{"version": 1, "mesh": "grid.ply", "control_points": [{}]}}"#,
+        points.join(", ")
+    );
+    std::fs::write(&scene, json).unwrap();
+    scene
+}
+
+/// Ctrl+C (SIGINT) or SIGTERM while `coords` writes: the old output stays, and no hidden
+/// temporary is left beside it. The signal is sent once the temporary is seen in the output
+/// folder, i.e. during the write; a run that finished first is retried on a larger scene.
+#[cfg(unix)]
+#[test]
+fn a_stop_signal_during_the_write_leaves_the_old_file_and_no_temporary() {
+    use std::os::unix::process::ExitStatusExt as _;
+    let dir = tempfile::tempdir().unwrap();
+    let out_folder = dir.path().join("out");
+    std::fs::create_dir(&out_folder).unwrap();
+    let out = out_folder.join("alpha.npy");
+    for (signal, name) in [(2, "INT"), (15, "TERM")] {
+        let mut caught = false;
+        for side in [400, 700, 1000] {
+            let scene = large_scene(dir.path(), side);
+            std::fs::write(&out, "old coordinates").unwrap();
+            let mut child = Command::new(env!("CARGO_BIN_EXE_cagefree"))
+                .args([
+                    "coords",
+                    "--scene",
+                    scene.to_str().unwrap(),
+                    "--out",
+                    out.to_str().unwrap(),
+                ])
+                .spawn()
+                .unwrap();
+            let temporary_seen = loop {
+                let names: Vec<String> = std::fs::read_dir(&out_folder)
+                    .unwrap()
+                    .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+                    .collect();
+                if names.iter().any(|name| name.starts_with(".alpha.npy.")) {
+                    break true;
+                }
+                if child.try_wait().unwrap().is_some() {
+                    break false;
+                }
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            };
+            if !temporary_seen {
+                continue;
+            }
+            let kill = Command::new("kill")
+                .args([format!("-{name}"), child.id().to_string()])
+                .status()
+                .unwrap();
+            assert!(kill.success());
+            let status = child.wait().unwrap();
+            if status.success() {
+                // The write finished between the look and the signal.
+                continue;
+            }
+            assert_eq!(status.signal(), Some(signal), "{status:?}");
+            let names: Vec<String> = std::fs::read_dir(&out_folder)
+                .unwrap()
+                .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            assert_eq!(names, ["alpha.npy"], "SIG{name} left files behind");
+            assert_eq!(std::fs::read_to_string(&out).unwrap(), "old coordinates");
+            caught = true;
+            break;
+        }
+        assert!(
+            caught,
+            "no run of coords was still writing when SIG{name} was sent"
+        );
+    }
+}

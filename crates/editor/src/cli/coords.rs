@@ -1,6 +1,7 @@
 //! `cagefree coords`: the N x M matrix of coordinates at rest, as a `.npy` file.
 
 use super::loaded_scene::LoadedScene;
+use super::output_file::require_extension;
 use anyhow::Context as _;
 use npyz::WriterBuilder as _;
 use std::path::PathBuf;
@@ -17,7 +18,8 @@ pub struct CoordsArgs {
 }
 
 pub fn run(args: &CoordsArgs) -> anyhow::Result<()> {
-    let loaded = LoadedScene::open(&args.scene)?;
+    require_extension(&args.out, &["npy"], "the coordinate matrix")?;
+    let loaded = LoadedScene::open_to_write(&args.scene, &args.out)?;
     let coordinates = loaded.deformer.coordinates();
     let shape = [
         coordinates.vertex_count() as u64,

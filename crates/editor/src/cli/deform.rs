@@ -1,7 +1,7 @@
-//! `cagefree deform`: the mesh in the scene's deformed pose, written as OBJ, PLY, GLB or STL.
+//! `cagefree deform`: the mesh in the scene's deformed pose, in any format cagefree reads.
 
 use super::loaded_scene::LoadedScene;
-use cagefree_core::io::write_mesh;
+use cagefree_core::io::{MeshFormat, write_mesh};
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -9,13 +9,14 @@ pub struct DeformArgs {
     /// Scene file (JSON).
     #[arg(long)]
     pub scene: PathBuf,
-    /// Output mesh: .obj, .ply, .glb or .stl.
+    /// Output mesh, in any of the formats cagefree reads; the extension picks the format.
     #[arg(long)]
     pub out: PathBuf,
 }
 
 pub fn run(args: &DeformArgs) -> anyhow::Result<()> {
-    let loaded = LoadedScene::open(&args.scene)?;
+    MeshFormat::from_path(&args.out)?;
+    let loaded = LoadedScene::open_to_write(&args.scene, &args.out)?;
     write_mesh(&args.out, &loaded.deformed_mesh()?, None)?;
     Ok(())
 }

@@ -1,8 +1,9 @@
 //! A scene file with its mesh read and its coordinates computed: what `coords`, `deform`,
 //! `info` and `render` all start from.
 
+use super::output_file::refuse_input;
 use anyhow::Context as _;
-use cagefree_core::io::read_mesh;
+use cagefree_core::io::read_mesh_and_inputs;
 use cagefree_core::io::scene::Scene;
 use cagefree_core::{Deformer, Mesh};
 use std::path::Path;
@@ -16,8 +17,17 @@ pub struct LoadedScene {
 
 impl LoadedScene {
     pub fn open(scene_path: &Path) -> anyhow::Result<Self> {
-        let scene = Scene::load(scene_path)?;
-        let mesh = read_mesh(&scene.mesh_path)?;
+        Self::open_for(scene_path, None)
+    }
+
+    /// Opens the scene for a command that writes `output`, refusing before the coordinates are
+    /// computed when `output` is one of the files read.
+    pub fn open_to_write(scene_path: &Path, output: &Path) -> anyhow::Result<Self> {
+        Self::open_for(scene_path, Some(output))
+    }
+
+    fn open_for(scene_path: &Path, output: Option<&Path>) -> anyhow::Result<Self> {
+        let (scene, mesh) = read_scene_and_mesh(scene_path, output)?;
         let deformer = Deformer::new(&mesh.positions, &scene.rest_points())
             .with_context(|| format!("scene {}: control_points", scene_path.display()))?;
         Ok(Self {
@@ -37,4 +47,25 @@ impl LoadedScene {
             triangles: self.mesh.triangles.clone(),
         })
     }
+}
+
+/// Reads the scene and its mesh. With an `output`, refuses it when it is the scene, the mesh or
+/// one of the mesh's files (glTF buffers and images): the scene is checked before it is read,
+/// the mesh files as soon as the mesh names them.
+pub fn read_scene_and_mesh(
+    scene_path: &Path,
+    output: Option<&Path>,
+) -> anyhow::Result<(Scene, Mesh)> {
+    let refuse = |input: &Path, role: &str| match output {
+        Some(output) => refuse_input(output, input, role),
+        None => Ok(()),
+    };
+    refuse(scene_path, "the scene")?;
+    let scene = Scene::load(scene_path)?;
+    refuse(&scene.mesh_path, "the scene's mesh")?;
+    let (mesh, inputs) = read_mesh_and_inputs(&scene.mesh_path)?;
+    for input in &inputs {
+        refuse(input, "a file of the scene's mesh")?;
+    }
+    Ok((scene, mesh))
 }

@@ -5,7 +5,9 @@ pub mod coords;
 pub mod deform;
 pub mod info;
 pub mod loaded_scene;
+pub mod output_file;
 pub mod render;
+pub mod stop_signals;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -25,13 +27,13 @@ pub struct Cli {
 pub enum Command {
     /// Write the coordinates at rest as an N x M float64 .npy matrix.
     Coords(coords::CoordsArgs),
-    /// Write the deformed mesh (OBJ, PLY, GLB or STL).
+    /// Write the deformed mesh, in any of the formats cagefree reads.
     Deform(deform::DeformArgs),
     /// Print the hull points, interior points, convexes and vertices outside the hull.
     Info(info::InfoArgs),
     /// Reproduce Table 1 of the paper and the editor's per-frame costs.
     Bench(bench::BenchArgs),
-    /// Render the deformed scene to a PNG with no window (works with DISPLAY unset).
+    /// Render the deformed scene to a PNG or JPEG with no window (works with DISPLAY unset).
     Render(render::RenderArgs),
 }
 
@@ -49,10 +51,11 @@ pub fn run_command(command: &Command) -> anyhow::Result<Option<String>> {
 /// Entry point of the binary: errors become one line on standard error and exit code 1.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match &cli.command {
-        Some(command) => run_command(command),
-        None => crate::app::run(cli.file.clone()).map(|()| None),
-    };
+    let result =
+        stop_signals::remove_unfinished_writes_on_stop().and_then(|()| match &cli.command {
+            Some(command) => run_command(command),
+            None => crate::app::run(cli.file.clone()).map(|()| None),
+        });
     match result {
         Ok(output) => {
             if let Some(text) = output {

@@ -1,11 +1,14 @@
-//! `cagefree render`: a scene's deformed pose as a PNG, without a window or display.
+//! `cagefree render`: a scene's deformed pose as a PNG or JPEG, without a window or display.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 use cagefree_core::Deformer;
-use cagefree_core::io::read_mesh;
-use cagefree_core::io::scene::Scene;
+use cagefree_core::atomic_file::write_atomically;
+use image::ImageEncoder as _;
+
+use super::loaded_scene::read_scene_and_mesh;
+use super::output_file::require_extension;
 
 use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions};
 
@@ -14,7 +17,7 @@ pub struct RenderArgs {
     /// The scene file (JSON) to render in its deformed pose.
     #[arg(long, value_name = "S.json")]
     pub scene: PathBuf,
-    /// Where to write the image (PNG).
+    /// Where to write the image: .png, or .jpg / .jpeg for JPEG.
     #[arg(long, value_name = "shot.png")]
     pub out: PathBuf,
     /// Image size in pixels.
@@ -47,10 +50,8 @@ pub struct CameraPlacement {
 }
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
-    let scene = Scene::load(&args.scene)
-        .with_context(|| format!("cannot load the scene {}", args.scene.display()))?;
-    let mesh = read_mesh(&scene.mesh_path)
-        .with_context(|| format!("cannot read the scene's mesh {}", scene.mesh_path.display()))?;
+    let format = image_format(&args.out)?;
+    let (scene, mesh) = read_scene_and_mesh(&args.scene, Some(&args.out))?;
     let deformer = Deformer::new(&mesh.positions, &scene.rest_points())
         .context("the scene's control points cannot carry a deformation")?;
     let mut posed =
@@ -78,10 +79,48 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         ..RenderOptions::new(args.size, camera)
     };
     let image = HeadlessRenderer::new(AdapterChoice::Fastest)?.render(&geometry, &options)?;
-    image
-        .save_with_format(&args.out, image::ImageFormat::Png)
+    write_image(&image, format, &args.out)
         .with_context(|| format!("cannot write {}", args.out.display()))?;
     Ok(())
+}
+
+/// The image format `--out` names by its extension: PNG or JPEG.
+fn image_format(out: &Path) -> anyhow::Result<image::ImageFormat> {
+    const EXTENSIONS: [&str; 3] = ["png", "jpg", "jpeg"];
+    require_extension(out, &EXTENSIONS, "the image")?;
+    Ok(image::ImageFormat::from_path(out)?)
+}
+
+/// JPEG quality: high enough that the mesh's edges and the legend's text stay clean.
+const JPEG_QUALITY: u8 = 92;
+
+/// Encodes the image in `format` and writes it atomically (an interrupted render keeps the old
+/// image). JPEG has no alpha, so the image is flattened to RGB, as the background is opaque.
+fn write_image(
+    image: &image::RgbaImage,
+    format: image::ImageFormat,
+    out: &Path,
+) -> anyhow::Result<()> {
+    let (width, height) = image.dimensions();
+    write_atomically(out, |file| -> anyhow::Result<()> {
+        if format == image::ImageFormat::Jpeg {
+            let rgb = image::DynamicImage::ImageRgba8(image.clone()).into_rgb8();
+            image::codecs::jpeg::JpegEncoder::new_with_quality(file, JPEG_QUALITY).write_image(
+                &rgb,
+                width,
+                height,
+                image::ExtendedColorType::Rgb8,
+            )?;
+        } else {
+            image::codecs::png::PngEncoder::new(file).write_image(
+                image,
+                width,
+                height,
+                image::ExtendedColorType::Rgba8,
+            )?;
+        }
+        Ok(())
+    })
 }
 
 fn parse_size(text: &str) -> Result<[u32; 2], String> {
