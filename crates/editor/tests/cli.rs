@@ -199,22 +199,24 @@ fn write_command(command: &str, scene: &Path, out: &Path) -> Output {
     cagefree(&[
         command,
         "--scene",
-        scene.to_str().unwrap(),
+        scene.to_str().expect("a UTF-8 path"),
         "--out",
-        out.to_str().unwrap(),
+        out.to_str().expect("a UTF-8 path"),
     ])
 }
 
 /// The teapot copied into `dir`, with a scene beside it that names the copy.
 fn scene_with_local_mesh(dir: &Path) -> (PathBuf, PathBuf) {
     let mesh = dir.join("teapot.obj");
-    std::fs::copy(teapot_path(), &mesh).unwrap();
+    std::fs::copy(teapot_path(), &mesh).expect("the temporary folder is writable");
     let scene = write_scene(dir, "paper");
-    let text = std::fs::read_to_string(&scene).unwrap().replace(
-        &format!("{:?}", teapot_path().display().to_string()),
-        "\"teapot.obj\"",
-    );
-    std::fs::write(&scene, text).unwrap();
+    let text = std::fs::read_to_string(&scene)
+        .expect("the scene was just written")
+        .replace(
+            &format!("{:?}", teapot_path().display().to_string()),
+            "\"teapot.obj\"",
+        );
+    std::fs::write(&scene, text).expect("the temporary folder is writable");
     (scene, mesh)
 }
 
@@ -445,7 +447,7 @@ fn large_scene(dir: &Path, side: u32) -> PathBuf {
             .collect(),
     };
     let mesh_path = dir.join("grid.ply");
-    cagefree_core::io::write_mesh(&mesh_path, &mesh, None).unwrap();
+    cagefree_core::io::write_mesh(&mesh_path, &mesh, None).expect("the grid is a valid mesh");
     let (low, high) = (-1.0, f64::from(side));
     let mut points: Vec<String> = (0..8)
         .map(|k| {
@@ -473,7 +475,7 @@ fn large_scene(dir: &Path, side: u32) -> PathBuf {
         r#"{{"version": 1, "mesh": "grid.ply", "control_points": [{}]}}"#,
         points.join(", ")
     );
-    std::fs::write(&scene, json).unwrap();
+    std::fs::write(&scene, json).expect("the temporary folder is writable");
     scene
 }
 

@@ -243,6 +243,9 @@ fn check_glb_header(
     Ok(length as usize)
 }
 
+/// The bytes of each buffer, in the document's order.
+type BufferBytes<'g> = Vec<Cow<'g, [u8]>>;
+
 /// The bytes of every buffer (the GLB binary chunk, a base64 data URI, or when reading from a
 /// folder a file in it), and the buffer files read.
 fn load_buffers<'g>(
@@ -250,7 +253,7 @@ fn load_buffers<'g>(
     format: MeshFormat,
     file: &Path,
     folder: Option<&Path>,
-) -> Result<(Vec<Cow<'g, [u8]>>, Vec<PathBuf>), MeshIoError> {
+) -> Result<(BufferBytes<'g>, Vec<PathBuf>), MeshIoError> {
     let malformed = |detail: String| MeshIoError::Malformed {
         file: file.to_owned(),
         format,

@@ -14,6 +14,9 @@ use super::lines::Lines;
 use super::{MeshFormat, MeshIoError, Place, write_failed};
 use crate::Mesh;
 
+/// A line's number and its tokens.
+type NumberedTokens = (usize, Vec<Vec<u8>>);
+
 /// Reads the vertices and faces the header counts, and nothing after them: whatever follows
 /// the last face (a trailing comment, padding) is ignored.
 pub(super) fn read(
@@ -33,7 +36,7 @@ pub(super) fn read(
     };
     let mut lines = Lines::new(input, 1);
     // The next line that holds something other than a comment, as its number and tokens.
-    let mut next = || -> Result<Option<(usize, Vec<Vec<u8>>)>, MeshIoError> {
+    let mut next = || -> Result<Option<NumberedTokens>, MeshIoError> {
         while let Some((number, line)) = lines
             .next_line()
             .map_err(|error| error.into_mesh_io_error(file, MeshFormat::Off))?
