@@ -10,14 +10,21 @@ fn read_error(bytes: &[u8], format: MeshFormat) -> MeshIoError {
     error
 }
 
-fn dragon() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/models/dragon.ply")
+/// The Stanford bunny of tests/data (binary PLY, a 263-byte header).
+fn bunny() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/bunny.ply")
 }
 
 #[test]
 fn truncated_binary_ply() {
-    let bytes = std::fs::read(dragon()).unwrap();
-    for length in [bytes.len() - 1, bytes.len() / 2, 300] {
+    let bytes = std::fs::read(bunny()).unwrap();
+    let header_end = bytes
+        .windows(11)
+        .position(|w| w == b"end_header\n")
+        .unwrap()
+        + 11;
+    // The last face, the faces, and the vertices cut short.
+    for length in [bytes.len() - 1, bytes.len() / 2, header_end + 37] {
         let error = read_error(&bytes[..length], MeshFormat::Ply);
         assert!(matches!(error, MeshIoError::Truncated { .. }), "{error}");
         assert!(error.to_string().contains("complete copy"), "{error}");

@@ -1,108 +1,172 @@
-//! The real meshes of /work/shared/models (see its README for the counts) and the embedded
-//! teapot read with the counts their sources give.
+//! Real meshes read with the counts their sources give: the embedded teapot (OBJ) and the
+//! Stanford bunny of tests/data (binary PLY, see its README), and a generated mesh of the largest
+//! benchmark mesh's size written as binary PLY. The suite reads nothing outside the repository.
 
 use std::path::{Path, PathBuf};
 
+use cagefree_core::Mesh;
 use cagefree_core::io::{MeshFormat, read_mesh, read_mesh_bytes};
+
+#[path = "../../../tests/common/large_mesh.rs"]
+mod large_mesh;
 
 fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-fn model(name: &str) -> PathBuf {
-    repo_root().join("../shared/models").join(name)
+fn teapot_path() -> PathBuf {
+    repo_root().join("assets/teapot.obj")
 }
 
-fn assert_counts(name: &str, vertices: usize, triangles: usize) {
-    let mesh = read_mesh(&model(name)).unwrap_or_else(|error| panic!("{error}"));
+fn bunny_path() -> PathBuf {
+    repo_root().join("tests/data/bunny.ply")
+}
+
+fn assert_counts(path: &Path, vertices: usize, triangles: usize) {
+    let mesh = read_mesh(path).unwrap_or_else(|error| panic!("{error}"));
     assert_eq!(
         (mesh.vertex_count(), mesh.triangles.len()),
         (vertices, triangles),
-        "{name}"
+        "{}",
+        path.display()
     );
 }
 
 #[test]
 fn teapot_obj() {
-    assert_counts("teapot.obj", 529, 992);
+    assert_counts(&teapot_path(), 529, 992);
 }
 
+/// The counts tests/data/README.md gives.
 #[test]
-fn bunny_obj() {
-    assert_counts("bunny.obj", 34_835, 69_666);
-}
-
-#[test]
-fn armadillo_obj() {
-    assert_counts("armadillo.obj", 26_002, 52_000);
-}
-
-#[test]
-fn dragon_binary_ply() {
-    assert_counts("dragon.ply", 437_645, 871_414);
-}
-
-#[test]
-fn bunny_sub2_binary_ply() {
-    assert_counts("bunny-sub2.ply", 557_330, 1_114_656);
+fn bunny_binary_ply() {
+    assert_counts(&bunny_path(), 3_485, 6_966);
 }
 
 #[test]
 fn embedded_teapot_reads_from_bytes() {
-    let bytes = std::fs::read(repo_root().join("assets/teapot.obj")).unwrap();
+    let bytes = std::fs::read(teapot_path()).unwrap();
     let mesh = read_mesh_bytes(&bytes, MeshFormat::Obj, "teapot.obj").unwrap();
     assert_eq!((mesh.vertex_count(), mesh.triangles.len()), (529, 992));
 }
 
-/// Row `i` is vertex `i` of the file: the first and last `v` lines of bunny.obj.
+/// Row `i` is vertex `i` of the file: every `v` line of the teapot, in order.
 #[test]
 fn obj_vertices_keep_file_order() {
-    let path = model("bunny.obj");
+    let path = teapot_path();
     let text = std::fs::read_to_string(&path).unwrap();
-    let vertex_lines: Vec<&str> = text.lines().filter(|l| l.starts_with("v ")).collect();
+    let from_lines: Vec<[f64; 3]> = text
+        .lines()
+        .filter_map(|line| line.strip_prefix("v "))
+        .map(|numbers| {
+            let numbers: Vec<f64> = numbers
+                .split_whitespace()
+                .map(|t| t.parse().unwrap())
+                .collect();
+            [numbers[0], numbers[1], numbers[2]]
+        })
+        .collect();
     let mesh = read_mesh(&path).unwrap();
-    assert_eq!(mesh.vertex_count(), vertex_lines.len());
-    for (line, position) in [
-        (vertex_lines[0], mesh.positions[0]),
-        (
-            vertex_lines[vertex_lines.len() - 1],
-            mesh.positions[mesh.vertex_count() - 1],
-        ),
-    ] {
-        let numbers: Vec<f64> = line[2..]
-            .split_whitespace()
-            .map(|t| t.parse().unwrap())
-            .collect();
-        assert_eq!(position.to_array().to_vec(), numbers[..3]);
-    }
+    let read: Vec<[f64; 3]> = mesh.positions.iter().map(|p| p.to_array()).collect();
+    assert_eq!(read, from_lines);
 }
 
-/// The dragon's first vertex and first face, decoded here independently of the reader.
-#[test]
-fn binary_ply_first_vertex_and_face_match_the_bytes() {
-    let bytes = std::fs::read(model("dragon.ply")).unwrap();
+/// The mesh of a little-endian binary PLY with `float x, y, z` and `uchar int` faces, decoded
+/// here independently of the reader.
+fn decode_float_int_ply(bytes: &[u8]) -> Mesh {
     let header_end = bytes
         .windows(11)
         .position(|w| w == b"end_header\n")
-        .unwrap()
+        .expect("a PLY header ends with end_header")
         + 11;
-    let f32_at = |offset: usize| {
-        f64::from(f32::from_le_bytes(
-            bytes[offset..offset + 4].try_into().unwrap(),
-        ))
+    let header = String::from_utf8_lossy(&bytes[..header_end]);
+    let count = |element: &str| -> usize {
+        header
+            .lines()
+            .find_map(|line| line.strip_prefix(&format!("element {element} ")))
+            .and_then(|count| count.parse().ok())
+            .expect("the header counts its vertices and faces")
     };
-    let first_vertex = [0, 4, 8].map(|o| f32_at(header_end + o));
-    let faces_start = header_end + 437_645 * 12;
-    assert_eq!(bytes[faces_start], 3);
-    let first_face = [1, 5, 9].map(|o| {
-        u32::from_le_bytes(
-            bytes[faces_start + o..faces_start + o + 4]
-                .try_into()
-                .unwrap(),
-        )
-    });
+    let (vertices, faces) = (count("vertex"), count("face"));
+    let four_bytes = |at: usize| -> [u8; 4] { std::array::from_fn(|i| bytes[at + i]) };
+    let f32_at = |at: usize| f64::from(f32::from_le_bytes(four_bytes(at)));
+    let positions = (0..vertices)
+        .map(|v| {
+            let at = header_end + 12 * v;
+            glam::DVec3::new(f32_at(at), f32_at(at + 4), f32_at(at + 8))
+        })
+        .collect();
+    let faces_start = header_end + 12 * vertices;
+    assert_eq!(bytes.len(), faces_start + 13 * faces, "whole records only");
+    let triangles = (0..faces)
+        .map(|f| {
+            let at = faces_start + 13 * f;
+            assert_eq!(bytes[at], 3, "face {f} is a triangle");
+            [1, 5, 9].map(|o| {
+                let index = i32::from_le_bytes(four_bytes(at + o));
+                u32::try_from(index).expect("no negative vertex index")
+            })
+        })
+        .collect();
+    Mesh {
+        positions,
+        triangles,
+    }
+}
 
-    let mesh = read_mesh_bytes(&bytes, MeshFormat::Ply, "dragon.ply").unwrap();
-    assert_eq!(mesh.positions[0].to_array(), first_vertex);
-    assert_eq!(mesh.triangles[0], first_face);
+/// `read` equals `expected`, or the first difference (a whole mesh is too long to print).
+fn assert_same_mesh(read: &Mesh, expected: &Mesh) {
+    assert_eq!(
+        (read.vertex_count(), read.triangles.len()),
+        (expected.vertex_count(), expected.triangles.len()),
+        "counts"
+    );
+    let vertex = (0..read.vertex_count()).find(|&v| read.positions[v] != expected.positions[v]);
+    assert_eq!(vertex, None, "first vertex that differs");
+    let triangle = (0..read.triangles.len()).find(|&t| read.triangles[t] != expected.triangles[t]);
+    assert_eq!(triangle, None, "first triangle that differs");
+}
+
+/// Every vertex and face of the bunny as its bytes say.
+#[test]
+fn binary_ply_vertices_and_faces_match_the_bytes() {
+    let bytes = std::fs::read(bunny_path()).unwrap();
+    let expected = decode_float_int_ply(&bytes);
+    let mesh = read_mesh_bytes(&bytes, MeshFormat::Ply, "bunny.ply").unwrap();
+    assert_same_mesh(&mesh, &expected);
+}
+
+/// A binary PLY of bunny-sub2's size (557,330 vertices, 1,114,656 triangles; the largest
+/// benchmark mesh, which `cagefree bench` reads from ../shared) written here and read back whole.
+#[test]
+fn binary_ply_of_557k_vertices() {
+    let mesh = large_mesh::large_sphere();
+    assert_eq!(
+        (mesh.vertex_count(), mesh.triangles.len()),
+        (557_330, 1_114_656)
+    );
+    let mut bytes = format!(
+        "ply\nformat binary_little_endian 1.0\nelement vertex {}\nproperty float x\n\
+         property float y\nproperty float z\nelement face {}\n\
+         property list uchar int vertex_indices\nend_header\n",
+        mesh.vertex_count(),
+        mesh.triangles.len()
+    )
+    .into_bytes();
+    for p in &mesh.positions {
+        for c in p.as_vec3().to_array() {
+            bytes.extend(c.to_le_bytes());
+        }
+    }
+    for t in &mesh.triangles {
+        bytes.push(3);
+        for &i in t {
+            bytes.extend(i32::try_from(i).unwrap().to_le_bytes());
+        }
+    }
+    assert_same_mesh(&decode_float_int_ply(&bytes), &mesh);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sphere-557k.ply");
+    std::fs::write(&path, &bytes).unwrap();
+    assert_same_mesh(&read_mesh(&path).unwrap(), &mesh);
 }
