@@ -11,7 +11,7 @@
 //!
 //! What is stored is what eq. 2 reads every frame: the weights in `f32`, the cell of each vertex.
 //! The hull part is computed in `f32` where the CPU can ([`HullMvc::weights_block_f32`], within
-//! 2.5e-7 of the `f64` weights). The `f64` weights (files, analysis, tests) are recomputed on
+//! [`crate::mvc_batch::single_precision_error_bound`] of the `f64` weights). The `f64` weights (files, analysis, tests) are recomputed on
 //! demand by the `f64` kernels: storing them tripled the memory written by a build, which on big
 //! meshes cost more time than computing them.
 

@@ -56,10 +56,32 @@ impl<T> std::ops::DerefMut for BlockRow<T> {
 pub type BlockPoints = [BlockRow<f64>; 3];
 
 /// Distance to a hull plane, relative to the hull's diagonal, below which the `f32` kernel
-/// leaves a point inside the hull to the `f64` one. The `f32` weights stay within 2.5e-7 of
-/// the `f64` ones beyond it (tested), and still were at a hundredth of it; nearer, the heights
-/// above the planes lose their digits.
+/// leaves a point inside the hull to the `f64` one. Beyond it the `f32` weights stay within
+/// [`single_precision_error_bound`] of the `f64` ones (tested), and still were at a hundredth
+/// of it; nearer, the heights above the planes lose their digits.
 pub const SINGLE_PRECISION_FACE_DISTANCE: f64 = 1e-5;
+
+/// How far a weight of the `f32` kernels (either of them) may be from the `f64` one, for a
+/// point they keep (inside the hull, farther than [`SINGLE_PRECISION_FACE_DISTANCE`] from its
+/// planes) and a hull of `h` points: `(1.5 h + 22) u` with `u = 2⁻²⁴`, 2.4e-6 for 12 points.
+/// Other points get the `f64` weights rounded, within `u |λ|`.
+///
+/// The count behind it, first order, every rounding (`u` each) and approximation at its worst,
+/// adding up along the path of a weight. Inside a convex hull each weight is `W_i / Σ W_j`
+/// with `W_i = ρ_i Σ_t μ_ti` (`ρ_i` the inverse distance to corner `i`, `μ_ti` triangle `t`'s
+/// part), every term non-negative, so a relative error `β` of the terms is one of the `W_i`,
+/// and moves `λ_i` by at most `2 β λ_i (1 − λ_i) <= β / 2`. One term: `c − x` rounded (1), `|d|²`
+/// (1.5 on `ρ`), the inverse square root (5: the 14-bit AVX-512 estimate after one Newton step
+/// is within 1.6, the AVX2 estimate, within 1.5 · 2⁻¹² by Intel's specification and vendors'
+/// differ, within 4.9), the unit vector (1), the cross product (2), `cos θ` and `sin² θ` (3),
+/// `θ / sin θ` (16, as [`angle_over_sine`]'s tests bound it), its product (1), the mean vector
+/// (2), the projection (3), the determinant (3) and its reciprocal (3), `k` fused additions for
+/// the `k <= h − 1` triangles at a corner, the product by `ρ` (1): `β <= 41.5 + h`. The
+/// normalisation adds `h − 1` for the sum and 2 for its reciprocal and product, on `λ_i <= 1`:
+/// `β / 2 + h + 1 <= 1.5 h + 21.75`.
+pub fn single_precision_error_bound(h: usize) -> f64 {
+    (1.5 * h as f64 + 22.0) * f64::from(f32::EPSILON) / 2.0
+}
 
 /// Per-thread buffers of the block kernels.
 #[derive(Clone, Debug, Default)]
@@ -99,19 +121,33 @@ fn kernels() -> impl Iterator<Item = Kernel<f64>> {
     std::iter::empty()
 }
 
-/// The `f32` kernels this CPU runs, fastest first, each with the name of its registers.
+/// An `f32` kernel: the name of its registers, whether this CPU has them, the kernel.
+type NamedKernel = (&'static str, fn() -> bool, Kernel<f32>);
+
+/// Every `f32` kernel the program has, fastest first.
 #[cfg(target_arch = "x86_64")]
-fn single_kernels() -> impl Iterator<Item = (&'static str, Kernel<f32>)> {
-    let avx512 = Avx512::is_available()
-        .then_some(("AVX-512 f32", weights_block_avx512_single as Kernel<f32>));
-    let avx2 =
-        Avx2::is_available().then_some(("AVX2+FMA f32", weights_block_avx2_single as Kernel<f32>));
-    avx512.into_iter().chain(avx2)
-}
+const SINGLE_KERNELS: [NamedKernel; 2] = [
+    (
+        "AVX-512 f32",
+        Avx512::is_available,
+        weights_block_avx512_single,
+    ),
+    (
+        "AVX2+FMA f32",
+        Avx2::is_available,
+        weights_block_avx2_single,
+    ),
+];
 
 #[cfg(not(target_arch = "x86_64"))]
+const SINGLE_KERNELS: [NamedKernel; 0] = [];
+
+/// The `f32` kernels this CPU runs, fastest first, each with the name of its registers.
 fn single_kernels() -> impl Iterator<Item = (&'static str, Kernel<f32>)> {
-    std::iter::empty()
+    SINGLE_KERNELS
+        .into_iter()
+        .filter(|(_, available, _)| available())
+        .map(|(name, _, kernel)| (name, kernel))
 }
 
 /// What [`HullMvc::weights_block_f32`] computes on, on this CPU: the registers picked at run
@@ -153,8 +189,8 @@ impl HullMvc {
     }
 
     /// [`HullMvc::weights_block`] rounded to `f32`, for eq. 2: computed in `f32` where the CPU
-    /// has the kernel and the point is inside, within 2.5e-7 of the `f64` weights; returns a bit
-    /// per point outside.
+    /// has the kernel and the point is inside, within [`single_precision_error_bound`] of the
+    /// `f64` weights; returns a bit per point outside.
     pub fn weights_block_f32(
         &self,
         xs: &BlockPoints,
@@ -508,18 +544,20 @@ mod tests {
         assert!(inside > 0 && outside > 0);
     }
 
-    #[test]
-    fn single_precision_weights_are_within_a_few_f32_ulps_everywhere() {
-        let mut rng = fastrand::Rng::with_seed(22);
+    /// Points inside and around `points`' hull, on every hull triangle at distances from 1e-12
+    /// to 0.1 diagonals on both sides, and at its corners and edges.
+    fn points_around(points: &[DVec3], rng: &mut fastrand::Rng) -> (HullMvc, Vec<DVec3>) {
+        let hull = ConvexHull::new(points).unwrap();
+        let mvc = HullMvc::new(&hull, points);
+        let (lo, hi) = points.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
         let mut random = || DVec3::new(rng.f64(), rng.f64(), rng.f64());
-        // Far from the origin, where `f32` coordinates alone would lose the shape.
-        let origin = DVec3::new(1e4, -3e3, 2e3);
-        let points: Vec<DVec3> = (0..12).map(|_| origin + random() * 2.0 - 1.0).collect();
-        let hull = ConvexHull::new(&points).unwrap();
-        let mvc = HullMvc::new(&hull, &points);
-        let mut xs: Vec<DVec3> = (0..4000).map(|_| origin + random() * 2.4 - 1.2).collect();
-        // On every hull triangle, at distances from 1e-12 to 0.1 diagonals on both sides, and
-        // at its corners and edges.
+        let (centre, size) = ((lo + hi) / 2.0, hi - lo);
+        let mut xs: Vec<DVec3> = (0..4000)
+            .map(|_| centre + (random() - 0.5) * 1.2 * size)
+            .collect();
         for (t, &(n, _)) in hull.triangles.iter().zip(&mvc.planes) {
             let [a, b, c] = t.map(|i| points[i as usize]);
             for k in 1..=12 {
@@ -535,37 +573,83 @@ mod tests {
                 }
             }
         }
+        (mvc, xs)
+    }
+
+    /// The largest difference between the `f64` weights and those of `kernel` (`None`: the
+    /// `f64` ones rounded), checking the outside bits on the way.
+    fn worst_single_precision_error(
+        mvc: &HullMvc,
+        xs: &[DVec3],
+        kernel: Option<Kernel<f32>>,
+    ) -> f64 {
         let h = mvc.columns().len();
         let mut scratch = BatchScratch::default();
         let mut scalar_scratch = MvcScratch::default();
         let mut exact = vec![0.0; h];
-        for kernel in single_kernels()
-            .map(|(_, kernel)| Some(kernel))
-            .chain([None])
-        {
-            let mut worst: f64 = 0.0;
-            for block in xs.chunks(BLOCK) {
-                let mut points = [BlockRow::splat(0.0); 3];
-                for (l, p) in block.iter().enumerate() {
-                    (points[0][l], points[1][l], points[2][l]) = (p.x, p.y, p.z);
-                }
-                let mut rows = vec![BlockRow::splat(f32::NAN); h];
-                let outside_bits = mvc.weights_block_f32_using(
-                    kernel,
-                    &points,
-                    block.len(),
-                    &mut scratch,
-                    &mut rows,
-                );
-                for (l, &x) in block.iter().enumerate() {
-                    let side = mvc.weights(x, &mut scalar_scratch, &mut exact);
-                    assert_eq!(outside_bits >> l & 1 == 1, side == HullSide::Outside, "{x}");
-                    for (a, b) in exact.iter().zip(&rows) {
-                        worst = worst.max((a - f64::from(b[l])).abs());
-                    }
+        let mut worst: f64 = 0.0;
+        for block in xs.chunks(BLOCK) {
+            let mut points = [BlockRow::splat(0.0); 3];
+            for (l, p) in block.iter().enumerate() {
+                (points[0][l], points[1][l], points[2][l]) = (p.x, p.y, p.z);
+            }
+            let mut rows = vec![BlockRow::splat(f32::NAN); h];
+            let outside_bits =
+                mvc.weights_block_f32_using(kernel, &points, block.len(), &mut scratch, &mut rows);
+            for (l, &x) in block.iter().enumerate() {
+                let side = mvc.weights(x, &mut scalar_scratch, &mut exact);
+                assert_eq!(outside_bits >> l & 1 == 1, side == HullSide::Outside, "{x}");
+                for (a, b) in exact.iter().zip(&rows) {
+                    worst = worst.max((a - f64::from(b[l])).abs());
                 }
             }
-            assert!(worst < 2.5e-7, "{worst}");
+        }
+        worst
+    }
+
+    /// Every kernel this CPU has, and the rounded `f64` weights, within the bound derived for
+    /// all of them, on a small hull far from the origin (where `f32` coordinates alone would
+    /// lose the shape) and on a hull of 40 points. Prints which kernels ran, and which this CPU
+    /// could not check.
+    #[test]
+    fn single_precision_weights_are_within_the_derived_bound_on_every_kernel() {
+        let mut rng = fastrand::Rng::with_seed(22);
+        let origin = DVec3::new(1e4, -3e3, 2e3);
+        let small: Vec<DVec3> = (0..12)
+            .map(|_| origin + DVec3::new(rng.f64(), rng.f64(), rng.f64()) * 2.0 - 1.0)
+            .collect();
+        let sphere: Vec<DVec3> = (0..40)
+            .map(|_| {
+                let (z, azimuth) = (rng.f64() * 2.0 - 1.0, rng.f64() * std::f64::consts::TAU);
+                let r = (1.0 - z * z).sqrt();
+                DVec3::new(r * azimuth.cos(), r * azimuth.sin(), z)
+            })
+            .collect();
+        for (name, available, _) in SINGLE_KERNELS {
+            if !available() {
+                println!("{name}: this CPU lacks its registers, not checked here");
+            }
+        }
+        for points in [small, sphere] {
+            let (mvc, xs) = points_around(&points, &mut rng);
+            let h = mvc.columns().len();
+            let bound = single_precision_error_bound(h);
+            let every_path = single_kernels()
+                .map(|(name, kernel)| (name, Some(kernel)))
+                .chain([("f64 rounded", None)]);
+            for (name, kernel) in every_path {
+                let worst = worst_single_precision_error(&mvc, &xs, kernel);
+                println!(
+                    "{name}, hull of {h} points: worst {worst:.3e} = {:.2} u, {:.0}% of the \
+                     bound {bound:.3e}",
+                    worst / (f64::from(f32::EPSILON) / 2.0),
+                    100.0 * worst / bound
+                );
+                assert!(
+                    worst < bound,
+                    "{name}, hull of {h} points: {worst} >= {bound}"
+                );
+            }
         }
     }
 }
