@@ -9,7 +9,6 @@
 #![allow(clippy::unwrap_used)]
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use cagefree_core::io::{MeshFormat, read_mesh, read_mesh_bytes};
 use cagefree_core::normals::vertex_normals;
@@ -40,9 +39,8 @@ fn golden_dir() -> PathBuf {
     repo_root().join("tests/golden")
 }
 
-fn shared_model(name: &str) -> PathBuf {
-    repo_root().join("../shared/models").join(name)
-}
+#[path = "common/large_mesh.rs"]
+mod large_mesh;
 
 /// A renderer on lavapipe, or a failure naming the package that provides it: never a skip.
 fn renderer() -> HeadlessRenderer {
@@ -243,9 +241,10 @@ fn teapot_partitions() {
     );
 }
 
+/// The Stanford bunny of tests/data (3,485 vertices, see its README).
 #[test]
 fn bunny_deformed() {
-    let mesh = read_mesh(&shared_model("bunny.obj")).unwrap();
+    let mesh = read_mesh(&repo_root().join("tests/data/bunny.ply")).unwrap();
     let ear = extreme_vertex(&mesh, DVec3::Y);
     let points = cage_points(&mesh, &[ear]);
     let deformer = Deformer::new(&mesh.positions, &points).unwrap();
@@ -369,13 +368,13 @@ fn editor_viewport_matches_headless_render() {
     }
 }
 
-/// The editor's largest case, at rest (the renderer's cost, not the coordinates'): 557k vertices
-/// headless on the software driver, and the per-frame update while dragging.
+/// The editor's largest case, at rest: a mesh of bunny-sub2's size (557,330 vertices, 1,114,656
+/// triangles; generated, the suite reads nothing outside the repository) rendered headless on the
+/// software driver, and updated frame by frame through the viewport's renderer as while
+/// dragging. `cagefree bench` times both (`render_ms`, `upload_ms`) on any mesh.
 #[test]
-fn bunny_sub2_renders_in_seconds() {
-    let started = Instant::now();
-    let mesh = read_mesh(&shared_model("bunny-sub2.ply")).unwrap();
-    let read_s = started.elapsed().as_secs_f64();
+fn a_mesh_of_bunny_sub2s_size_renders_and_updates() {
+    let mesh = large_mesh::large_sphere();
     let positions: Vec<Vec3> = mesh.positions.iter().map(|p| p.as_vec3()).collect();
     let normals = vertex_normals(&positions, &mesh.triangles);
     let geometry = SceneGeometry {
@@ -387,40 +386,20 @@ fn bunny_sub2_renders_in_seconds() {
         partition_edges: &[],
         heatmap: None,
     };
-    let options = options_framing(&geometry);
-    let mut renderer = renderer();
-    let render_started = Instant::now();
-    let image = renderer.render(&geometry, &options).unwrap();
-    let first_render_s = render_started.elapsed().as_secs_f64();
-    let again_started = Instant::now();
-    renderer.render(&geometry, &options).unwrap();
-    let second_render_s = again_started.elapsed().as_secs_f64();
-    let frame_ms = vertex_update_ms(&geometry);
-    println!(
-        "bunny-sub2 ({} vertices, {} triangles) at {}x{} on {}: read {read_s:.2} s, render \
-         (upload, draw, overlay, readback) {first_render_s:.2} s, again {second_render_s:.2} s, \
-         per-frame drag update {frame_ms:.1} ms",
-        mesh.positions.len(),
-        mesh.triangles.len(),
-        SIZE_PX[0],
-        SIZE_PX[1],
-        renderer.adapter_info().name
-    );
+    let image = renderer()
+        .render(&geometry, &options_framing(&geometry))
+        .unwrap();
     let lit = image.pixels().filter(|p| p[0] > 60).count();
     assert!(
         lit > 10_000,
-        "the bunny should cover much of the image, {lit} bright pixels"
+        "the sphere should cover much of the image, {lit} bright pixels"
     );
-    assert!(
-        first_render_s < 15.0,
-        "rendering took {first_render_s:.1} s (upload, draw and readback)"
-    );
+    update_vertices_as_while_dragging(&geometry);
 }
 
-/// The editor's cost per frame while dragging: `update_vertices` through the viewport's scene
-/// renderer, then waiting for the GPU to take the data.
-fn vertex_update_ms(geometry: &SceneGeometry<'_>) -> f64 {
-    const FRAMES: u32 = 10;
+/// The editor's per-frame work while dragging: `update_vertices` through the viewport's scene
+/// renderer, then waiting for the GPU to take the data; any error fails the test.
+fn update_vertices_as_while_dragging(geometry: &SceneGeometry<'_>) {
     let render_state = egui_kittest::wgpu::create_render_state(
         egui_kittest::wgpu::default_wgpu_setup(),
         egui_wgpu::RendererOptions::PREDICTABLE,
@@ -431,8 +410,7 @@ fn vertex_update_ms(geometry: &SceneGeometry<'_>) -> f64 {
     })
     .unwrap()
     .unwrap();
-    let started = Instant::now();
-    for _ in 0..FRAMES {
+    for _ in 0..3 {
         ViewportRenderer::update(&render_state, |renderer, device, queue| {
             renderer.update_vertices(device, queue, geometry.positions, geometry.normals)
         })
@@ -444,7 +422,7 @@ fn vertex_update_ms(geometry: &SceneGeometry<'_>) -> f64 {
         .device
         .poll(wgpu::PollType::wait_indefinitely())
         .unwrap();
-    started.elapsed().as_secs_f64() * 1e3 / f64::from(FRAMES)
+    assert!(ViewportRenderer::take_error(&render_state).is_none());
 }
 
 /// Without a Vulkan driver the tests must fail and say what to install. The child process runs

@@ -142,13 +142,12 @@ fn bench_prints_the_table_1_columns() {
         ),
         (Some(529), Some(14), Some(28))
     );
-    // The upload needs a GPU adapter (lavapipe here); a drag frame includes its eq. 2.
+    // The upload and the render need a GPU adapter (lavapipe here); a drag frame includes its
+    // eq. 2.
     let drag_ms = row["drag_frame_ms"].as_f64();
-    assert_eq!(
-        row["upload_ms"].as_f64().is_some(),
-        drag_ms.is_some(),
-        "{row}"
-    );
+    let has_adapter = row["upload_ms"].as_f64().is_some();
+    assert_eq!(has_adapter, drag_ms.is_some(), "{row}");
+    assert_eq!(has_adapter, row["render_ms"].as_f64().is_some(), "{row}");
     if let Some(drag_ms) = drag_ms {
         assert!(drag_ms >= row["drag_deform_ms"].as_f64().unwrap(), "{row}");
     }

@@ -5,7 +5,7 @@
 //! ([`VertexOrder`]), so the per-frame figures are the editor's.
 
 use crate::default_model::{TEAPOT_NAME, teapot};
-use crate::render::{AdapterChoice, HeadlessRenderer};
+use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions};
 use cagefree_core::io::read_mesh;
 use cagefree_core::layout::benchmark_points;
 use cagefree_core::mvc_batch::single_precision_kernel;
@@ -21,6 +21,8 @@ use std::time::Instant;
 
 /// Seed of the benchmark layout, fixed so runs compare.
 const LAYOUT_SEED: u64 = 2013;
+/// The image size of the render figure: `cagefree render`'s default.
+const RENDER_SIZE_PX: [u32; 2] = [1280, 960];
 
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
@@ -66,6 +68,9 @@ pub struct BenchRow {
     pub upload_ms: Option<f64>,
     /// The whole CPU work of a frame of a drag: eq. 2, normals and upload.
     pub drag_frame_ms: Option<f64>,
+    /// `cagefree render` of the deformed mesh once it is posed, at that command's default size:
+    /// upload, draw, overlay and readback on the GPU adapter (`None` without one).
+    pub render_ms: Option<f64>,
     /// Inserting one interior point: partition update and the coordinates it changes.
     pub insert_ms: f64,
     /// Inserting the first interior point (partition 1 was the hull: every vertex gets a cell).
@@ -91,7 +96,7 @@ pub fn measure(
     model: String,
     mesh: &Mesh,
     runs: u32,
-    gpu: Option<&mut HeadlessRenderer>,
+    mut gpu: Option<&mut HeadlessRenderer>,
 ) -> anyhow::Result<BenchRow> {
     let mesh = &VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count()).mesh(mesh);
     let (lo, hi) = mesh
@@ -126,7 +131,10 @@ pub fn measure(
         .enumerate()
         .map(|(i, &p)| p + DVec3::new(0.0, 0.05 * (i % 3) as f64, 0.0) * (hi - lo))
         .collect();
-    let frame = frame_figures(&deformer, mesh, &targets, runs, gpu)?;
+    let frame = frame_figures(&deformer, mesh, &targets, runs, gpu.as_deref_mut())?;
+    let render_ms = gpu
+        .map(|gpu| median_render_ms(gpu, mesh, &deformer, &targets, runs))
+        .transpose()?;
     let inserted = (lo + hi) * 0.5 + (hi - lo) * DVec3::new(0.03, -0.02, 0.01);
     let insert_ms = median_insert_ms(&deformer, inserted, runs)?;
     // The layout lists its hull points first.
@@ -150,6 +158,7 @@ pub fn measure(
         drag_normals_ms: frame.drag_normals_ms,
         upload_ms: frame.upload_ms,
         drag_frame_ms: frame.drag_frame_ms,
+        render_ms,
         insert_ms,
         insert_first_ms,
         coordinates_mib: deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0),
@@ -245,6 +254,32 @@ fn frame_figures(
     })
 }
 
+/// Median time of `cagefree render`'s GPU work on `mesh` posed at `targets`.
+fn median_render_ms(
+    gpu: &mut HeadlessRenderer,
+    mesh: &Mesh,
+    deformer: &Deformer,
+    targets: &[DVec3],
+    runs: u32,
+) -> anyhow::Result<f64> {
+    let posed = PosedScene::deformed(mesh, deformer, targets, HandleMode::Paper)?;
+    let geometry = posed.geometry();
+    let sphere = geometry
+        .bounding_sphere()
+        .ok_or_else(|| anyhow::anyhow!("the posed mesh has nothing to frame"))?;
+    let aspect_ratio = RENDER_SIZE_PX[0] as f32 / RENDER_SIZE_PX[1] as f32;
+    let options = RenderOptions::new(RENDER_SIZE_PX, OrbitCamera::framing(sphere, aspect_ratio));
+    let mut samples = Vec::new();
+    for _ in 0..runs {
+        let mut rendered = Ok(());
+        samples.push(time_ms(|| {
+            rendered = gpu.render(&geometry, &options).map(drop);
+        }));
+        rendered?;
+    }
+    Ok(median(samples))
+}
+
 /// Median time of inserting `p` into copies of `deformer`.
 fn median_insert_ms(deformer: &Deformer, p: DVec3, runs: u32) -> anyhow::Result<f64> {
     let mut samples = Vec::new();
@@ -264,7 +299,7 @@ fn optional_ms(ms: Option<f64>) -> String {
 
 fn table(rows: &[BenchRow]) -> String {
     let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>11} {:>17} {:>10} {:>13}\n",
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>11} {:>11} {:>17} {:>10} {:>13}\n",
         "Model",
         "Model points",
         "|Q|",
@@ -281,6 +316,7 @@ fn table(rows: &[BenchRow]) -> String {
         "Drag normals (ms)",
         "Upload (ms)",
         "Drag frame (ms)",
+        "Render (ms)",
         "Insert (ms)",
         "Insert first (ms)",
         "Coords MiB",
@@ -288,7 +324,7 @@ fn table(rows: &[BenchRow]) -> String {
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1} {:>13}\n",
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>11} {:>11.2} {:>17.2} {:>10.1} {:>13}\n",
             r.model,
             r.model_points,
             r.q,
@@ -305,6 +341,7 @@ fn table(rows: &[BenchRow]) -> String {
             r.drag_normals_ms,
             optional_ms(r.upload_ms),
             optional_ms(r.drag_frame_ms),
+            optional_ms(r.render_ms),
             r.insert_ms,
             r.insert_first_ms,
             r.coordinates_mib,
