@@ -4,3 +4,4 @@ pub mod app;
 pub mod cli;
 pub mod default_model;
 pub mod render;
+pub mod runtime_dir;
