@@ -142,13 +142,12 @@ fn bench_prints_the_table_1_columns() {
         ),
         (Some(529), Some(14), Some(28))
     );
-    // The upload needs a GPU adapter (lavapipe here); a drag frame includes its eq. 2.
+    // The upload and the render need a GPU adapter (lavapipe here); a drag frame includes its
+    // eq. 2.
     let drag_ms = row["drag_frame_ms"].as_f64();
-    assert_eq!(
-        row["upload_ms"].as_f64().is_some(),
-        drag_ms.is_some(),
-        "{row}"
-    );
+    let has_adapter = row["upload_ms"].as_f64().is_some();
+    assert_eq!(has_adapter, drag_ms.is_some(), "{row}");
+    assert_eq!(has_adapter, row["render_ms"].as_f64().is_some(), "{row}");
     if let Some(drag_ms) = drag_ms {
         assert!(drag_ms >= row["drag_deform_ms"].as_f64().unwrap(), "{row}");
     }
@@ -546,4 +545,56 @@ fn a_stop_signal_during_the_write_leaves_the_old_file_and_no_temporary() {
             "no run of coords was still writing when SIG{name} was sent"
         );
     }
+}
+/// `cagefree` with the environment of a headless machine (CI, ssh, a container): no
+/// `XDG_RUNTIME_DIR`, and temporary files in `tmp`, to see what the run leaves there.
+fn cagefree_headless(args: &[&str], tmp: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cagefree"))
+        .args(args)
+        .env_remove("XDG_RUNTIME_DIR")
+        .env("TMPDIR", tmp)
+        .output()
+        .expect("the cagefree binary runs")
+}
+
+#[test]
+fn without_xdg_runtime_dir_a_render_prints_nothing_on_stderr_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "paper");
+    let out = dir.path().join("shot.png");
+    let tmp = dir.path().join("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    let output = cagefree_headless(
+        &[
+            "render",
+            "--scene",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--size",
+            "160x120",
+        ],
+        &tmp,
+    );
+    assert!(output.status.success(), "{output:?}");
+    assert_eq!(String::from_utf8_lossy(&output.stderr), "");
+    assert!(image::open(&out).is_ok());
+    let left: Vec<_> = std::fs::read_dir(&tmp).unwrap().collect();
+    assert!(left.is_empty(), "the run left {left:?}");
+}
+
+#[test]
+fn without_xdg_runtime_dir_bench_of_a_missing_mesh_prints_only_its_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("missing.ply");
+    let output = cagefree_headless(
+        &["bench", "--runs", "1", missing.to_str().unwrap()],
+        dir.path(),
+    );
+    assert!(!output.status.success());
+    let line = stderr_line(&output);
+    assert!(
+        line.starts_with("cagefree: ") && line.contains("missing.ply"),
+        "{line}"
+    );
 }
