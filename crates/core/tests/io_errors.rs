@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use cagefree_core::io::{MeshFormat, MeshIoError, read_mesh, read_mesh_bytes};
+use cagefree_core::io::{MeshFormat, MeshIoError, Place, read_mesh, read_mesh_bytes};
 
 fn read_error(bytes: &[u8], format: MeshFormat) -> MeshIoError {
     let error = read_mesh_bytes(bytes, format, "input-name").expect_err("the input is invalid");
@@ -10,14 +10,21 @@ fn read_error(bytes: &[u8], format: MeshFormat) -> MeshIoError {
     error
 }
 
-fn dragon() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/models/dragon.ply")
+/// The Stanford bunny of tests/data (binary PLY, a 263-byte header).
+fn bunny() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/bunny.ply")
 }
 
 #[test]
 fn truncated_binary_ply() {
-    let bytes = std::fs::read(dragon()).unwrap();
-    for length in [bytes.len() - 1, bytes.len() / 2, 300] {
+    let bytes = std::fs::read(bunny()).unwrap();
+    let header_end = bytes
+        .windows(11)
+        .position(|w| w == b"end_header\n")
+        .unwrap()
+        + 11;
+    // The last face, the faces, and the vertices cut short.
+    for length in [bytes.len() - 1, bytes.len() / 2, header_end + 37] {
         let error = read_error(&bytes[..length], MeshFormat::Ply);
         assert!(matches!(error, MeshIoError::Truncated { .. }), "{error}");
         assert!(error.to_string().contains("complete copy"), "{error}");
@@ -85,9 +92,10 @@ fn bad_indices() {
     assert!(matches!(
         read_error(obj, MeshFormat::Obj),
         MeshIoError::IndexOutOfRange {
-            triangle: 0,
-            index: 3,
+            place: Place::Line(4),
+            index: 4,
             vertex_count: 3,
+            first_index: 1,
             ..
         }
     ));
@@ -109,7 +117,7 @@ property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_he
     assert!(matches!(
         read_error(ply, MeshFormat::Ply),
         MeshIoError::IndexOutOfRange {
-            triangle: 1,
+            place: Place::Face(1),
             index: 3,
             ..
         }
