@@ -13,13 +13,16 @@ use std::time::Instant;
 
 use cagefree_core::io::{MeshFormat, read_mesh, read_mesh_bytes};
 use cagefree_core::normals::vertex_normals;
-use cagefree_core::{Deformer, HandleMode, Mesh};
+use cagefree_core::posing::{BuildParams, PosedMesh};
+use cagefree_core::{HandleMode, Mesh};
+use cagefree_editor::posed_scene::PosedScene;
 use cagefree_editor::render::{
-    AdapterChoice, Antialiasing, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions,
+    AdapterChoice, Antialiasing, HeadlessRenderer, OrbitCamera, RenderOptions,
     SOFTWARE_VULKAN_PACKAGE, SceneGeometry, ViewportCallback, ViewportRenderer, overlay,
 };
 use glam::{DQuat, DVec3, Vec3};
 use image::RgbaImage;
+use std::sync::Arc;
 
 /// Size of every golden image: small keeps the suite fast, large enough to judge by eye.
 const SIZE_PX: [u32; 2] = [480, 360];
@@ -91,15 +94,15 @@ fn extreme_vertex(mesh: &Mesh, direction: DVec3) -> usize {
 }
 
 /// The teapot with its hull corners and two interior points, the spout tip (8) and the lid knob (9).
-fn teapot_cage() -> (Mesh, Deformer, Vec<DVec3>) {
+fn teapot_cage() -> (PosedMesh, Vec<DVec3>) {
     let mesh = teapot();
     let interior = [
         extreme_vertex(&mesh, DVec3::X),
         extreme_vertex(&mesh, DVec3::Y),
     ];
     let points = cage_points(&mesh, &interior);
-    let deformer = Deformer::new(&mesh.positions, &points).unwrap();
-    (mesh, deformer, points)
+    let engine = PosedMesh::build(Arc::new(mesh), &points, BuildParams::default()).unwrap();
+    (engine, points)
 }
 
 /// The top of the teapot's cage twisted and raised, the spout pulled out and up.
@@ -193,23 +196,23 @@ fn check_golden(name: &str, actual: &RgbaImage) {
 
 #[test]
 fn teapot_rest() {
-    let (mesh, deformer, points) = teapot_cage();
-    let scene = PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper).unwrap();
+    let (mut engine, points) = teapot_cage();
+    let scene = PosedScene::deformed(&mut engine, &points, HandleMode::Paper).unwrap();
     check_golden("teapot_rest", &render(&scene, |_| {}));
 }
 
 #[test]
 fn teapot_deformed() {
-    let (mesh, deformer, points) = teapot_cage();
+    let (mut engine, points) = teapot_cage();
     let targets = teapot_targets(&points);
-    let scene = PosedScene::deformed(&mesh, &deformer, &targets, HandleMode::Paper).unwrap();
+    let scene = PosedScene::deformed(&mut engine, &targets, HandleMode::Paper).unwrap();
     check_golden("teapot_deformed", &render(&scene, |_| {}));
 }
 
 #[test]
 fn teapot_wireframe() {
-    let (mesh, deformer, points) = teapot_cage();
-    let scene = PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper).unwrap();
+    let (mut engine, points) = teapot_cage();
+    let scene = PosedScene::deformed(&mut engine, &points, HandleMode::Paper).unwrap();
     check_golden(
         "teapot_wireframe",
         &render(&scene, |options| options.wireframe = true),
@@ -218,10 +221,10 @@ fn teapot_wireframe() {
 
 /// The coordinate of the spout's control point: hot at the spout, fading towards the body.
 fn teapot_heatmap_scene() -> PosedScene {
-    let (mesh, deformer, points) = teapot_cage();
-    PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper)
+    let (mut engine, points) = teapot_cage();
+    PosedScene::deformed(&mut engine, &points, HandleMode::Paper)
         .unwrap()
-        .with_coordinate_heatmap(&deformer, 8)
+        .with_coordinate_heatmap(&engine, 8)
         .unwrap()
 }
 
@@ -232,8 +235,8 @@ fn teapot_heatmap() {
 
 #[test]
 fn teapot_partitions() {
-    let (mesh, deformer, points) = teapot_cage();
-    let scene = PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper).unwrap();
+    let (mut engine, points) = teapot_cage();
+    let scene = PosedScene::deformed(&mut engine, &points, HandleMode::Paper).unwrap();
     check_golden(
         "teapot_partitions",
         &render(&scene, |options| {
@@ -248,7 +251,7 @@ fn bunny_deformed() {
     let mesh = read_mesh(&shared_model("bunny.obj")).unwrap();
     let ear = extreme_vertex(&mesh, DVec3::Y);
     let points = cage_points(&mesh, &[ear]);
-    let deformer = Deformer::new(&mesh.positions, &points).unwrap();
+    let mut engine = PosedMesh::build(Arc::new(mesh), &points, BuildParams::default()).unwrap();
     // The ear pulled up and back, the top of the cage sheared forwards.
     let targets: Vec<DVec3> = points
         .iter()
@@ -259,8 +262,7 @@ fn bunny_deformed() {
             _ => p,
         })
         .collect();
-    let scene =
-        PosedScene::deformed(&mesh, &deformer, &targets, HandleMode::Interpolating).unwrap();
+    let scene = PosedScene::deformed(&mut engine, &targets, HandleMode::Interpolating).unwrap();
     check_golden("bunny_deformed", &render(&scene, |_| {}));
 }
 
@@ -289,8 +291,8 @@ fn same_scene_and_options_give_identical_bytes() {
 /// render, and some along the silhouettes change.
 #[test]
 fn msaa_changes_only_edges() {
-    let (mesh, deformer, points) = teapot_cage();
-    let scene = PosedScene::deformed(&mesh, &deformer, &points, HandleMode::Paper).unwrap();
+    let (mut engine, points) = teapot_cage();
+    let scene = PosedScene::deformed(&mut engine, &points, HandleMode::Paper).unwrap();
     let geometry = scene.geometry();
     let deterministic = options_framing(&geometry);
     let msaa = RenderOptions {

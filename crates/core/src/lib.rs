@@ -8,6 +8,7 @@
 mod angle_over_sine;
 pub mod atomic_file;
 pub mod bvh;
+pub mod coordinate_mode;
 pub mod coordinates;
 pub mod deformer;
 pub mod error;
@@ -25,12 +26,13 @@ pub mod mvc_batch;
 pub mod normals;
 pub mod packed_normal;
 pub mod partition;
-pub mod point_drag;
+pub mod posing;
 pub mod predicates;
 pub mod ray;
 pub mod tetrahedron;
 pub mod vertex_order;
 
+pub use coordinate_mode::CoordinateMode;
 pub use coordinates::Coordinates;
 pub use deformer::{Change, ChangedVertices, Deformer, PointKind, Timings};
 pub use error::CageError;

@@ -49,10 +49,21 @@ impl VertexOrder {
 
     /// `values`, one per vertex in this order, back in file order.
     pub fn restore<T: Copy + Default>(&self, values: &[T]) -> Vec<T> {
-        assert_eq!(values.len(), self.vertex_count(), "one value per vertex");
-        let mut restored = vec![T::default(); values.len()];
-        for (&f, &value) in self.file_index.iter().zip(values) {
-            restored[f as usize] = value;
+        self.restore_rows(values, 1)
+    }
+
+    /// `rows`, `row_len` values per vertex in this order (row-major), back in file order.
+    pub fn restore_rows<T: Copy + Default>(&self, rows: &[T], row_len: usize) -> Vec<T> {
+        assert_eq!(
+            rows.len(),
+            self.vertex_count() * row_len,
+            "one row per vertex"
+        );
+        let mut restored = vec![T::default(); rows.len()];
+        if row_len > 0 {
+            for (&f, row) in self.file_index.iter().zip(rows.chunks_exact(row_len)) {
+                restored[f as usize * row_len..][..row_len].copy_from_slice(row);
+            }
         }
         restored
     }
@@ -130,6 +141,14 @@ mod tests {
         assert_eq!(order.restore(&renumbered.positions), mesh.positions);
         let values: Vec<u32> = (0..mesh.vertex_count() as u32).map(|v| v * 7).collect();
         assert_eq!(order.restore(&order.apply(&values)), values);
+        // Rows of two values per vertex go back as whole rows.
+        let rows: Vec<u32> = values.iter().flat_map(|&v| [v, v + 1]).collect();
+        let ordered: Vec<u32> = order
+            .apply(&values)
+            .iter()
+            .flat_map(|&v| [v, v + 1])
+            .collect();
+        assert_eq!(order.restore_rows(&ordered, 2), rows);
     }
 
     #[test]

@@ -3,4 +3,5 @@
 pub mod app;
 pub mod cli;
 pub mod default_model;
+pub mod posed_scene;
 pub mod render;

@@ -66,8 +66,9 @@ fn check_invariants(editor: &Editor, full: bool) {
     let document = editor.document();
     let deformer = editor
         .solver()
-        .current(document)
-        .expect("a settled editor has the deformer of its document");
+        .engine(document)
+        .expect("a settled editor has the engine of its document")
+        .deformer();
     assert_eq!(deformer.points(), document.rest_points().as_slice());
     let order = editor.solver().shape().vertex_order().unwrap();
     assert_eq!(
@@ -320,7 +321,11 @@ fn the_outside_vertices_fix_adds_only_the_missing_corners() {
     );
     editor.delete_point(0);
     editor.delete_point(0);
-    let deformer = editor.solver().current(editor.document()).unwrap();
+    let deformer = editor
+        .solver()
+        .engine(editor.document())
+        .unwrap()
+        .deformer();
     assert!(
         deformer.outside_count() > 0,
         "two corners gone: vertices stick out"
@@ -328,7 +333,11 @@ fn the_outside_vertices_fix_adds_only_the_missing_corners() {
     editor.add_surrounding_points();
     assert_eq!(editor.error(), None);
     assert_eq!(editor.document().points.len(), 9);
-    let deformer = editor.solver().current(editor.document()).unwrap();
+    let deformer = editor
+        .solver()
+        .engine(editor.document())
+        .unwrap()
+        .deformer();
     assert_eq!(deformer.outside_count(), 0);
 }
 
@@ -352,7 +361,7 @@ fn an_open_is_announced_with_its_time_once_its_first_frame_is_done() {
 /// Eq. 2 for the document's pose as the editor's full sum draws it, in the solver's order.
 fn full_sum(editor: &Editor) -> Vec<glam::Vec3> {
     let document = editor.document();
-    let deformer = editor.solver().current(document).unwrap();
+    let deformer = editor.solver().engine(document).unwrap().deformer();
     let mut out = vec![glam::Vec3::ZERO; document.mesh.vertex_count()];
     deformer
         .deform_into(&document.deformed_points(), document.mode, &mut out)
@@ -367,24 +376,24 @@ fn a_drag_follows_eq2_and_its_last_frame_is_redrawn_with_the_full_sum() {
     // The button goes down on the point: the drag is readied, nothing is redrawn yet.
     editor.prepare_drag(0);
     editor.poll();
-    assert_eq!(editor.solver().shape().positions, full_sum(&editor));
+    assert_eq!(editor.solver().shape().positions(), full_sum(&editor));
     let mut summed_otherwise = false;
     for step in 1..=5 {
         editor.set_deformed(0, start + DVec3::new(0.05, 0.02, -0.03) * f64::from(step));
         editor.poll();
         let full = full_sum(&editor);
-        let drawn = &editor.solver().shape().positions;
+        let drawn = editor.solver().shape().positions();
         for (drawn, full) in drawn.iter().zip(&full) {
             assert!(
                 (*drawn - *full).abs().max_element() < 1e-5,
                 "{drawn} vs {full}"
             );
         }
-        summed_otherwise |= *drawn != full;
+        summed_otherwise |= drawn != full.as_slice();
         // The drag's normals are those of the positions drawn (to packing precision).
         let shape = editor.solver().shape();
-        let expected = vertex_normals(&shape.positions, &shape.triangles);
-        for (got, want) in shape.normals.iter().zip(&expected) {
+        let expected = vertex_normals(shape.positions(), &shape.triangles);
+        for (got, want) in shape.normals().iter().zip(&expected) {
             let (got, want) = (unpack_normal(*got), unpack_normal(*want));
             assert!((got - want).length() < 1e-3, "normal {got} vs {want}");
         }
@@ -396,7 +405,7 @@ fn a_drag_follows_eq2_and_its_last_frame_is_redrawn_with_the_full_sum() {
     editor.end_gesture();
     editor.poll();
     assert_eq!(
-        editor.solver().shape().positions,
+        editor.solver().shape().positions(),
         full_sum(&editor),
         "after the gesture, the pose is drawn exactly as from scratch"
     );

@@ -10,19 +10,20 @@ use anyhow::Context as _;
 use cagefree_core::hull::ConvexHull;
 use cagefree_core::io::read_mesh;
 use cagefree_core::io::scene::{ControlPoint, Scene};
+use cagefree_core::posing::PosedMesh;
 use cagefree_core::{HandleMode, Mesh};
 use glam::DVec3;
 
 use super::background::{Poll, Task, Waker};
 use super::document::{Document, MeshOrigin};
 use super::history::{History, StateId};
-use super::solver::{Solved, Solver, SyncStatus};
+use super::solver::{Solver, SyncStatus, build_engine};
 
 /// A document read and solved off the UI thread.
 #[derive(Debug)]
 struct Loaded {
     document: Document,
-    solved: Solved,
+    engine: PosedMesh,
     scene_path: Option<PathBuf>,
 }
 
@@ -85,9 +86,9 @@ impl Editor {
         // Inside the spout's end of the body, so that it has a visible influence.
         let interior = lo + (hi - lo) * DVec3::new(0.62, 0.55, 0.5);
         document.points.push(ControlPoint::at_rest(interior));
-        let solved = Solved::build(mesh, document.rest_points())?;
+        let engine = build_engine(mesh, &document.rest_points())?;
         let mut solver = Solver::default();
-        solver.install(solved);
+        solver.install(engine);
         let mut editor = Self {
             document,
             history: History::default(),
@@ -196,7 +197,7 @@ impl Editor {
     /// Called when a frame's work is done, the shape uploaded: completes the notice of an open
     /// whose mesh this frame showed. Returns whether there is a new notice to show.
     pub fn frame_done(&mut self) -> bool {
-        if self.solver.current(&self.document).is_none() {
+        if self.solver.engine(&self.document).is_none() {
             return false;
         }
         let Some(opened) = self.opened.take() else {
@@ -242,7 +243,7 @@ impl Editor {
                 if before != self.document {
                     self.history.record(format!("Open {name}"), before);
                 }
-                self.solver.install(loaded.solved);
+                self.solver.install(loaded.engine);
                 self.scene_path = loaded.scene_path;
                 self.saved_state = self.history.current_id();
                 self.selection = None;
@@ -510,10 +511,10 @@ fn load(path: &Path) -> anyhow::Result<Loaded> {
         let origin = MeshOrigin::File(path.to_owned());
         (Document::with_surrounding_points(mesh, origin), None)
     };
-    let solved = Solved::build(Arc::clone(&document.mesh), document.rest_points())?;
+    let engine = build_engine(Arc::clone(&document.mesh), &document.rest_points())?;
     Ok(Loaded {
         document,
-        solved,
+        engine,
         scene_path,
     })
 }

@@ -78,7 +78,11 @@ fn document_ui(ui: &mut egui::Ui, editor: &mut Editor) {
 fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {
     let vertex_count = editor.document().mesh.vertex_count();
     let point_count = editor.document().points.len();
-    let Some(deformer) = editor.solver().current(editor.document()) else {
+    let Some(deformer) = editor
+        .solver()
+        .engine(editor.document())
+        .map(|engine| engine.deformer())
+    else {
         ui.label(format!(
             "{vertex_count} model points, {point_count} control points"
         ));
@@ -147,7 +151,10 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
         ui.weak("(insertion order = partition order)");
     });
     let kinds: Vec<Option<PointKind>> = {
-        let deformer = editor.solver().current(editor.document());
+        let deformer = editor
+            .solver()
+            .engine(editor.document())
+            .map(|engine| engine.deformer());
         (0..editor.document().points.len())
             .map(|i| deformer.map(|d| d.point_kind(i)))
             .collect()

@@ -109,7 +109,7 @@ impl Viewport {
             .map(|p| p.deformed.as_vec3())
             .collect();
         let sphere = match (
-            BoundingSphere::around(&editor.solver().shape().positions),
+            BoundingSphere::around(editor.solver().shape().positions()),
             BoundingSphere::around(&points),
         ) {
             (Some(mesh), Some(points)) => mesh.union(points),
@@ -132,11 +132,11 @@ impl Viewport {
             return;
         }
         self.heatmap = key.and_then(|key| {
-            let deformer = editor.solver().current(editor.document())?;
+            let deformer = editor.solver().engine(editor.document())?.deformer();
             if key.point >= deformer.points().len() {
                 return None;
             }
-            // In the deformer's vertex order, which is the shape's.
+            // In the engine's vertex order, which is the shape's.
             let mut values = Vec::new();
             deformer
                 .coordinates()
@@ -161,7 +161,10 @@ impl Viewport {
 
 /// Markers for the document's points: kind from the deformer, selection and hover on top.
 fn markers(editor: &Editor, hovered: Option<usize>) -> Vec<Marker> {
-    let deformer = editor.solver().current(editor.document());
+    let deformer = editor
+        .solver()
+        .engine(editor.document())
+        .map(|engine| engine.deformer());
     editor
         .document()
         .points
@@ -197,7 +200,8 @@ pub fn viewport_ui(
     viewport.rect = rect;
     viewport.size_pt = Vec2::new(rect.width(), rect.height());
     let topology = editor.solver().shape().topology_revision;
-    if viewport.framed_topology != Some(topology) && !editor.solver().shape().positions.is_empty() {
+    if viewport.framed_topology != Some(topology) && !editor.solver().shape().positions().is_empty()
+    {
         viewport.framed_topology = Some(topology);
         viewport.frame_requested = true;
     }
@@ -214,15 +218,18 @@ pub fn viewport_ui(
         .flatten();
     viewport.refresh_heatmap(editor, heatmap_point);
     let markers = markers(editor, viewport.hovered);
-    let deformer = editor.solver().current(editor.document());
+    let deformer = editor
+        .solver()
+        .engine(editor.document())
+        .map(|engine| engine.deformer());
     let (hull_triangles, partition_edges) = match deformer {
         Some(d) if settings.partitions => (d.hull_triangles().to_vec(), d.partition_edges()),
         _ => (Vec::new(), Vec::new()),
     };
     let shape = editor.solver().shape();
     let geometry = SceneGeometry {
-        positions: &shape.positions,
-        normals: &shape.normals,
+        positions: shape.positions(),
+        normals: shape.normals(),
         triangles: &shape.triangles,
         control_points: &markers,
         hull_triangles: &hull_triangles,
@@ -305,11 +312,11 @@ fn upload(
             geometry.triangles,
         )?;
         uploaded.topology_revision = Some(shape.topology_revision);
-        uploaded.vertices_revision = Some(shape.vertices_revision);
+        uploaded.vertices_revision = Some(shape.vertices_revision());
         uploaded.heatmap = None;
-    } else if uploaded.vertices_revision != Some(shape.vertices_revision) {
+    } else if uploaded.vertices_revision != Some(shape.vertices_revision()) {
         renderer.update_vertices(device, queue, geometry.positions, geometry.normals)?;
-        uploaded.vertices_revision = Some(shape.vertices_revision);
+        uploaded.vertices_revision = Some(shape.vertices_revision());
     }
     if uploaded.heatmap != heatmap_key {
         renderer.set_heatmap(device, queue, geometry.heatmap.as_ref())?;

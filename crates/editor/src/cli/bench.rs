@@ -1,26 +1,28 @@
 //! `cagefree bench`: Table 1 of the paper reproduced, plus the per-frame costs of the editor.
 //!
 //! Every mesh gets the same seeded layout (8 points around its bounding box, 6 interior); each
-//! figure is the median of several runs. The mesh is first renumbered as the editor does
-//! ([`VertexOrder`]), so the per-frame figures are the editor's.
+//! figure is the median of several runs. Everything runs through the posing engine the editor
+//! uses ([`PosedMesh`], which numbers the vertices as the editor does), so the per-frame
+//! figures are the editor's.
 
 use crate::default_model::{TEAPOT_NAME, teapot};
 use crate::render::{AdapterChoice, HeadlessRenderer};
 use cagefree_core::io::read_mesh;
 use cagefree_core::layout::benchmark_points;
 use cagefree_core::mvc_batch::single_precision_kernel;
-use cagefree_core::normals::VertexNormals;
-use cagefree_core::packed_normal::PACKED_Z;
-use cagefree_core::point_drag::PointDrag;
-use cagefree_core::vertex_order::VertexOrder;
-use cagefree_core::{Deformer, HandleMode, Mesh};
-use glam::{DVec3, Vec3};
+use cagefree_core::posing::{BuildParams, Drawn, Edit, Frame, Posed, PosedMesh, Summation};
+use cagefree_core::{HandleMode, Mesh};
+use glam::{DQuat, DVec3};
 use serde::Serialize;
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Seed of the benchmark layout, fixed so runs compare.
 const LAYOUT_SEED: u64 = 2013;
+
+/// Points in the selection whose transform the bench times (issue 18's posing tools).
+const SELECTION: usize = 10;
 
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
@@ -52,7 +54,7 @@ pub struct BenchRow {
     pub gbc_first_ms: f64,
     /// Eq. 2 for all vertices (f32 output, as uploaded to the GPU).
     pub deform_ms: f64,
-    /// Eq. 2 plus vertex normals: the CPU work of one dragging frame before upload.
+    /// Eq. 2 plus vertex normals: the CPU work of one frame drawn with the full sums.
     pub deform_normals_ms: f64,
     /// Starting a drag of one point, from the frame drawn before it (once per drag; the first
     /// drag of a mesh also allocates its buffers, which the median leaves out).
@@ -66,6 +68,15 @@ pub struct BenchRow {
     pub upload_ms: Option<f64>,
     /// The whole CPU work of a frame of a drag: eq. 2, normals and upload.
     pub drag_frame_ms: Option<f64>,
+    /// Starting a transform of a selection of 10 points (4 hull, 6 interior), from the frame
+    /// drawn before it.
+    pub transform_start_ms: f64,
+    /// Eq. 2 in a frame of that transform (a rotation about the selection's median point).
+    pub transform_deform_ms: f64,
+    /// The normals in a frame of that transform.
+    pub transform_normals_ms: f64,
+    /// The whole CPU work of a frame of that transform: eq. 2, normals and upload.
+    pub transform_frame_ms: Option<f64>,
     /// Inserting one interior point: partition update and the coordinates it changes.
     pub insert_ms: f64,
     /// Inserting the first interior point (partition 1 was the hull: every vertex gets a cell).
@@ -89,28 +100,28 @@ fn time_ms(f: impl FnOnce()) -> f64 {
 /// `gpu` takes the uploads; without it the upload columns stay empty.
 pub fn measure(
     model: String,
-    mesh: &Mesh,
+    mesh: &Arc<Mesh>,
     runs: u32,
     gpu: Option<&mut HeadlessRenderer>,
 ) -> anyhow::Result<BenchRow> {
-    let mesh = &VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count()).mesh(mesh);
     let (lo, hi) = mesh
         .bounds()
         .ok_or_else(|| anyhow::anyhow!("{model}: the mesh has no vertices"))?;
     let points = benchmark_points(lo, hi, LAYOUT_SEED);
-    // One build at a time, each dropped before the next, as the editor drops a deformer once it
+    let params = BuildParams::default();
+    // One build at a time, each dropped before the next, as the editor drops an engine once it
     // has replaced it. Holding them all made every run write memory new to the process, which
     // this VM's host backs on first touch (5-30 ms a build, measured here). The first build
     // pays that, as opening a mesh does, and is reported on its own.
     let mut builds = Vec::new();
-    let mut deformer = None;
+    let mut engine = None;
     for _ in 0..runs {
-        drop(deformer.take());
-        let built = Deformer::new(&mesh.positions, &points)?;
-        builds.push(built.timings());
-        deformer = Some(built);
+        drop(engine.take());
+        let built = PosedMesh::build(Arc::clone(mesh), &points, params)?;
+        builds.push(built.deformer().timings());
+        engine = Some(built);
     }
-    let deformer = deformer.ok_or_else(|| anyhow::anyhow!("no run"))?;
+    let mut engine = engine.ok_or_else(|| anyhow::anyhow!("no run"))?;
     let gbc_first_ms = builds[0].gbc_ms;
     let connectivity_ms = median(builds.iter().map(|t| t.connectivity_ms).collect());
     let gbc_ms = median(builds.iter().map(|t| t.gbc_ms).collect());
@@ -126,16 +137,17 @@ pub fn measure(
         .enumerate()
         .map(|(i, &p)| p + DVec3::new(0.0, 0.05 * (i % 3) as f64, 0.0) * (hi - lo))
         .collect();
-    let frame = frame_figures(&deformer, mesh, &targets, runs, gpu)?;
+    let frame = frame_figures(&mut engine, &targets, runs, gpu)?;
     let inserted = (lo + hi) * 0.5 + (hi - lo) * DVec3::new(0.03, -0.02, 0.01);
-    let insert_ms = median_insert_ms(&deformer, inserted, runs)?;
+    let insert_ms = median_insert_ms(&engine, inserted, runs)?;
+    let deformer = engine.deformer();
     // The layout lists its hull points first.
     let hull_count = points.len() - deformer.interior_count();
-    let hull_only = Deformer::new(&mesh.positions, &points[..hull_count])?;
+    let hull_only = PosedMesh::build(Arc::clone(mesh), &points[..hull_count], params)?;
     let insert_first_ms = median_insert_ms(&hull_only, points[hull_count], runs)?;
     Ok(BenchRow {
         model,
-        model_points: mesh.positions.len(),
+        model_points: mesh.vertex_count(),
         q: points.len(),
         interior_q: deformer.interior_count(),
         convexes: deformer.convex_count(),
@@ -145,11 +157,15 @@ pub fn measure(
         gbc_first_ms,
         deform_ms: frame.deform_ms,
         deform_normals_ms: frame.deform_normals_ms,
-        drag_start_ms: frame.drag_start_ms,
-        drag_deform_ms: frame.drag_deform_ms,
-        drag_normals_ms: frame.drag_normals_ms,
+        drag_start_ms: frame.drag.start_ms,
+        drag_deform_ms: frame.drag.deform_ms,
+        drag_normals_ms: frame.drag.normals_ms,
         upload_ms: frame.upload_ms,
-        drag_frame_ms: frame.drag_frame_ms,
+        drag_frame_ms: frame.drag.frame_ms,
+        transform_start_ms: frame.transform.start_ms,
+        transform_deform_ms: frame.transform.deform_ms,
+        transform_normals_ms: frame.transform.normals_ms,
+        transform_frame_ms: frame.transform.frame_ms,
         insert_ms,
         insert_first_ms,
         coordinates_mib: deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0),
@@ -161,97 +177,162 @@ pub fn measure(
 struct FrameFigures {
     deform_ms: f64,
     deform_normals_ms: f64,
-    drag_start_ms: f64,
-    drag_deform_ms: f64,
-    drag_normals_ms: f64,
     upload_ms: Option<f64>,
-    drag_frame_ms: Option<f64>,
+    drag: GestureFigures,
+    transform: GestureFigures,
 }
 
-/// The editor's frames on `mesh`: full eq. 2 to `targets` (with and without normals), then a
-/// drag of point 0 (a hull corner), frame by frame as the editor draws it.
+/// A gesture's medians: readying it, then per frame eq. 2, normals, and all with the upload.
+struct GestureFigures {
+    start_ms: f64,
+    deform_ms: f64,
+    normals_ms: f64,
+    frame_ms: Option<f64>,
+}
+
+/// Uploads the frame's vertices to `gpu` if there is one; returns the milliseconds the CPU
+/// spent on it.
+fn upload(gpu: Option<&mut HeadlessRenderer>, frame: &Frame) -> anyhow::Result<Option<f64>> {
+    let Some(gpu) = gpu else {
+        return Ok(None);
+    };
+    let mut uploaded = Ok(());
+    let upload_ms = time_ms(|| uploaded = gpu.update_vertices(frame.positions(), frame.normals()));
+    uploaded?;
+    gpu.finish()?;
+    Ok(Some(upload_ms))
+}
+
+/// The editor's frames: full eq. 2 to `targets`, then a drag of point 0 (a hull corner) and a
+/// transform of a selection of 10 points, frame by frame as the editor draws them.
 fn frame_figures(
-    deformer: &Deformer,
-    mesh: &Mesh,
+    engine: &mut PosedMesh,
     targets: &[DVec3],
     runs: u32,
     mut gpu: Option<&mut HeadlessRenderer>,
 ) -> anyhow::Result<FrameFigures> {
-    let mut positions = vec![Vec3::ZERO; mesh.positions.len()];
-    let mut normals = vec![PACKED_Z; mesh.positions.len()];
-    let mut vertex_normals = VertexNormals::new(&mesh.triangles, mesh.positions.len());
+    let mut frame = Frame::default();
     let frames = (runs * 3) as usize;
+    // Every point nudged, every other frame, so that each frame is drawn anew.
+    let nudged: Vec<DVec3> = targets.iter().map(|&p| p + DVec3::splat(1e-4)).collect();
     let (mut deform, mut deform_normals) = (Vec::new(), Vec::new());
-    for _ in 0..frames {
-        deform.push(time_ms(|| {
-            let _ = deformer.deform_into(targets, HandleMode::Paper, &mut positions);
-        }));
-        deform_normals.push(time_ms(|| {
-            let _ = deformer.deform_into(targets, HandleMode::Paper, &mut positions);
-            vertex_normals.compute(&positions, &mut normals);
-        }));
+    for i in 0..frames {
+        let pose = if i % 2 == 0 { &nudged } else { targets };
+        let posed = engine.pose(pose, HandleMode::Paper, Summation::Full, &mut frame)?;
+        anyhow::ensure!(posed.drawn == Drawn::FullSum, "a new pose was not drawn");
+        deform.push(posed.positions_ms);
+        deform_normals.push(posed.positions_ms + posed.normals_ms);
     }
+    engine.pose(targets, HandleMode::Paper, Summation::Full, &mut frame)?;
     if let Some(gpu) = gpu.as_deref_mut() {
-        gpu.set_mesh(&positions, &normals, &mesh.triangles)?;
+        gpu.set_mesh(frame.positions(), frame.normals(), engine.triangles())?;
         gpu.finish()?;
     }
-    // Paper handles: the effective points are the targets, and `positions` is their frame.
-    // Successive drags reuse the buffers of the first, as in the editor.
-    let mut drag = PointDrag::default();
-    let mut drag_start = Vec::new();
-    for _ in 0..runs {
-        let mut started = Ok(());
-        drag_start.push(time_ms(|| {
-            let coordinates = deformer.coordinates();
-            started = drag.start(coordinates, &vertex_normals, targets, &positions, 0);
-        }));
-        started?;
-    }
-    let (mut drag_deform, mut drag_normal) = (Vec::new(), Vec::new());
-    let (mut upload, mut drag_frame) = (Vec::new(), Vec::new());
-    let mut moved = targets.to_vec();
-    let step = 1e-3 * moved[0].distance(moved[1]);
-    for _ in 0..frames {
-        moved[0].x += step;
-        let mut dragged = false;
-        let deform_ms = time_ms(|| dragged = drag.deform_into(&moved, &mut positions));
-        anyhow::ensure!(
-            dragged,
-            "the drag refused a frame in which only its point moved"
-        );
-        let normals_ms = time_ms(|| {
-            drag.normals_into(&moved, &mut vertex_normals, &mut normals);
-        });
-        drag_deform.push(deform_ms);
-        drag_normal.push(normals_ms);
-        if let Some(gpu) = gpu.as_deref_mut() {
-            let mut uploaded = Ok(());
-            let upload_ms = time_ms(|| uploaded = gpu.update_vertices(&positions, &normals));
-            uploaded?;
-            gpu.finish()?;
-            upload.push(upload_ms);
-            drag_frame.push(deform_ms + normals_ms + upload_ms);
-        }
-    }
+    let mut upload_samples = Vec::new();
+    let step = 1e-3 * targets[0].distance(targets[1]);
+    let drag = gesture_figures(
+        engine,
+        &mut frame,
+        targets,
+        &[0],
+        runs,
+        |pose, _| {
+            pose[0].x += step;
+        },
+        |frame| {
+            let upload_ms = upload(gpu.as_deref_mut(), frame)?;
+            upload_samples.extend(upload_ms);
+            Ok(upload_ms)
+        },
+    )?;
+    let selection: Vec<usize> = (targets.len() - SELECTION..targets.len()).collect();
+    let median_point =
+        selection.iter().map(|&i| targets[i]).sum::<DVec3>() / selection.len() as f64;
+    let rotation = DQuat::from_rotation_z(0.2_f64.to_radians());
+    let transform = gesture_figures(
+        engine,
+        &mut frame,
+        targets,
+        &selection,
+        runs,
+        |pose, selection| {
+            for &i in selection {
+                pose[i] = median_point + rotation * (pose[i] - median_point);
+            }
+        },
+        |frame| upload(gpu.as_deref_mut(), frame),
+    )?;
     let optional_median = |samples: Vec<f64>| (!samples.is_empty()).then(|| median(samples));
     Ok(FrameFigures {
         deform_ms: median(deform),
         deform_normals_ms: median(deform_normals),
-        drag_start_ms: median(drag_start),
-        drag_deform_ms: median(drag_deform),
-        drag_normals_ms: median(drag_normal),
-        upload_ms: optional_median(upload),
-        drag_frame_ms: optional_median(drag_frame),
+        upload_ms: optional_median(upload_samples),
+        drag,
+        transform,
     })
 }
 
-/// Median time of inserting `p` into copies of `deformer`.
-fn median_insert_ms(deformer: &Deformer, p: DVec3, runs: u32) -> anyhow::Result<f64> {
+/// A gesture moving `selection` from `targets` as the editor runs one: readied before the first
+/// move (timed `runs` times, each from another pose of the points outside the selection), then
+/// `3 runs` frames, each moved on by `move_on` and drawn incrementally, then uploaded by
+/// `upload` (which returns its milliseconds where there is a GPU).
+fn gesture_figures(
+    engine: &mut PosedMesh,
+    frame: &mut Frame,
+    targets: &[DVec3],
+    selection: &[usize],
+    runs: u32,
+    mut move_on: impl FnMut(&mut [DVec3], &[usize]),
+    mut upload: impl FnMut(&Frame) -> anyhow::Result<Option<f64>>,
+) -> anyhow::Result<GestureFigures> {
+    let outside = (0..targets.len())
+        .find(|i| !selection.contains(i))
+        .ok_or_else(|| anyhow::anyhow!("the selection is every point"))?;
+    let mut pose = targets.to_vec();
+    let mut start = Vec::new();
+    // Successive drags reuse the buffers of the first, as in the editor.
+    for run in 0..runs {
+        pose[outside] = targets[outside] + DVec3::splat(1e-4 * f64::from(run));
+        engine.pose(&pose, HandleMode::Paper, Summation::Full, frame)?;
+        let mut ready = false;
+        start.push(time_ms(|| {
+            ready = engine.prepare_drag(selection, HandleMode::Paper, frame);
+        }));
+        anyhow::ensure!(ready, "the drag of {selection:?} was not readied");
+    }
+    let (mut deform, mut normals, mut whole) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..runs * 3 {
+        move_on(&mut pose, selection);
+        let posed: Posed = engine.pose(&pose, HandleMode::Paper, Summation::Incremental, frame)?;
+        anyhow::ensure!(
+            posed.drawn
+                == Drawn::Drag {
+                    moving: selection.len(),
+                    started: false
+                },
+            "the drag of {selection:?} did not draw a frame in which only its points moved"
+        );
+        deform.push(posed.positions_ms);
+        normals.push(posed.normals_ms);
+        if let Some(upload_ms) = upload(frame)? {
+            whole.push(posed.positions_ms + posed.normals_ms + upload_ms);
+        }
+    }
+    Ok(GestureFigures {
+        start_ms: median(start),
+        deform_ms: median(deform),
+        normals_ms: median(normals),
+        frame_ms: (!whole.is_empty()).then(|| median(whole)),
+    })
+}
+
+/// Median time of inserting `p` into copies of `engine`.
+fn median_insert_ms(engine: &PosedMesh, p: DVec3, runs: u32) -> anyhow::Result<f64> {
     let mut samples = Vec::new();
     for _ in 0..runs {
-        let mut edited = deformer.clone();
+        let mut edited = engine.clone();
         let mut result = Ok(());
-        samples.push(time_ms(|| result = edited.insert_point(p).map(drop)));
+        samples.push(time_ms(|| result = edited.apply(Edit::Insert(p)).map(drop)));
         result?;
     }
     Ok(median(samples))
@@ -264,7 +345,7 @@ fn optional_ms(ms: Option<f64>) -> String {
 
 fn table(rows: &[BenchRow]) -> String {
     let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>11} {:>17} {:>10} {:>13}\n",
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>20} {:>21} {:>22} {:>21} {:>11} {:>17} {:>10} {:>13}\n",
         "Model",
         "Model points",
         "|Q|",
@@ -281,6 +362,10 @@ fn table(rows: &[BenchRow]) -> String {
         "Drag normals (ms)",
         "Upload (ms)",
         "Drag frame (ms)",
+        "Transform start (ms)",
+        "Transform deform (ms)",
+        "Transform normals (ms)",
+        "Transform frame (ms)",
         "Insert (ms)",
         "Insert first (ms)",
         "Coords MiB",
@@ -288,7 +373,7 @@ fn table(rows: &[BenchRow]) -> String {
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1} {:>13}\n",
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>20.2} {:>21.2} {:>22.2} {:>21} {:>11.2} {:>17.2} {:>10.1} {:>13}\n",
             r.model,
             r.model_points,
             r.q,
@@ -305,6 +390,10 @@ fn table(rows: &[BenchRow]) -> String {
             r.drag_normals_ms,
             optional_ms(r.upload_ms),
             optional_ms(r.drag_frame_ms),
+            r.transform_start_ms,
+            r.transform_deform_ms,
+            r.transform_normals_ms,
+            optional_ms(r.transform_frame_ms),
             r.insert_ms,
             r.insert_first_ms,
             r.coordinates_mib,
@@ -323,13 +412,13 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<String> {
     if args.meshes.is_empty() {
         rows.push(measure(
             TEAPOT_NAME.to_owned(),
-            &teapot(),
+            &Arc::new(teapot()),
             args.runs,
             gpu.as_mut(),
         )?);
     }
     for path in &args.meshes {
-        let mesh = read_mesh(path)?;
+        let mesh = Arc::new(read_mesh(path)?);
         let name = path.file_name().map_or_else(
             || path.display().to_string(),
             |n| n.to_string_lossy().into_owned(),

@@ -18,12 +18,9 @@ pub struct CoordsArgs {
 
 pub fn run(args: &CoordsArgs) -> anyhow::Result<()> {
     let loaded = LoadedScene::open(&args.scene)?;
-    let coordinates = loaded.deformer.coordinates();
-    let shape = [
-        coordinates.vertex_count() as u64,
-        coordinates.point_count() as u64,
-    ];
-    let dense = coordinates.to_dense();
+    let engine = &loaded.engine;
+    let shape = [engine.vertex_count() as u64, engine.points().len() as u64];
+    let dense = engine.dense_coordinates_in_file_order();
     cagefree_core::atomic_file::write_atomically(&args.out, |out| {
         let mut writer = npyz::WriteOptions::<f64>::new()
             .default_dtype()

@@ -31,7 +31,7 @@ pub struct SceneInfo {
 
 impl SceneInfo {
     pub fn of(loaded: &LoadedScene) -> Self {
-        let deformer = &loaded.deformer;
+        let deformer = loaded.engine.deformer();
         let points = 0..deformer.points().len();
         let of_kind = |kind| {
             points
@@ -41,7 +41,7 @@ impl SceneInfo {
         };
         Self {
             mesh: loaded.scene.mesh_path.display().to_string(),
-            mesh_vertices: loaded.mesh.positions.len(),
+            mesh_vertices: loaded.engine.vertex_count(),
             control_points: deformer.points().len(),
             hull_points: of_kind(PointKind::Hull),
             interior_points: of_kind(PointKind::Interior),

@@ -1,13 +1,15 @@
 //! `cagefree render`: a scene's deformed pose as a PNG, without a window or display.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use anyhow::Context as _;
-use cagefree_core::Deformer;
 use cagefree_core::io::read_mesh;
 use cagefree_core::io::scene::Scene;
+use cagefree_core::posing::{BuildParams, PosedMesh};
 
-use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions};
+use crate::posed_scene::PosedScene;
+use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, RenderOptions};
 
 #[derive(Clone, Debug, clap::Args)]
 pub struct RenderArgs {
@@ -51,13 +53,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         .with_context(|| format!("cannot load the scene {}", args.scene.display()))?;
     let mesh = read_mesh(&scene.mesh_path)
         .with_context(|| format!("cannot read the scene's mesh {}", scene.mesh_path.display()))?;
-    let deformer = Deformer::new(&mesh.positions, &scene.rest_points())
+    let mut engine = PosedMesh::build(Arc::new(mesh), &scene.rest_points(), BuildParams::default())
         .context("the scene's control points cannot carry a deformation")?;
-    let mut posed =
-        PosedScene::deformed(&mesh, &deformer, &scene.deformed_points(), scene.handles)?;
+    let mut posed = PosedScene::deformed(&mut engine, &scene.deformed_points(), scene.handles)?;
     if let Some(point) = args.heatmap {
         posed = posed
-            .with_coordinate_heatmap(&deformer, point)
+            .with_coordinate_heatmap(&engine, point)
             .context("--heatmap")?;
     }
     let geometry = posed.geometry();

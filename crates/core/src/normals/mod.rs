@@ -10,14 +10,18 @@
 //! A mesh numbered by [`VertexOrder`](crate::vertex_order::VertexOrder) has these patches as runs
 //! of consecutive vertices: each patch then writes its normals in place, with no copy back.
 //!
-//! While a single control point moves, the normal sums are linear in it ([`LinearNormals`]):
-//! the same patches sum their two parts once, and a frame only evaluates them per vertex.
+//! While a few control points move, the normal sums are polynomial in their displacements
+//! ([`drag`]): the same patches sum the coefficients once, and a frame only evaluates them per
+//! vertex.
 
 use crate::incidence::Incidence;
 use crate::packed_normal::{PACKED_Z, PackedNormal, pack_normals};
 use glam::{Vec3, Vec3A};
 use rayon::prelude::*;
 use std::sync::mpsc::{self, Receiver};
+
+mod drag;
+pub(crate) use drag::DragNormals;
 
 /// Vertices owned by each patch: with its halo, a patch's buffers stay in L2, and the halo (which
 /// costs extra copies and triangles) is under a tenth of the vertices on bunny-sub2.
@@ -107,67 +111,6 @@ impl VertexNormals {
                 PatchTriangles::Long(triangles) => {
                     patch_normals(positions, patches, (triangles, starts), out);
                 }
-            },
-        );
-    }
-
-    /// Sums the [`LinearNormals`] of positions `fixed + column q` (one moving point `q`, as in
-    /// a [`crate::point_drag::PointDrag`]) into `linear`, reusing its memory.
-    pub fn start_linear(&self, fixed: &[Vec3], column: &[f32], linear: &mut LinearNormals) {
-        assert_eq!(
-            fixed.len(),
-            self.vertex_count,
-            "one fixed position per vertex"
-        );
-        assert_eq!(column.len(), self.vertex_count, "one weight per vertex");
-        let slots = self.slot_count();
-        linear.constant.resize(slots, Vec3::ZERO);
-        linear.linear.resize(slots, Vec3::ZERO);
-        let patches = (&self.patch_vertices[..], &self.patch_vertex_starts[..]);
-        let starts = &self.patch_triangle_starts[..];
-        match &self.patch_triangles {
-            PatchTriangles::Short(triangles) => {
-                linear_patch_sums((fixed, column), patches, (triangles, starts), linear);
-            }
-            PatchTriangles::Long(triangles) => {
-                linear_patch_sums((fixed, column), patches, (triangles, starts), linear);
-            }
-        }
-    }
-
-    /// The normals for the moving point at `q`, from `linear` ([`Self::start_linear`]): no pass
-    /// over the triangles.
-    pub fn compute_linear(
-        &mut self,
-        linear: &LinearNormals,
-        q: Vec3,
-        normals: &mut [PackedNormal],
-    ) {
-        assert_eq!(normals.len(), self.vertex_count, "one normal per vertex");
-        assert_eq!(
-            linear.constant.len(),
-            self.slot_count(),
-            "sums of this mesh"
-        );
-        let q = Vec3A::from(q);
-        in_vertex_order(
-            &self.slot_of_vertex,
-            &mut self.patch_normals,
-            normals,
-            |out| {
-                out.par_chunks_mut(PATCH_SIZE)
-                    .zip(linear.constant.par_chunks(PATCH_SIZE))
-                    .zip(linear.linear.par_chunks(PATCH_SIZE))
-                    .for_each_init(Vec::new, |sums, ((out, constant), linear)| {
-                        sums.clear();
-                        sums.extend(
-                            constant
-                                .iter()
-                                .zip(linear)
-                                .map(|(&a, &b)| Vec3A::from(a) + Vec3A::from(b).cross(q)),
-                        );
-                        pack_normals(sums, out);
-                    });
             },
         );
     }
@@ -290,90 +233,6 @@ fn in_vertex_order(
         .for_each(|(n, &slot)| *n = patch_normals[slot as usize]);
 }
 
-/// Area-weighted normal sums of a mesh whose positions are `F + w q` for one moving point `q`.
-/// A triangle's `(b - a) × (c - a)` is then `E1 × E2 + (d2 E1 - d1 E2) × q`, with `E` the edges
-/// of `F` and `d` the differences of `w` (the cross product is bilinear and `q × q = 0`), so a
-/// vertex's sum is `A + B × q` with `A` and `B` fixed while `q` moves: a dragging frame
-/// evaluates them instead of visiting every triangle.
-#[derive(Clone, Debug, Default)]
-pub struct LinearNormals {
-    /// `A` per slot, in the patch order of the [`VertexNormals`] that summed them (12 bytes
-    /// rather than an aligned 16: a frame reads them all).
-    constant: Vec<Vec3>,
-    /// `B` per slot.
-    linear: Vec<Vec3>,
-}
-
-/// Each patch's [`LinearNormals`] into its chunks of `sums`, in parallel.
-fn linear_patch_sums<I: LocalIndex>(
-    (fixed, column): (&[Vec3], &[f32]),
-    (vertices, vertex_starts): (&[u32], &[usize]),
-    (triangles, triangle_starts): (&[[I; 3]], &[usize]),
-    sums: &mut LinearNormals,
-) {
-    sums.constant
-        .par_chunks_mut(PATCH_SIZE)
-        .zip(sums.linear.par_chunks_mut(PATCH_SIZE))
-        .enumerate()
-        .for_each_init(
-            LinearScratch::default,
-            |scratch, (patch, (constant, linear))| {
-                let ids = &vertices[vertex_starts[patch]..vertex_starts[patch + 1]];
-                let triangles = &triangles[triangle_starts[patch]..triangle_starts[patch + 1]];
-                scratch.sums((fixed, column), ids, triangles);
-                for (to, from) in [(constant, &scratch.constant), (linear, &scratch.linear)] {
-                    for (to, &from) in to.iter_mut().zip(from) {
-                        *to = from.into();
-                    }
-                }
-            },
-        );
-}
-
-/// Per-thread buffers of one patch for [`LinearNormals`].
-#[derive(Default)]
-struct LinearScratch {
-    fixed: Vec<Vec3A>,
-    column: Vec<f32>,
-    constant: Vec<Vec3A>,
-    linear: Vec<Vec3A>,
-}
-
-impl LinearScratch {
-    fn sums<I: LocalIndex>(
-        &mut self,
-        (fixed, column): (&[Vec3], &[f32]),
-        ids: &[u32],
-        triangles: &[[I; 3]],
-    ) {
-        self.fixed.clear();
-        self.fixed
-            .extend(ids.iter().map(|&v| Vec3A::from(fixed[v as usize])));
-        self.column.clear();
-        self.column.extend(ids.iter().map(|&v| column[v as usize]));
-        for sums in [&mut self.constant, &mut self.linear] {
-            sums.clear();
-            sums.resize(ids.len(), Vec3A::ZERO);
-        }
-        // All as long as `f`, so that one bounds check per corner covers them.
-        let f = &self.fixed[..];
-        let w = &self.column[..f.len()];
-        let constant = &mut self.constant[..f.len()];
-        let linear = &mut self.linear[..f.len()];
-        for &[a, b, c] in triangles {
-            let (a, b, c) = (a.index(), b.index(), c.index());
-            let (e1, e2) = (f[b] - f[a], f[c] - f[a]);
-            let (d1, d2) = (w[b] - w[a], w[c] - w[a]);
-            let n = e1.cross(e2);
-            let m = e1 * d2 - e2 * d1;
-            for v in [a, b, c] {
-                constant[v] += n;
-                linear[v] += m;
-            }
-        }
-    }
-}
-
 /// Each patch's normals into its chunk of `out` (`PATCH_SIZE` each), in parallel.
 fn patch_normals<I: LocalIndex>(
     positions: &[Vec3],
@@ -438,7 +297,7 @@ mod tests {
     use crate::packed_normal::unpack_normal;
 
     /// Packing costs under 1e-4 radians (see `packed_normal`).
-    fn assert_normals_match(got: &[PackedNormal], expected: &[Vec3]) {
+    pub(super) fn assert_normals_match(got: &[PackedNormal], expected: &[Vec3]) {
         assert_eq!(got.len(), expected.len());
         for (&got, want) in got.iter().zip(expected) {
             let got = unpack_normal(got);
@@ -462,7 +321,7 @@ mod tests {
     }
 
     /// The straightforward scatter over triangles that the patches must reproduce.
-    fn scatter_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
+    pub(super) fn scatter_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
         let mut sums = vec![Vec3::ZERO; positions.len()];
         for &[a, b, c] in triangles {
             let [pa, pb, pc] = [a, b, c].map(|v| positions[v as usize]);
@@ -478,7 +337,7 @@ mod tests {
 
     /// A bumpy grid spanning three patches, with shuffled vertex and triangle order, a degenerate
     /// triangle and vertices on no triangle (whose indices come third).
-    fn shuffled_grid(rng: &mut fastrand::Rng) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
+    pub(super) fn shuffled_grid(rng: &mut fastrand::Rng) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
         let (columns, rows, isolated) = (130, 70, 5);
         let vertex_count = columns * rows + isolated;
         let mut new_index: Vec<u32> = (0..vertex_count as u32).collect();
@@ -502,7 +361,10 @@ mod tests {
     }
 
     /// The mesh renumbered as the editor does ([`VertexOrder`](crate::vertex_order::VertexOrder)).
-    fn renumbered(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    pub(super) fn renumbered(
+        positions: &[Vec3],
+        triangles: &[[u32; 3]],
+    ) -> (Vec<Vec3>, Vec<[u32; 3]>) {
         let order = crate::vertex_order::VertexOrder::breadth_first(triangles, positions.len());
         let local = order.mesh(&crate::Mesh {
             positions: positions.iter().map(|p| p.as_dvec3()).collect(),
@@ -565,38 +427,5 @@ mod tests {
         }
         normals.compute(&rest, &mut out);
         assert_eq!(vertex_normals(&rest, &triangles), out);
-    }
-
-    #[test]
-    fn linear_normals_match_the_positions_they_stand_for() {
-        let mut rng = fastrand::Rng::with_seed(13);
-        // Its vertices on no triangle must get +Z, as the scatter's do.
-        let (rest, triangles, _) = shuffled_grid(&mut rng);
-        // Shuffled (normals copied back to vertex order) and renumbered (in place).
-        let in_place = renumbered(&rest, &triangles);
-        for (fixed, triangles) in [(rest, triangles), in_place] {
-            let mut normals = VertexNormals::new(&triangles, fixed.len());
-            // A moving point pulling a bump out of the grid, weights varying over it.
-            let column: Vec<f32> = fixed
-                .iter()
-                .map(|p| (-(p.x - 60.0).powi(2) / 400.0 - (p.y - 30.0).powi(2) / 200.0).exp())
-                .collect();
-            let mut linear = LinearNormals::default();
-            normals.start_linear(&fixed, &column, &mut linear);
-            let mut out = vec![[1, 1]; fixed.len()];
-            for q in [
-                Vec3::ZERO,
-                Vec3::new(0.0, 0.0, 8.0),
-                Vec3::new(3.0, -2.0, 5.0),
-            ] {
-                normals.compute_linear(&linear, q, &mut out);
-                let positions: Vec<Vec3> = fixed
-                    .iter()
-                    .zip(&column)
-                    .map(|(&f, &w)| f + q * w)
-                    .collect();
-                assert_normals_match(&out, &scatter_normals(&positions, &triangles));
-            }
-        }
     }
 }

@@ -1,12 +1,13 @@
 //! A mesh posed by its control points, as owned render input: what the command line and the tests
-//! build from `cagefree-core` and lend to the renderer as a [`SceneGeometry`].
+//! take from the posing engine and lend to the renderer as a [`SceneGeometry`] (the renderer
+//! itself sees geometry only).
 
 use cagefree_core::packed_normal::PackedNormal;
-use cagefree_core::{CageError, Deformer, HandleMode, Mesh, PointKind};
+use cagefree_core::posing::{Frame, PosedMesh, Summation};
+use cagefree_core::{CageError, HandleMode, PointKind};
 use glam::{DVec3, Vec3};
 
-use super::RenderError;
-use super::scene_geometry::{Heatmap, Marker, MarkerKind, SceneGeometry};
+use crate::render::{Heatmap, Marker, MarkerKind, RenderError, SceneGeometry};
 
 /// Per-vertex values shown through the colormap, owned.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,17 +29,18 @@ pub struct PosedScene {
 }
 
 impl PosedScene {
-    /// `mesh` deformed by eq. 2 with the control points moved to `targets` (one per point of
-    /// `deformer`); the markers stand at the targets.
+    /// The engine's mesh deformed by eq. 2 (its full sum) with the control points moved to
+    /// `targets` (one per point); the markers stand at the targets. Vertices are in the
+    /// engine's order.
     pub fn deformed(
-        mesh: &Mesh,
-        deformer: &Deformer,
+        engine: &mut PosedMesh,
         targets: &[DVec3],
         mode: HandleMode,
     ) -> Result<Self, CageError> {
-        let mut positions = vec![Vec3::ZERO; mesh.positions.len()];
-        deformer.deform_into(targets, mode, &mut positions)?;
-        let normals = cagefree_core::normals::vertex_normals(&positions, &mesh.triangles);
+        let mut frame = Frame::default();
+        engine.pose(targets, mode, Summation::Full, &mut frame)?;
+        let (positions, normals) = frame.into_parts();
+        let deformer = engine.deformer();
         let markers = targets
             .iter()
             .enumerate()
@@ -54,7 +56,7 @@ impl PosedScene {
         Ok(Self {
             positions,
             normals,
-            triangles: mesh.triangles.clone(),
+            triangles: engine.triangles().to_vec(),
             markers,
             hull_triangles: deformer.hull_triangles().to_vec(),
             partition_edges: deformer.partition_edges(),
@@ -66,7 +68,7 @@ impl PosedScene {
     /// from 0 to the largest value, and marks that point as selected.
     pub fn with_coordinate_heatmap(
         mut self,
-        deformer: &Deformer,
+        engine: &PosedMesh,
         point: usize,
     ) -> Result<Self, RenderError> {
         let count = self.markers.len();
@@ -76,12 +78,12 @@ impl PosedScene {
             )));
         };
         marker.kind = MarkerKind::Selected;
-        let values: Vec<f32> = deformer
+        // In the engine's vertex order, which is the positions'.
+        let mut values = Vec::new();
+        engine
+            .deformer()
             .coordinates()
-            .column(point)
-            .into_iter()
-            .map(|alpha| alpha as f32)
-            .collect();
+            .column_f32_into(point, &mut values);
         let max = values.iter().copied().fold(0.0_f32, f32::max);
         self.heatmap = Some(HeatmapValues {
             values,

@@ -1,0 +1,27 @@
+//! The posing engine: a mesh, its control points and a pose turned into the positions and
+//! normals on screen, written once for the editor, the command line, the bench and the tests.
+//!
+//! - [`PosedMesh`] (`posed_mesh`) owns what is derived from the rest state (vertex order,
+//!   coordinates, normals' patches, drag, picking) and its operations: build, [`Edit`], pose,
+//!   pick, read back in file order. The [`CoordinateMode`](crate::CoordinateMode) is chosen in
+//!   its [`BuildParams`].
+//! - [`Edit`] (`edit`): the edits of a rest state, found between two states, and what each
+//!   changed ([`Edited`]).
+//! - [`Frame`] (`frame`): the caller's positions and normals, and which pose they show.
+//! - `drag`: eq. 2 while a few points move (the frame drawn before plus their columns times
+//!   their displacements), with the normals' polynomial sums.
+//! - `picking`: rays against the shape a frame shows.
+
+mod drag;
+mod edit;
+mod frame;
+mod picking;
+mod posed_mesh;
+
+pub use drag::MAX_DRAG_POINTS;
+pub use edit::{Edit, Edited};
+pub use frame::Frame;
+pub use posed_mesh::{BuildParams, Drawn, Posed, PosedMesh, Summation};
+
+#[cfg(test)]
+mod tests;
