@@ -6,6 +6,7 @@
 
 #[cfg(target_arch = "x86_64")]
 mod angle_over_sine;
+pub mod animation;
 pub mod atomic_file;
 pub mod bvh;
 pub mod coordinates;
@@ -26,6 +27,7 @@ pub mod normals;
 pub mod packed_normal;
 pub mod partition;
 pub mod point_drag;
+pub mod point_insertion;
 pub mod predicates;
 pub mod ray;
 pub mod tetrahedron;

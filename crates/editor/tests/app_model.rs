@@ -401,3 +401,85 @@ fn a_drag_follows_eq2_and_its_last_frame_is_redrawn_with_the_full_sum() {
         "after the gesture, the pose is drawn exactly as from scratch"
     );
 }
+
+/// The octahedron's scene: 8 points around it and two keys that move corners 0 and 7.
+fn animated_octahedron_scene(folder: &std::path::Path) -> PathBuf {
+    let corners: Vec<[f64; 3]> = (0..8)
+        .map(|i| [0, 1, 2].map(|axis| if i >> axis & 1 == 1 { 1.5 } else { -1.5 }))
+        .collect();
+    let mut moved = corners.clone();
+    moved[0] = [-2.0, -1.5, -1.8];
+    moved[7] = [1.5, 2.2, 1.5];
+    let scene = serde_json::json!({
+        "version": 1,
+        "mesh": "octahedron.obj",
+        "control_points": corners.iter().map(|c| serde_json::json!({"rest": c})).collect::<Vec<_>>(),
+        "animation": {"keys": [
+            {"time": 0.0, "deformed": corners},
+            {"time": 1.0, "deformed": moved},
+        ]},
+    });
+    let path = folder.join("animated.json");
+    std::fs::write(&path, scene.to_string()).unwrap();
+    path
+}
+
+fn key_lengths(editor: &Editor) -> Vec<usize> {
+    let animation = editor.document().animation.as_ref().unwrap();
+    animation
+        .keys()
+        .iter()
+        .map(|key| key.targets.len())
+        .collect()
+}
+
+#[test]
+fn an_animated_scene_keeps_its_keys_through_edits_undo_and_save() {
+    let (folder, _) = octahedron_file("app-animation");
+    let scene = animated_octahedron_scene(&folder);
+    let mut editor = Editor::with_default_scene(None, true).unwrap();
+    editor.open(scene.clone());
+    assert_eq!(editor.error(), None);
+    let opened = editor.document().clone();
+    assert_eq!(key_lengths(&editor), [8, 8]);
+
+    // At rest, structural edits reach every key: the new point is keyed where the key's pose
+    // carries it (its rest position in the rest key), the deleted and moved ones follow.
+    let inside = DVec3::new(0.1, 0.2, -0.05);
+    editor.insert_point(inside);
+    editor.insert_point(DVec3::new(-0.3, 0.1, 0.2));
+    assert_eq!(key_lengths(&editor), [10, 10]);
+    let keys = editor.document().animation.as_ref().unwrap().keys();
+    assert!(keys[0].targets[8].distance(inside) < 1e-12);
+    assert!(keys[1].targets[8].distance(inside) > 1e-3, "key 1 moves it");
+    editor.reorder_point(9, 8);
+    let keys = editor.document().animation.as_ref().unwrap().keys();
+    assert!(keys[0].targets[9].distance(inside) < 1e-12);
+    editor.delete_point(9);
+    assert_eq!(key_lengths(&editor), [9, 9]);
+    assert_eq!(editor.error(), None);
+
+    // Posed, an edit would bake the rest shape under every key: refused, nothing changed.
+    editor.set_deformed(3, DVec3::new(1.6, 1.7, -1.5));
+    editor.end_gesture();
+    let posed = editor.document().clone();
+    editor.insert_point(DVec3::ZERO);
+    editor.delete_point(0);
+    assert!(
+        editor.error().unwrap().contains("animation"),
+        "{:?}",
+        editor.error()
+    );
+    assert_eq!(*editor.document(), posed);
+    editor.dismiss_error();
+
+    let saved = folder.join("saved.json");
+    editor.save_scene(&saved).unwrap();
+    let reloaded = cagefree_core::io::scene::Scene::load(&saved).unwrap();
+    assert_eq!(reloaded.animation, posed.animation);
+    for _ in 0..5 {
+        editor.undo();
+    }
+    assert_eq!(*editor.document(), opened);
+    std::fs::remove_dir_all(folder).unwrap();
+}

@@ -106,4 +106,37 @@ pub enum MeshIoError {
         format: MeshFormat,
         detail: String,
     },
+
+    #[error("{file}: an animation needs at least one key; add a key before exporting")]
+    NoKeys { file: String },
+
+    #[error(
+        "{file}: key {key} is at {time_s} s{}, which glTF's 32-bit float times cannot hold in order; give the keys times of 0 s or later, further apart",
+        previous.map_or_else(String::new, |(key, time_s)| format!(", after key {key} at {time_s} s"))
+    )]
+    KeyTime {
+        file: String,
+        key: usize,
+        time_s: f64,
+        previous: Option<(usize, f64)>,
+    },
+
+    #[error(
+        "{file}: key {key} has {positions} positions for the {vertices} vertices of the mesh; give one position per vertex"
+    )]
+    KeyVertexCount {
+        file: String,
+        key: usize,
+        positions: usize,
+        vertices: usize,
+    },
+
+    #[error(
+        "{file}: {shape} puts vertex {vertex} (or its displacement from rest) beyond the ±3.4e38 that glTF's 32-bit floats hold; scale the scene down, or move the control points less far"
+    )]
+    KeyOutsideF32 {
+        file: String,
+        shape: String,
+        vertex: usize,
+    },
 }

@@ -474,17 +474,11 @@ pub(super) fn write_glb(
     file: &str,
 ) -> Result<(), MeshIoError> {
     let mut document = GlbBuilder::default();
-    let positions: Vec<Vec3> = mesh.positions.iter().map(|p| p.as_vec3()).collect();
-    let bounds = positions
-        .iter()
-        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| {
-            (lo.min(p), hi.max(p))
-        });
     let mut attributes = BTreeMap::new();
-    let position_floats = positions.iter().flat_map(|p| p.to_array());
+    let position_floats = mesh.positions.iter().flat_map(|p| p.as_vec3().to_array());
     attributes.insert(
         Valid(Semantic::Positions),
-        document.push_floats(position_floats, Type::Vec3, Some(bounds)),
+        document.push_floats(position_floats, Type::Vec3, FloatUse::BoundedAttribute),
     );
     if let Some(colors) = vertex_colors {
         let linear = colors
@@ -493,7 +487,7 @@ pub(super) fn write_glb(
             .map(|&channel| linear_from_srgb(channel));
         attributes.insert(
             Valid(Semantic::Colors(0)),
-            document.push_floats(linear, Type::Vec3, None),
+            document.push_floats(linear, Type::Vec3, FloatUse::Attribute),
         );
     }
     let indices = document.push_indices(mesh.triangles.iter().flatten().copied());
@@ -506,7 +500,16 @@ pub(super) fn write_glb(
         mode: Valid(Mode::Triangles),
         targets: None,
     });
+    write_container(out, &root, bin, file)
+}
 
+/// Writes `root` and its binary buffer `bin` as a GLB container.
+pub(super) fn write_container(
+    out: &mut dyn Write,
+    root: &json::Root,
+    bin: Vec<u8>,
+    file: &str,
+) -> Result<(), MeshIoError> {
     let json_bytes = root
         .to_vec()
         .map_err(|error| write_failed(file)(std::io::Error::other(error)))?;
@@ -536,41 +539,81 @@ pub(super) fn write_glb(
     })
 }
 
+/// What `f32` data is for, which decides its view's target and whether its accessor carries
+/// the `min`/`max` bounds the spec requires for some uses (positions, morph target positions,
+/// animation times).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum FloatUse {
+    Attribute,
+    BoundedAttribute,
+    /// Animation sampler data, which no GPU buffer binds: its view has no target.
+    Animation,
+    BoundedAnimation,
+}
+
 /// A glTF document under construction with one binary buffer, which every view points into.
 #[derive(Default)]
-struct GlbBuilder {
-    root: json::Root,
+pub(super) struct GlbBuilder {
+    pub(super) root: json::Root,
     bin: Vec<u8>,
 }
 
 impl GlbBuilder {
-    /// Appends tightly packed `f32` vertex data and returns its accessor.
-    fn push_floats(
+    /// Appends tightly packed `f32` data and returns its accessor; bounds, where `use_` has
+    /// them, are those of the values as stored.
+    pub(super) fn push_floats(
         &mut self,
         floats: impl Iterator<Item = f32>,
         type_: Type,
-        bounds: Option<(Vec3, Vec3)>,
+        use_: FloatUse,
     ) -> json::Index<json::Accessor> {
         let start = self.bin.len();
-        self.bin.extend(floats.flat_map(f32::to_le_bytes));
-        let count = (self.bin.len() - start) / (4 * type_.multiplicity());
-        let view = self.push_view(start, Target::ArrayBuffer);
-        let [min, max] = bounds
-            .map(|(min, max)| [min, max].map(|v| json::Value::from(v.to_array().to_vec())))
-            .map_or([None, None], |[min, max]| [Some(min), Some(max)]);
+        let components = type_.multiplicity();
+        let bounded = matches!(
+            use_,
+            FloatUse::BoundedAttribute | FloatUse::BoundedAnimation
+        );
+        let mut min = vec![f32::INFINITY; components];
+        let mut max = vec![f32::NEG_INFINITY; components];
+        for (index, value) in floats.enumerate() {
+            if bounded {
+                let component = index % components;
+                min[component] = min[component].min(value);
+                max[component] = max[component].max(value);
+            }
+            self.bin.extend_from_slice(&value.to_le_bytes());
+        }
+        let count = (self.bin.len() - start) / (4 * components);
+        let target = match use_ {
+            FloatUse::Attribute | FloatUse::BoundedAttribute => Some(Target::ArrayBuffer),
+            FloatUse::Animation | FloatUse::BoundedAnimation => None,
+        };
+        let view = self.push_view(start, target);
+        let [min, max] = if bounded && count > 0 {
+            [Some(min), Some(max)].map(|bound| bound.map(json::Value::from))
+        } else {
+            [None, None]
+        };
         self.push_accessor(view, count, ComponentType::F32, type_, min, max)
     }
 
-    fn push_indices(&mut self, indices: impl Iterator<Item = u32>) -> json::Index<json::Accessor> {
+    pub(super) fn push_indices(
+        &mut self,
+        indices: impl Iterator<Item = u32>,
+    ) -> json::Index<json::Accessor> {
         let start = self.bin.len();
         self.bin.extend(indices.flat_map(u32::to_le_bytes));
         let count = (self.bin.len() - start) / 4;
-        let view = self.push_view(start, Target::ElementArrayBuffer);
+        let view = self.push_view(start, Some(Target::ElementArrayBuffer));
         self.push_accessor(view, count, ComponentType::U32, Type::Scalar, None, None)
     }
 
     /// A view of the bytes appended since `start` (always a multiple of 4, as glTF requires).
-    fn push_view(&mut self, start: usize, target: Target) -> json::Index<json::buffer::View> {
+    fn push_view(
+        &mut self,
+        start: usize,
+        target: Option<Target>,
+    ) -> json::Index<json::buffer::View> {
         self.root.push(json::buffer::View {
             buffer: json::Index::new(0),
             byte_length: USize64::from(self.bin.len() - start),
@@ -579,7 +622,7 @@ impl GlbBuilder {
             extensions: None,
             extras: Default::default(),
             name: None,
-            target: Some(Valid(target)),
+            target: target.map(Valid),
         })
     }
 
@@ -609,7 +652,7 @@ impl GlbBuilder {
     }
 
     /// Adds the buffer, one mesh of `primitive`, its node and the default scene.
-    fn finish(mut self, primitive: json::mesh::Primitive) -> (json::Root, Vec<u8>) {
+    pub(super) fn finish(mut self, primitive: json::mesh::Primitive) -> (json::Root, Vec<u8>) {
         self.root.asset.generator = Some("cagefree".to_owned());
         self.root.push(json::Buffer {
             byte_length: USize64::from(self.bin.len()),

@@ -9,10 +9,12 @@
 mod error;
 mod format;
 mod gltf;
+mod gltf_animation;
 mod obj;
 mod off;
 mod ply;
 pub mod scene;
+mod scene_animation;
 mod stl;
 mod validate;
 
@@ -23,6 +25,7 @@ pub use error::MeshIoError;
 pub use format::MeshFormat;
 
 use crate::Mesh;
+use crate::animation::KeyShape;
 use crate::atomic_file::write_atomically;
 use validate::validate_mesh;
 
@@ -97,6 +100,21 @@ pub fn write_mesh(
         MeshFormat::Stl => write_file(path, &file, |out| stl::write(out, mesh, &file)),
         MeshFormat::Gltf | MeshFormat::Off => Err(MeshIoError::WriteUnsupported { file, format }),
     }
+}
+
+/// Writes an animation as one GLB: the `rest` mesh, one morph target per key with the key's
+/// shape, and an animation that blends them linearly at the key times (see
+/// [`gltf_animation`]). Written atomically, as [`write_mesh`] writes.
+pub fn write_shape_animation(
+    path: &Path,
+    rest: &Mesh,
+    keys: &[KeyShape],
+) -> Result<(), MeshIoError> {
+    let file = path.display().to_string();
+    validate_mesh(rest, &file)?;
+    write_file(path, &file, |out| {
+        gltf_animation::write(out, rest, keys, &file)
+    })
 }
 
 /// Runs a format writer inside [`write_atomically`], whose own failures (temporary file, sync,

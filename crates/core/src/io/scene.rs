@@ -4,8 +4,11 @@
 //! {"version": 1, "mesh": "bunny.obj", "handles": "paper",
 //!  "control_points": [{"rest": [0, 0, 0], "deformed": [0, 0.1, 0]}, ...]}
 //! ```
-//! `mesh` is relative to the scene file; `deformed` defaults to `rest`.
+//! `mesh` is relative to the scene file; `deformed` defaults to `rest`. An optional
+//! `"animation"` holds keyframes of the points' targets ([`super::scene_animation`]).
 
+use super::scene_animation::AnimationFile;
+use crate::animation::{Animation, AnimationError};
 use crate::atomic_file::write_atomically;
 use crate::handles::HandleMode;
 use glam::DVec3;
@@ -36,6 +39,7 @@ pub struct Scene {
     pub mesh_path: PathBuf,
     pub handles: HandleMode,
     pub control_points: Vec<ControlPoint>,
+    pub animation: Option<Animation>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -63,6 +67,12 @@ pub enum SceneError {
         "scene {file}: \"version\" is {found}, but this cagefree reads version {SCENE_VERSION}; save the scene with a matching cagefree"
     )]
     Version { file: String, found: u32 },
+    #[error("scene {file}: \"animation\": {problem}")]
+    Animation {
+        file: String,
+        #[source]
+        problem: AnimationError,
+    },
 }
 
 #[derive(Serialize, Deserialize)]
@@ -74,6 +84,8 @@ struct SceneFile {
     handles: HandleMode,
     #[serde(default)]
     control_points: Vec<PointFile>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    animation: Option<AnimationFile>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -124,17 +136,34 @@ impl Scene {
                 deformed: DVec3::from_array(p.deformed.unwrap_or(p.rest)),
             })
             .collect();
+        let animation = raw
+            .animation
+            .map(|animation| animation.into_animation(raw.control_points.len()))
+            .transpose()
+            .map_err(|problem| SceneError::Animation {
+                file: file.clone(),
+                problem,
+            })?;
         let folder = path.parent().unwrap_or(Path::new(""));
         Ok(Self {
             mesh_path: folder.join(raw.mesh),
             handles: raw.handles,
             control_points,
+            animation,
         })
     }
 
     /// Writes the scene atomically; the mesh path is stored relative to the scene's folder
     /// when it lies below it.
     pub fn save(&self, path: &Path) -> Result<(), SceneError> {
+        if let Some(animation) = &self.animation {
+            animation
+                .check_point_count(self.control_points.len())
+                .map_err(|problem| SceneError::Animation {
+                    file: path.display().to_string(),
+                    problem,
+                })?;
+        }
         let folder = path.parent().unwrap_or(Path::new(""));
         let mesh = relative_to(&self.mesh_path, folder);
         let raw = SceneFile {
@@ -149,6 +178,7 @@ impl Scene {
                     deformed: (p.deformed != p.rest).then(|| p.deformed.to_array()),
                 })
                 .collect(),
+            animation: self.animation.as_ref().map(AnimationFile::new),
         };
         let write_failed = |source| SceneError::Write {
             file: path.display().to_string(),

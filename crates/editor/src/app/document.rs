@@ -1,13 +1,15 @@
-//! What the user edits: a rest mesh, control points in insertion order, the handle mode. Plain
-//! data, cloned whole into the undo history (the mesh is shared, so a snapshot costs only the
-//! control points).
+//! What the user edits: a rest mesh, control points in insertion order, the handle mode, and
+//! the keyframes of a scene's animation. Plain data, cloned whole into the undo history (the
+//! mesh is shared, so a snapshot costs only the control points and keys).
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use cagefree_core::animation::Animation;
 use cagefree_core::io::scene::ControlPoint;
 use cagefree_core::layout::surrounding_points;
-use cagefree_core::{HandleMode, Mesh};
+use cagefree_core::point_insertion::PointInsertion;
+use cagefree_core::{CageError, HandleMode, Mesh};
 use glam::DVec3;
 
 /// Where the rest mesh came from, which decides how a saved scene refers to it.
@@ -40,6 +42,8 @@ pub struct Document {
     /// In insertion order, which is the order partition 1 is built in.
     pub points: Vec<ControlPoint>,
     pub mode: HandleMode,
+    /// Keys of the points' targets, one target per point: the point edits below keep them so.
+    pub animation: Option<Animation>,
 }
 
 /// Equal documents have equal meshes; the same shared mesh is recognised without comparing
@@ -50,6 +54,7 @@ impl PartialEq for Document {
             && self.mesh_origin == other.mesh_origin
             && self.points == other.points
             && self.mode == other.mode
+            && self.animation == other.animation
     }
 }
 
@@ -62,6 +67,7 @@ impl Document {
             mesh_origin,
             points,
             mode: HandleMode::default(),
+            animation: None,
         }
     }
 
@@ -99,6 +105,50 @@ impl Document {
         for point in &mut self.points {
             point.rest = point.deformed;
         }
+    }
+
+    /// Appends a point at `rest`, at rest, and to every key where [`PointInsertion`] puts it,
+    /// which keeps each key's shape. Called on a document at rest (an animated document is
+    /// never baked, since a bake would change every key's shape).
+    pub fn push_point(&mut self, rest: DVec3) -> Result<(), CageError> {
+        if self.animation.is_some() {
+            let insertion = PointInsertion::new(&self.rest_points(), self.mode, rest)?;
+            if let Some(animation) = &mut self.animation {
+                animation.insert_point(&insertion)?;
+            }
+        }
+        self.points.push(ControlPoint::at_rest(rest));
+        Ok(())
+    }
+
+    /// Deletes point `index` from the points and from every key; later points move down by one.
+    pub fn remove_point(&mut self, index: usize) -> Result<(), CageError> {
+        self.check_point(index)?;
+        if let Some(animation) = &mut self.animation {
+            animation.remove_point(index)?;
+        }
+        self.points.remove(index);
+        Ok(())
+    }
+
+    /// Moves point `from` to place `to` of the insertion order, in the points and every key.
+    pub fn move_point(&mut self, from: usize, to: usize) -> Result<(), CageError> {
+        self.check_point(from)?;
+        self.check_point(to)?;
+        if let Some(animation) = &mut self.animation {
+            animation.move_point(from, to)?;
+        }
+        let point = self.points.remove(from);
+        self.points.insert(to, point);
+        Ok(())
+    }
+
+    fn check_point(&self, index: usize) -> Result<(), CageError> {
+        let count = self.points.len();
+        if index >= count {
+            return Err(CageError::NoSuchPoint { index, count });
+        }
+        Ok(())
     }
 
     /// The 8 points around the rest mesh's bounding box, which bring every vertex inside the hull.

@@ -287,6 +287,12 @@ impl Editor {
         self.end_gesture();
         let mut document = self.document.clone();
         if document.is_deformed() {
+            if document.animation.is_some() {
+                self.fail(
+                    "this scene has an animation: adding or removing points while it is posed would change the shape of every key, so put all points back at rest first (Shift+R)",
+                );
+                return None;
+            }
             let Some(vertices) = self.solver.deformed_vertices(&self.document) else {
                 self.fail("the coordinates are still being computed: try again in a moment");
                 return None;
@@ -314,7 +320,10 @@ impl Editor {
         let Some(mut next) = self.baked() else {
             return;
         };
-        next.points.push(ControlPoint::at_rest(position));
+        if let Err(error) = next.push_point(position) {
+            self.fail(error.to_string());
+            return;
+        }
         if self.check_points(&next) {
             let index = next.points.len() - 1;
             self.commit(format!("Insert point {index}"), next);
@@ -330,7 +339,10 @@ impl Editor {
         let Some(mut next) = self.baked() else {
             return;
         };
-        next.points.remove(index);
+        if let Err(error) = next.remove_point(index) {
+            self.fail(error.to_string());
+            return;
+        }
         if self.check_points(&next) {
             self.commit(format!("Delete point {index}"), next);
             self.selection = None;
@@ -347,8 +359,10 @@ impl Editor {
         let Some(mut next) = self.baked() else {
             return;
         };
-        let point = next.points.remove(from);
-        next.points.insert(to, point);
+        if let Err(error) = next.move_point(from, to) {
+            self.fail(error.to_string());
+            return;
+        }
         self.commit(format!("Move point {from} to place {to}"), next);
         self.selection = Some(to);
     }
@@ -427,7 +441,12 @@ impl Editor {
             return;
         }
         let label = format!("Add {} surrounding points", missing.len());
-        next.points.extend(missing);
+        for corner in missing {
+            if let Err(error) = next.push_point(corner.rest) {
+                self.fail(error.to_string());
+                return;
+            }
+        }
         if self.check_points(&next) {
             self.commit(label, next);
         }
@@ -482,6 +501,7 @@ impl Editor {
             mesh_path: mesh_path.clone(),
             handles: self.document.mode,
             control_points: self.document.points.clone(),
+            animation: self.document.animation.clone(),
         };
         scene.save(path)?;
         // The rest mesh is now that file; not an edit, so no undo step.
@@ -503,6 +523,7 @@ fn load(path: &Path) -> anyhow::Result<Loaded> {
             mesh_origin: MeshOrigin::File(scene.mesh_path),
             points: scene.control_points,
             mode: scene.handles,
+            animation: scene.animation,
         };
         (document, Some(path.to_owned()))
     } else {

@@ -6,7 +6,8 @@
 
 use crate::default_model::{TEAPOT_NAME, teapot};
 use crate::render::{AdapterChoice, HeadlessRenderer};
-use cagefree_core::io::read_mesh;
+use cagefree_core::animation::{Animation, PoseKey};
+use cagefree_core::io::{read_mesh, write_shape_animation};
 use cagefree_core::layout::benchmark_points;
 use cagefree_core::mvc_batch::single_precision_kernel;
 use cagefree_core::normals::VertexNormals;
@@ -21,6 +22,9 @@ use std::time::Instant;
 
 /// Seed of the benchmark layout, fixed so runs compare.
 const LAYOUT_SEED: u64 = 2013;
+
+/// Keys of the animation whose export is timed (issue 18 asks for 10 keys of bunny-sub2 in 2 s).
+const ANIMATION_KEYS: usize = 10;
 
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
@@ -70,6 +74,9 @@ pub struct BenchRow {
     pub insert_ms: f64,
     /// Inserting the first interior point (partition 1 was the hull: every vertex gets a cell).
     pub insert_first_ms: f64,
+    /// Exporting an animation of 10 keys, as `cagefree animate` does once the scene is open:
+    /// eq. 2 and normals per key, and the GLB written (atomically) to a temporary file.
+    pub animate_10_keys_ms: f64,
     pub coordinates_mib: f64,
     /// The registers the hull weights were computed on, picked at run time for this CPU.
     pub hull_kernel: &'static str,
@@ -133,6 +140,7 @@ pub fn measure(
     let hull_count = points.len() - deformer.interior_count();
     let hull_only = Deformer::new(&mesh.positions, &points[..hull_count])?;
     let insert_first_ms = median_insert_ms(&hull_only, points[hull_count], runs)?;
+    let animate_10_keys_ms = median_animate_ms(&deformer, mesh, &points, runs)?;
     Ok(BenchRow {
         model,
         model_points: mesh.positions.len(),
@@ -152,6 +160,7 @@ pub fn measure(
         drag_frame_ms: frame.drag_frame_ms,
         insert_ms,
         insert_first_ms,
+        animate_10_keys_ms,
         coordinates_mib: deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0),
         hull_kernel: single_precision_kernel(),
     })
@@ -257,6 +266,48 @@ fn median_insert_ms(deformer: &Deformer, p: DVec3, runs: u32) -> anyhow::Result<
     Ok(median(samples))
 }
 
+/// Median time of exporting an animation of [`ANIMATION_KEYS`] poses of `points` (each key
+/// lifts a different third of the points) to a temporary GLB file.
+fn median_animate_ms(
+    deformer: &Deformer,
+    mesh: &Mesh,
+    points: &[DVec3],
+    runs: u32,
+) -> anyhow::Result<f64> {
+    let (lo, hi) = mesh
+        .bounds()
+        .ok_or_else(|| anyhow::anyhow!("the mesh has no vertices"))?;
+    let keys = (0..ANIMATION_KEYS)
+        .map(|k| PoseKey {
+            time_s: 0.5 * k as f64,
+            targets: points
+                .iter()
+                .enumerate()
+                .map(|(i, &p)| p + DVec3::new(0.0, 0.05 * ((i + k) % 3) as f64, 0.0) * (hi - lo))
+                .collect(),
+        })
+        .collect();
+    let animation = Animation::new(keys, points.len())?;
+    let path = std::env::temp_dir().join(format!("cagefree-bench-{}.glb", std::process::id()));
+    let mut samples = Vec::new();
+    let mut result = Ok(());
+    for _ in 0..runs {
+        samples.push(time_ms(|| {
+            result = animation
+                .shapes(deformer, HandleMode::Paper)
+                .map_err(anyhow::Error::from)
+                .and_then(|keys| Ok(write_shape_animation(&path, mesh, &keys)?));
+        }));
+        if result.is_err() {
+            break;
+        }
+    }
+    // The file is only a by-product of the timing.
+    let _ = std::fs::remove_file(&path);
+    result?;
+    Ok(median(samples))
+}
+
 /// A figure that may be missing, as the table prints it.
 fn optional_ms(ms: Option<f64>) -> String {
     ms.map_or_else(|| "-".to_owned(), |ms| format!("{ms:.2}"))
@@ -264,7 +315,7 @@ fn optional_ms(ms: Option<f64>) -> String {
 
 fn table(rows: &[BenchRow]) -> String {
     let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>11} {:>17} {:>10} {:>13}\n",
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>11} {:>17} {:>20} {:>10} {:>13}\n",
         "Model",
         "Model points",
         "|Q|",
@@ -283,12 +334,13 @@ fn table(rows: &[BenchRow]) -> String {
         "Drag frame (ms)",
         "Insert (ms)",
         "Insert first (ms)",
+        "Animate 10 keys (ms)",
         "Coords MiB",
         "Hull kernel"
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>10.1} {:>13}\n",
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>11.2} {:>17.2} {:>20.1} {:>10.1} {:>13}\n",
             r.model,
             r.model_points,
             r.q,
@@ -307,6 +359,7 @@ fn table(rows: &[BenchRow]) -> String {
             optional_ms(r.drag_frame_ms),
             r.insert_ms,
             r.insert_first_ms,
+            r.animate_10_keys_ms,
             r.coordinates_mib,
             r.hull_kernel
         ));

@@ -1,5 +1,6 @@
 //! The `cagefree` command line: the editor when given no subcommand, headless tools otherwise.
 
+pub mod animate;
 pub mod bench;
 pub mod coords;
 pub mod deform;
@@ -33,6 +34,8 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// Render the deformed scene to a PNG with no window (works with DISPLAY unset).
     Render(render::RenderArgs),
+    /// Write the scene's animation as a glTF binary: one morph target per key, blended linearly.
+    Animate(animate::AnimateArgs),
 }
 
 /// Runs a subcommand; `Ok(Some(text))` is printed on standard output.
@@ -43,6 +46,7 @@ pub fn run_command(command: &Command) -> anyhow::Result<Option<String>> {
         Command::Info(args) => info::run(args).map(Some),
         Command::Bench(args) => bench::run(args).map(Some),
         Command::Render(args) => render::run(args).map(|()| None),
+        Command::Animate(args) => animate::run(args).map(|()| None),
     }
 }
 

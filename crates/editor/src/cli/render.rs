@@ -7,6 +7,7 @@ use cagefree_core::Deformer;
 use cagefree_core::io::read_mesh;
 use cagefree_core::io::scene::Scene;
 
+use super::animate::animation_of;
 use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions};
 
 #[derive(Clone, Debug, clap::Args)]
@@ -36,6 +37,10 @@ pub struct RenderArgs {
     /// yaw 30, pitch 20.
     #[arg(long, value_name = "yaw,pitch,distance", value_parser = parse_camera)]
     pub camera: Option<CameraPlacement>,
+    /// Render the pose of the scene's animation at this time in seconds instead of its deformed
+    /// pose (before the first key or after the last, that key's pose).
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true, value_parser = parse_time)]
+    pub time: Option<f64>,
 }
 
 /// The `--camera` argument: where the camera orbits, looking at the scene's centre.
@@ -53,8 +58,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         .with_context(|| format!("cannot read the scene's mesh {}", scene.mesh_path.display()))?;
     let deformer = Deformer::new(&mesh.positions, &scene.rest_points())
         .context("the scene's control points cannot carry a deformation")?;
-    let mut posed =
-        PosedScene::deformed(&mesh, &deformer, &scene.deformed_points(), scene.handles)?;
+    let targets = match args.time {
+        None => scene.deformed_points(),
+        Some(time_s) => animation_of(&scene, &args.scene)?.sample(time_s),
+    };
+    let mut posed = PosedScene::deformed(&mesh, &deformer, &targets, scene.handles)?;
     if let Some(point) = args.heatmap {
         posed = posed
             .with_coordinate_heatmap(&deformer, point)
@@ -91,6 +99,14 @@ fn parse_size(text: &str) -> Result<[u32; 2], String> {
         .ok_or_else(|| format!("expected WIDTHxHEIGHT in pixels, e.g. 1280x960, not `{text}`"))
 }
 
+fn parse_time(text: &str) -> Result<f64, String> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|time_s| time_s.is_finite())
+        .ok_or_else(|| format!("expected a time in seconds, e.g. 1.5, not `{text}`"))
+}
+
 fn parse_camera(text: &str) -> Result<CameraPlacement, String> {
     let values: Vec<f32> = text
         .split(',')
@@ -124,6 +140,15 @@ mod tests {
         assert!(parse_size("480").is_err());
         assert!(parse_size("0x360").is_err());
         assert!(parse_size("axb").is_err());
+    }
+
+    #[test]
+    fn time_parses_finite_seconds() {
+        assert_eq!(parse_time("1.25"), Ok(1.25));
+        assert_eq!(parse_time("-2"), Ok(-2.0));
+        assert!(parse_time("inf").is_err());
+        assert!(parse_time("NaN").is_err());
+        assert!(parse_time("1s").is_err());
     }
 
     #[test]

@@ -1,0 +1,219 @@
+//! A keyed animation out as glTF 2.0 (GLB): the rest mesh, one morph target per key, and one
+//! animation that blends them.
+//!
+//! Target `k` holds key `k`'s shape as displacements from the rest shape: POSITION (with the
+//! `min`/`max` the spec requires) and NORMAL. The animation has one sampler, the key times in,
+//! one-hot weights out (target `k` weighs 1 at key `k`), interpolated linearly: between keys `k`
+//! and `k + 1` the weights are `(1 − s, s)`, so the shape is `(1 − s) shape_k + s shape_k+1`,
+//! which is the scene's own pose there (eq. 2 is linear in the targets). The mesh's default
+//! weights are zero, so a viewer that does not play animations shows the rest mesh; the target
+//! names go in the mesh's `extras.targetNames`, where Blender and three.js read shape key names.
+
+use std::io::Write;
+
+use ::gltf::{Semantic, json};
+use glam::Vec3;
+use json::accessor::Type;
+use json::animation::{Interpolation, Property};
+use json::validation::Checked::Valid;
+use rayon::prelude::*;
+
+use super::MeshIoError;
+use super::gltf::{FloatUse, GlbBuilder, write_container};
+use crate::Mesh;
+use crate::animation::KeyShape;
+use crate::normals::VertexNormals;
+use crate::packed_normal::{PACKED_Z, PackedNormal, unpack_normal};
+
+/// Writes `rest` with `keys` as one GLB (see the module documentation). `rest` has passed the
+/// mesh checks; the keys are checked here.
+pub(super) fn write(
+    out: &mut dyn Write,
+    rest: &Mesh,
+    keys: &[KeyShape],
+    file: &str,
+) -> Result<(), MeshIoError> {
+    check_times(keys, file)?;
+    let rest_f32: Vec<Vec3> = rest.positions.par_iter().map(|p| p.as_vec3()).collect();
+    check_f32(&rest_f32, file, "the rest mesh")?;
+    let mut normals = UnitNormals::new(rest);
+    let rest_normals = normals.of(&rest_f32);
+
+    let mut document = GlbBuilder::default();
+    let flat =
+        |vectors: &[Vec3]| -> Vec<f32> { vectors.iter().flat_map(|v| v.to_array()).collect() };
+    let attributes = [
+        (
+            Semantic::Positions,
+            document.push_floats(
+                flat(&rest_f32).into_iter(),
+                Type::Vec3,
+                FloatUse::BoundedAttribute,
+            ),
+        ),
+        (
+            Semantic::Normals,
+            document.push_floats(
+                flat(&rest_normals).into_iter(),
+                Type::Vec3,
+                FloatUse::Attribute,
+            ),
+        ),
+    ];
+    let indices = document.push_indices(rest.triangles.iter().flatten().copied());
+    let mut targets = Vec::with_capacity(keys.len());
+    for (index, key) in keys.iter().enumerate() {
+        if key.positions.len() != rest_f32.len() {
+            return Err(MeshIoError::KeyVertexCount {
+                file: file.to_owned(),
+                key: index,
+                positions: key.positions.len(),
+                vertices: rest_f32.len(),
+            });
+        }
+        let shape = format!("key {index} (at {} s)", key.time_s);
+        check_f32(&key.positions, file, &shape)?;
+        let displacements: Vec<Vec3> = key
+            .positions
+            .par_iter()
+            .zip(&rest_f32)
+            .map(|(&p, &r)| p - r)
+            .collect();
+        check_f32(&displacements, file, &shape)?;
+        let normal_displacements: Vec<Vec3> = normals
+            .of(&key.positions)
+            .par_iter()
+            .zip(&rest_normals)
+            .map(|(&n, &r)| n - r)
+            .collect();
+        targets.push(json::mesh::MorphTarget {
+            positions: Some(document.push_floats(
+                flat(&displacements).into_iter(),
+                Type::Vec3,
+                FloatUse::BoundedAttribute,
+            )),
+            normals: Some(document.push_floats(
+                flat(&normal_displacements).into_iter(),
+                Type::Vec3,
+                FloatUse::Attribute,
+            )),
+            tangents: None,
+        });
+    }
+    let times = document.push_floats(
+        keys.iter().map(|key| key.time_s as f32),
+        Type::Scalar,
+        FloatUse::BoundedAnimation,
+    );
+    let count = keys.len();
+    let one_hot = (0..count).flat_map(|key| (0..count).map(move |target| f32::from(key == target)));
+    let weights = document.push_floats(one_hot, Type::Scalar, FloatUse::Animation);
+
+    let node = json::Index::new(0);
+    let (mut root, bin) = document.finish(json::mesh::Primitive {
+        attributes: attributes
+            .into_iter()
+            .map(|(semantic, accessor)| (Valid(semantic), accessor))
+            .collect(),
+        extensions: None,
+        extras: Default::default(),
+        indices: Some(indices),
+        material: None,
+        mode: Valid(json::mesh::Mode::Triangles),
+        targets: Some(targets),
+    });
+    let mesh = &mut root.meshes[0];
+    mesh.weights = Some(vec![0.0; count]);
+    mesh.extras = target_names(keys);
+    root.animations.push(json::Animation {
+        extensions: None,
+        extras: Default::default(),
+        channels: vec![json::animation::Channel {
+            sampler: json::Index::new(0),
+            target: json::animation::Target {
+                extensions: None,
+                extras: Default::default(),
+                node,
+                path: Valid(Property::MorphTargetWeights),
+            },
+            extensions: None,
+            extras: Default::default(),
+        }],
+        name: Some("keys".to_owned()),
+        samplers: vec![json::animation::Sampler {
+            extensions: None,
+            extras: Default::default(),
+            input: times,
+            interpolation: Valid(Interpolation::Linear),
+            output: weights,
+        }],
+    });
+    write_container(out, &root, bin, file)
+}
+
+/// Key times must stay strictly ascending, finite and not negative once narrowed to the `f32`
+/// glTF stores them in.
+fn check_times(keys: &[KeyShape], file: &str) -> Result<(), MeshIoError> {
+    if keys.is_empty() {
+        return Err(MeshIoError::NoKeys {
+            file: file.to_owned(),
+        });
+    }
+    for (index, key) in keys.iter().enumerate() {
+        let stored = key.time_s as f32;
+        let previous = index.checked_sub(1);
+        let after_previous = previous.is_none_or(|p| (keys[p].time_s as f32) < stored);
+        if !(stored.is_finite() && stored >= 0.0 && after_previous) {
+            return Err(MeshIoError::KeyTime {
+                file: file.to_owned(),
+                key: index,
+                time_s: key.time_s,
+                previous: previous.map(|p| (p, keys[p].time_s)),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Fails on the first vertex of `shape` that does not fit in `f32`.
+fn check_f32(positions: &[Vec3], file: &str, shape: &str) -> Result<(), MeshIoError> {
+    match positions.par_iter().position_first(|p| !p.is_finite()) {
+        None => Ok(()),
+        Some(vertex) => Err(MeshIoError::KeyOutsideF32 {
+            file: file.to_owned(),
+            shape: shape.to_owned(),
+            vertex,
+        }),
+    }
+}
+
+/// Unit vertex normals (glTF requires unit NORMAL vectors), as the editor shades them.
+struct UnitNormals {
+    normals: VertexNormals,
+    packed: Vec<PackedNormal>,
+}
+
+impl UnitNormals {
+    fn new(mesh: &Mesh) -> Self {
+        Self {
+            normals: VertexNormals::new(&mesh.triangles, mesh.positions.len()),
+            packed: vec![PACKED_Z; mesh.positions.len()],
+        }
+    }
+
+    fn of(&mut self, positions: &[Vec3]) -> Vec<Vec3> {
+        self.normals.compute(positions, &mut self.packed);
+        self.packed.par_iter().map(|&n| unpack_normal(n)).collect()
+    }
+}
+
+/// `{"targetNames": ["key 0 (0 s)", ...]}`.
+fn target_names(keys: &[KeyShape]) -> json::Extras {
+    let names: Vec<String> = keys
+        .iter()
+        .enumerate()
+        .map(|(index, key)| format!("key {index} ({} s)", key.time_s))
+        .collect();
+    let extras = serde_json::json!({ "targetNames": names });
+    serde_json::value::to_raw_value(&extras).ok()
+}

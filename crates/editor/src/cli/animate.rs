@@ -1,0 +1,48 @@
+//! `cagefree animate`: the scene's keyframes as a glTF 2.0 binary, one morph target per key and
+//! one animation that blends them at the key times.
+
+use super::loaded_scene::LoadedScene;
+use anyhow::Context as _;
+use cagefree_core::animation::Animation;
+use cagefree_core::io::scene::Scene;
+use cagefree_core::io::write_shape_animation;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, clap::Args)]
+pub struct AnimateArgs {
+    /// Scene file (JSON) with an "animation".
+    #[arg(long, value_name = "S.json")]
+    pub scene: PathBuf,
+    /// Output file: a glTF binary (.glb).
+    #[arg(long, value_name = "anim.glb")]
+    pub out: PathBuf,
+}
+
+pub fn run(args: &AnimateArgs) -> anyhow::Result<()> {
+    let is_glb = args
+        .out
+        .extension()
+        .is_some_and(|extension| extension.eq_ignore_ascii_case("glb"));
+    anyhow::ensure!(
+        is_glb,
+        "--out {}: an animation is written as a glTF binary; give a path ending in .glb",
+        args.out.display()
+    );
+    let loaded = LoadedScene::open(&args.scene)?;
+    let animation = animation_of(&loaded.scene, &args.scene)?;
+    let keys = animation
+        .shapes(&loaded.deformer, loaded.scene.handles)
+        .with_context(|| format!("scene {}: \"animation\"", args.scene.display()))?;
+    write_shape_animation(&args.out, &loaded.mesh, &keys)?;
+    Ok(())
+}
+
+/// The scene's animation, or the error that says how to give it one.
+pub fn animation_of<'s>(scene: &'s Scene, scene_path: &Path) -> anyhow::Result<&'s Animation> {
+    scene.animation.as_ref().with_context(|| {
+        format!(
+            "scene {} has no \"animation\"; add one, \"animation\": {{\"keys\": [{{\"time\": 0, \"deformed\": [[x, y, z], ...]}}, ...]}} with one position per control point (see Scene files in the README)",
+            scene_path.display()
+        )
+    })
+}
