@@ -575,12 +575,17 @@ impl GlbBuilder {
         );
         let mut min = vec![f32::INFINITY; components];
         let mut max = vec![f32::NEG_INFINITY; components];
-        for (index, value) in floats.enumerate() {
+        let mut component = 0;
+        for value in floats {
             if bounded {
-                let component = index % components;
                 min[component] = min[component].min(value);
                 max[component] = max[component].max(value);
             }
+            component = if component + 1 == components {
+                0
+            } else {
+                component + 1
+            };
             self.bin.extend_from_slice(&value.to_le_bytes());
         }
         let count = (self.bin.len() - start) / (4 * components);
@@ -595,6 +600,12 @@ impl GlbBuilder {
             [None, None]
         };
         self.push_accessor(view, count, ComponentType::F32, type_, min, max)
+    }
+
+    /// Makes room for `bytes` more bytes of data at once (a large document otherwise grows its
+    /// buffer by copies).
+    pub(super) fn reserve(&mut self, bytes: usize) {
+        self.bin.reserve_exact(bytes);
     }
 
     pub(super) fn push_indices(

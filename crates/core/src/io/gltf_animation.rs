@@ -40,24 +40,24 @@ pub(super) fn write(
     let rest_normals = normals.of(&rest_f32);
 
     let mut document = GlbBuilder::default();
-    let flat =
-        |vectors: &[Vec3]| -> Vec<f32> { vectors.iter().flat_map(|v| v.to_array()).collect() };
+    // Positions and normals of the rest mesh and of every key, the indices, the times and the
+    // weights.
+    let count = keys.len();
+    document.reserve(
+        (2 + 2 * count) * 12 * rest_f32.len() + 12 * rest.triangles.len() + 4 * (count + 1) * count,
+    );
     let attributes = [
         (
             Semantic::Positions,
             document.push_floats(
-                flat(&rest_f32).into_iter(),
+                components(&rest_f32),
                 Type::Vec3,
                 FloatUse::BoundedAttribute,
             ),
         ),
         (
             Semantic::Normals,
-            document.push_floats(
-                flat(&rest_normals).into_iter(),
-                Type::Vec3,
-                FloatUse::Attribute,
-            ),
+            document.push_floats(components(&rest_normals), Type::Vec3, FloatUse::Attribute),
         ),
     ];
     let indices = document.push_indices(rest.triangles.iter().flatten().copied());
@@ -88,12 +88,12 @@ pub(super) fn write(
             .collect();
         targets.push(json::mesh::MorphTarget {
             positions: Some(document.push_floats(
-                flat(&displacements).into_iter(),
+                components(&displacements),
                 Type::Vec3,
                 FloatUse::BoundedAttribute,
             )),
             normals: Some(document.push_floats(
-                flat(&normal_displacements).into_iter(),
+                components(&normal_displacements),
                 Type::Vec3,
                 FloatUse::Attribute,
             )),
@@ -105,7 +105,6 @@ pub(super) fn write(
         Type::Scalar,
         FloatUse::BoundedAnimation,
     );
-    let count = keys.len();
     let one_hot = (0..count).flat_map(|key| (0..count).map(move |target| f32::from(key == target)));
     let weights = document.push_floats(one_hot, Type::Scalar, FloatUse::Animation);
 
@@ -149,6 +148,11 @@ pub(super) fn write(
         }],
     });
     write_container(out, &root, bin, file)
+}
+
+/// The coordinates of `vectors`, one after another.
+fn components(vectors: &[Vec3]) -> impl Iterator<Item = f32> + '_ {
+    vectors.iter().flat_map(|v| v.to_array())
 }
 
 /// Key times must stay strictly ascending, finite and not negative once narrowed to the `f32`
