@@ -10,6 +10,7 @@
 //! names go in the mesh's `extras.targetNames`, where Blender and three.js read shape key names.
 
 use std::io::Write;
+use std::path::Path;
 
 use ::gltf::{Semantic, json};
 use glam::Vec3;
@@ -26,16 +27,15 @@ use crate::normals::VertexNormals;
 use crate::packed_normal::{PACKED_Z, PackedNormal, unpack_normal};
 
 /// Writes `rest` with `keys` as one GLB (see the module documentation). `rest` has passed the
-/// mesh checks; the keys are checked here.
+/// mesh checks, `f32` range included; the keys are checked here.
 pub(super) fn write(
     out: &mut dyn Write,
     rest: &Mesh,
     keys: &[KeyShape],
-    file: &str,
+    file: &Path,
 ) -> Result<(), MeshIoError> {
     check_times(keys, file)?;
     let rest_f32: Vec<Vec3> = rest.positions.par_iter().map(|p| p.as_vec3()).collect();
-    check_f32(&rest_f32, file, "the rest mesh")?;
     let mut normals = UnitNormals::new(rest);
     let rest_normals = normals.of(&rest_f32);
 
@@ -71,15 +71,14 @@ pub(super) fn write(
                 vertices: rest_f32.len(),
             });
         }
-        let shape = format!("key {index} (at {} s)", key.time_s);
-        check_f32(&key.positions, file, &shape)?;
+        check_f32(&key.positions, file, index, key)?;
         let displacements: Vec<Vec3> = key
             .positions
             .par_iter()
             .zip(&rest_f32)
             .map(|(&p, &r)| p - r)
             .collect();
-        check_f32(&displacements, file, &shape)?;
+        check_f32(&displacements, file, index, key)?;
         let normal_displacements: Vec<Vec3> = normals
             .of(&key.positions)
             .par_iter()
@@ -157,7 +156,7 @@ fn components(vectors: &[Vec3]) -> impl Iterator<Item = f32> + '_ {
 
 /// Key times must stay strictly ascending, finite and not negative once narrowed to the `f32`
 /// glTF stores them in.
-fn check_times(keys: &[KeyShape], file: &str) -> Result<(), MeshIoError> {
+fn check_times(keys: &[KeyShape], file: &Path) -> Result<(), MeshIoError> {
     if keys.is_empty() {
         return Err(MeshIoError::NoKeys {
             file: file.to_owned(),
@@ -179,13 +178,19 @@ fn check_times(keys: &[KeyShape], file: &str) -> Result<(), MeshIoError> {
     Ok(())
 }
 
-/// Fails on the first vertex of `shape` that does not fit in `f32`.
-fn check_f32(positions: &[Vec3], file: &str, shape: &str) -> Result<(), MeshIoError> {
+/// Fails on the first of `positions` (of key `index`) that is not finite in `f32`.
+fn check_f32(
+    positions: &[Vec3],
+    file: &Path,
+    index: usize,
+    key: &KeyShape,
+) -> Result<(), MeshIoError> {
     match positions.par_iter().position_first(|p| !p.is_finite()) {
         None => Ok(()),
         Some(vertex) => Err(MeshIoError::KeyOutsideF32 {
             file: file.to_owned(),
-            shape: shape.to_owned(),
+            key: index,
+            time_s: key.time_s,
             vertex,
         }),
     }

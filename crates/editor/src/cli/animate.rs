@@ -2,6 +2,7 @@
 //! one animation that blends them at the key times.
 
 use super::loaded_scene::LoadedScene;
+use super::output_file::require_extension;
 use anyhow::Context as _;
 use cagefree_core::animation::Animation;
 use cagefree_core::io::scene::Scene;
@@ -19,16 +20,8 @@ pub struct AnimateArgs {
 }
 
 pub fn run(args: &AnimateArgs) -> anyhow::Result<()> {
-    let is_glb = args
-        .out
-        .extension()
-        .is_some_and(|extension| extension.eq_ignore_ascii_case("glb"));
-    anyhow::ensure!(
-        is_glb,
-        "--out {}: an animation is written as a glTF binary; give a path ending in .glb",
-        args.out.display()
-    );
-    let loaded = LoadedScene::open(&args.scene)?;
+    require_extension(&args.out, &["glb"], "an animation")?;
+    let loaded = LoadedScene::open_to_write(&args.scene, &args.out)?;
     let animation = animation_of(&loaded.scene, &args.scene)?;
     let keys = animation
         .shapes(&loaded.deformer, loaded.scene.handles)
