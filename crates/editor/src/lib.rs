@@ -5,3 +5,4 @@ pub mod cli;
 pub mod default_model;
 pub mod posed_scene;
 pub mod render;
+pub mod runtime_dir;

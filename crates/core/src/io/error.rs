@@ -154,6 +154,46 @@ pub enum MeshIoError {
         format: MeshFormat,
         detail: String,
     },
+
+    #[error(
+        "{}: an animation needs at least one key; add a key before exporting",
+        file.display()
+    )]
+    NoKeys { file: PathBuf },
+
+    #[error(
+        "{}: key {key} is at {time_s} s{}, which glTF's 32-bit float times cannot hold in order; give the keys times of 0 s or later, further apart",
+        file.display(),
+        previous.map_or_else(String::new, |(key, time_s)| format!(", after key {key} at {time_s} s"))
+    )]
+    KeyTime {
+        file: PathBuf,
+        key: usize,
+        time_s: f64,
+        previous: Option<(usize, f64)>,
+    },
+
+    #[error(
+        "{}: key {key} has {positions} positions for the {vertices} vertices of the mesh; give one position per vertex",
+        file.display()
+    )]
+    KeyVertexCount {
+        file: PathBuf,
+        key: usize,
+        positions: usize,
+        vertices: usize,
+    },
+
+    #[error(
+        "{}: key {key} (at {time_s} s) puts vertex {vertex} (counting from 0), or its displacement from rest, beyond the ±3.4e38 that glTF's 32-bit floats hold; scale the scene down, or move the control points less far",
+        file.display()
+    )]
+    KeyOutsideF32 {
+        file: PathBuf,
+        key: usize,
+        time_s: f64,
+        vertex: usize,
+    },
 }
 
 /// Where in a mesh file a face is, in the file's own terms.

@@ -15,12 +15,14 @@
 mod error;
 mod format;
 mod gltf;
+mod gltf_animation;
 mod input_file;
 mod lines;
 mod obj;
 mod off;
 mod ply;
 pub mod scene;
+mod scene_animation;
 mod stl;
 mod validate;
 
@@ -31,6 +33,7 @@ pub use error::{MeshIoError, Place};
 pub use format::MeshFormat;
 
 use crate::Mesh;
+use crate::animation::KeyShape;
 use crate::atomic_file::write_atomically;
 use input_file::{OpenError, open_regular_file};
 use validate::{validate_f32_range, validate_mesh};
@@ -145,6 +148,19 @@ pub fn write_mesh(
         MeshFormat::Stl => write_file(path, |out| stl::write(out, mesh, file)),
         MeshFormat::Off => write_file(path, |out| off::write(out, mesh, file)),
     }
+}
+
+/// Writes an animation as one GLB: the `rest` mesh, one morph target per key with the key's
+/// shape, and an animation that blends them linearly at the key times (see
+/// [`gltf_animation`]). Written atomically, as [`write_mesh`] writes.
+pub fn write_shape_animation(
+    path: &Path,
+    rest: &Mesh,
+    keys: &[KeyShape],
+) -> Result<(), MeshIoError> {
+    validate_mesh(rest, path)?;
+    validate_f32_range(rest, MeshFormat::Glb, path)?;
+    write_file(path, |out| gltf_animation::write(out, rest, keys, path))
 }
 
 /// Runs a format writer inside [`write_atomically`], whose own failures (temporary file, sync,

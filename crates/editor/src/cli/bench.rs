@@ -6,8 +6,10 @@
 //! figures are the editor's.
 
 use crate::default_model::{TEAPOT_NAME, teapot};
-use crate::render::{AdapterChoice, HeadlessRenderer};
-use cagefree_core::io::read_mesh;
+use crate::posed_scene::PosedScene;
+use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, RenderOptions};
+use cagefree_core::animation::{Animation, PoseKey};
+use cagefree_core::io::{read_mesh, write_shape_animation};
 use cagefree_core::layout::benchmark_points;
 use cagefree_core::mvc_batch::single_precision_kernel;
 use cagefree_core::posing::{BuildParams, Drawn, Edit, Frame, Posed, PosedMesh, Summation};
@@ -20,6 +22,11 @@ use std::time::Instant;
 
 /// Seed of the benchmark layout, fixed so runs compare.
 const LAYOUT_SEED: u64 = 2013;
+/// The image size of the render figure: `cagefree render`'s default.
+const RENDER_SIZE_PX: [u32; 2] = [1280, 960];
+
+/// Keys of the animation whose export is timed (issue 18 asks for 10 keys of bunny-sub2 in 2 s).
+const ANIMATION_KEYS: usize = 10;
 
 /// Points in the selection whose transform the bench times (issue 18's posing tools).
 const SELECTION: usize = 10;
@@ -77,10 +84,16 @@ pub struct BenchRow {
     pub transform_normals_ms: f64,
     /// The whole CPU work of a frame of that transform: eq. 2, normals and upload.
     pub transform_frame_ms: Option<f64>,
+    /// `cagefree render` of the deformed mesh once it is posed, at that command's default size:
+    /// upload, draw, overlay and readback on the GPU adapter (`None` without one).
+    pub render_ms: Option<f64>,
     /// Inserting one interior point: partition update and the coordinates it changes.
     pub insert_ms: f64,
     /// Inserting the first interior point (partition 1 was the hull: every vertex gets a cell).
     pub insert_first_ms: f64,
+    /// Exporting an animation of 10 keys, as `cagefree animate` does once the scene is open:
+    /// eq. 2 and normals per key, and the GLB written (atomically) to a temporary file.
+    pub animate_10_keys_ms: f64,
     pub coordinates_mib: f64,
     /// The registers the hull weights were computed on, picked at run time for this CPU.
     pub hull_kernel: &'static str,
@@ -102,7 +115,7 @@ pub fn measure(
     model: String,
     mesh: &Arc<Mesh>,
     runs: u32,
-    gpu: Option<&mut HeadlessRenderer>,
+    mut gpu: Option<&mut HeadlessRenderer>,
 ) -> anyhow::Result<BenchRow> {
     let (lo, hi) = mesh
         .bounds()
@@ -137,7 +150,10 @@ pub fn measure(
         .enumerate()
         .map(|(i, &p)| p + DVec3::new(0.0, 0.05 * (i % 3) as f64, 0.0) * (hi - lo))
         .collect();
-    let frame = frame_figures(&mut engine, &targets, runs, gpu)?;
+    let frame = frame_figures(&mut engine, &targets, runs, gpu.as_deref_mut())?;
+    let render_ms = gpu
+        .map(|gpu| median_render_ms(gpu, &mut engine, &targets, runs))
+        .transpose()?;
     let inserted = (lo + hi) * 0.5 + (hi - lo) * DVec3::new(0.03, -0.02, 0.01);
     let insert_ms = median_insert_ms(&engine, inserted, runs)?;
     let deformer = engine.deformer();
@@ -145,6 +161,7 @@ pub fn measure(
     let hull_count = points.len() - deformer.interior_count();
     let hull_only = PosedMesh::build(Arc::clone(mesh), &points[..hull_count], params)?;
     let insert_first_ms = median_insert_ms(&hull_only, points[hull_count], runs)?;
+    let animate_10_keys_ms = median_animate_ms(&engine, &points, runs)?;
     Ok(BenchRow {
         model,
         model_points: mesh.vertex_count(),
@@ -166,8 +183,10 @@ pub fn measure(
         transform_deform_ms: frame.transform.deform_ms,
         transform_normals_ms: frame.transform.normals_ms,
         transform_frame_ms: frame.transform.frame_ms,
+        render_ms,
         insert_ms,
         insert_first_ms,
+        animate_10_keys_ms,
         coordinates_mib: deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0),
         hull_kernel: single_precision_kernel(),
     })
@@ -326,6 +345,31 @@ fn gesture_figures(
     })
 }
 
+/// Median time of `cagefree render`'s GPU work on `mesh` posed at `targets`.
+fn median_render_ms(
+    gpu: &mut HeadlessRenderer,
+    engine: &mut PosedMesh,
+    targets: &[DVec3],
+    runs: u32,
+) -> anyhow::Result<f64> {
+    let posed = PosedScene::deformed(engine, targets, HandleMode::Paper)?;
+    let geometry = posed.geometry();
+    let sphere = geometry
+        .bounding_sphere()
+        .ok_or_else(|| anyhow::anyhow!("the posed mesh has nothing to frame"))?;
+    let aspect_ratio = RENDER_SIZE_PX[0] as f32 / RENDER_SIZE_PX[1] as f32;
+    let options = RenderOptions::new(RENDER_SIZE_PX, OrbitCamera::framing(sphere, aspect_ratio));
+    let mut samples = Vec::new();
+    for _ in 0..runs {
+        let mut rendered = Ok(());
+        samples.push(time_ms(|| {
+            rendered = gpu.render(&geometry, &options).map(drop);
+        }));
+        rendered?;
+    }
+    Ok(median(samples))
+}
+
 /// Median time of inserting `p` into copies of `engine`.
 fn median_insert_ms(engine: &PosedMesh, p: DVec3, runs: u32) -> anyhow::Result<f64> {
     let mut samples = Vec::new();
@@ -338,6 +382,48 @@ fn median_insert_ms(engine: &PosedMesh, p: DVec3, runs: u32) -> anyhow::Result<f
     Ok(median(samples))
 }
 
+/// Median time of exporting an animation of [`ANIMATION_KEYS`] poses of `points` (each key
+/// lifts a different third of the points) to a temporary GLB file.
+fn median_animate_ms(
+    engine: &PosedMesh,
+    points: &[DVec3],
+    runs: u32,
+) -> anyhow::Result<f64> {
+    let mesh = engine.mesh();
+    let (lo, hi) = mesh
+        .bounds()
+        .ok_or_else(|| anyhow::anyhow!("the mesh has no vertices"))?;
+    let keys = (0..ANIMATION_KEYS)
+        .map(|k| PoseKey {
+            time_s: 0.5 * k as f64,
+            targets: points
+                .iter()
+                .enumerate()
+                .map(|(i, &p)| p + DVec3::new(0.0, 0.05 * ((i + k) % 3) as f64, 0.0) * (hi - lo))
+                .collect(),
+        })
+        .collect();
+    let animation = Animation::new(keys, points.len())?;
+    let path = std::env::temp_dir().join(format!("cagefree-bench-{}.glb", std::process::id()));
+    let mut samples = Vec::new();
+    let mut result = Ok(());
+    for _ in 0..runs {
+        samples.push(time_ms(|| {
+            result = animation
+                .shapes(engine, HandleMode::Paper)
+                .map_err(anyhow::Error::from)
+                .and_then(|keys| Ok(write_shape_animation(&path, mesh, &keys)?));
+        }));
+        if result.is_err() {
+            break;
+        }
+    }
+    // The file is only a by-product of the timing.
+    let _ = std::fs::remove_file(&path);
+    result?;
+    Ok(median(samples))
+}
+
 /// A figure that may be missing, as the table prints it.
 fn optional_ms(ms: Option<f64>) -> String {
     ms.map_or_else(|| "-".to_owned(), |ms| format!("{ms:.2}"))
@@ -345,7 +431,7 @@ fn optional_ms(ms: Option<f64>) -> String {
 
 fn table(rows: &[BenchRow]) -> String {
     let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>20} {:>21} {:>22} {:>21} {:>11} {:>17} {:>10} {:>13}\n",
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>20} {:>21} {:>22} {:>21} {:>11} {:>11} {:>17} {:>20} {:>10} {:>13}\n",
         "Model",
         "Model points",
         "|Q|",
@@ -366,14 +452,16 @@ fn table(rows: &[BenchRow]) -> String {
         "Transform deform (ms)",
         "Transform normals (ms)",
         "Transform frame (ms)",
+        "Render (ms)",
         "Insert (ms)",
         "Insert first (ms)",
+        "Animate 10 keys (ms)",
         "Coords MiB",
         "Hull kernel"
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>20.2} {:>21.2} {:>22.2} {:>21} {:>11.2} {:>17.2} {:>10.1} {:>13}\n",
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>20.2} {:>21.2} {:>22.2} {:>21} {:>11} {:>11.2} {:>17.2} {:>20.1} {:>10.1} {:>13}\n",
             r.model,
             r.model_points,
             r.q,
@@ -394,8 +482,10 @@ fn table(rows: &[BenchRow]) -> String {
             r.transform_deform_ms,
             r.transform_normals_ms,
             optional_ms(r.transform_frame_ms),
+            optional_ms(r.render_ms),
             r.insert_ms,
             r.insert_first_ms,
+            r.animate_10_keys_ms,
             r.coordinates_mib,
             r.hull_kernel
         ));
