@@ -6,8 +6,10 @@
 
 #[cfg(target_arch = "x86_64")]
 mod angle_over_sine;
+pub mod animation;
 pub mod atomic_file;
 pub mod bvh;
+pub mod coordinate_mode;
 pub mod coordinates;
 pub mod deformer;
 pub mod error;
@@ -25,13 +27,15 @@ pub mod mvc_batch;
 pub mod normals;
 pub mod packed_normal;
 pub mod partition;
-pub mod point_drag;
+pub mod point_insertion;
+pub mod posing;
 pub mod predicates;
 pub mod ray;
 pub mod smooth;
 pub mod tetrahedron;
 pub mod vertex_order;
 
+pub use coordinate_mode::CoordinateMode;
 pub use coordinates::Coordinates;
 pub use deformer::{Change, ChangedVertices, Deformer, PointKind, Timings};
 pub use error::CageError;

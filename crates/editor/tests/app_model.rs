@@ -66,8 +66,9 @@ fn check_invariants(editor: &Editor, full: bool) {
     let document = editor.document();
     let deformer = editor
         .solver()
-        .current(document)
-        .expect("a settled editor has the deformer of its document");
+        .engine(document)
+        .expect("a settled editor has the engine of its document")
+        .deformer();
     assert_eq!(deformer.points(), document.rest_points().as_slice());
     let order = editor.solver().shape().vertex_order().unwrap();
     assert_eq!(
@@ -320,7 +321,11 @@ fn the_outside_vertices_fix_adds_only_the_missing_corners() {
     );
     editor.delete_point(0);
     editor.delete_point(0);
-    let deformer = editor.solver().current(editor.document()).unwrap();
+    let deformer = editor
+        .solver()
+        .engine(editor.document())
+        .unwrap()
+        .deformer();
     assert!(
         deformer.outside_count() > 0,
         "two corners gone: vertices stick out"
@@ -328,7 +333,11 @@ fn the_outside_vertices_fix_adds_only_the_missing_corners() {
     editor.add_surrounding_points();
     assert_eq!(editor.error(), None);
     assert_eq!(editor.document().points.len(), 9);
-    let deformer = editor.solver().current(editor.document()).unwrap();
+    let deformer = editor
+        .solver()
+        .engine(editor.document())
+        .unwrap()
+        .deformer();
     assert_eq!(deformer.outside_count(), 0);
 }
 
@@ -352,7 +361,7 @@ fn an_open_is_announced_with_its_time_once_its_first_frame_is_done() {
 /// Eq. 2 for the document's pose as the editor's full sum draws it, in the solver's order.
 fn full_sum(editor: &Editor) -> Vec<glam::Vec3> {
     let document = editor.document();
-    let deformer = editor.solver().current(document).unwrap();
+    let deformer = editor.solver().engine(document).unwrap().deformer();
     let mut out = vec![glam::Vec3::ZERO; document.mesh.vertex_count()];
     deformer
         .deform_into(&document.deformed_points(), document.mode, &mut out)
@@ -367,24 +376,24 @@ fn a_drag_follows_eq2_and_its_last_frame_is_redrawn_with_the_full_sum() {
     // The button goes down on the point: the drag is readied, nothing is redrawn yet.
     editor.prepare_drag(0);
     editor.poll();
-    assert_eq!(editor.solver().shape().positions, full_sum(&editor));
+    assert_eq!(editor.solver().shape().positions(), full_sum(&editor));
     let mut summed_otherwise = false;
     for step in 1..=5 {
         editor.set_deformed(0, start + DVec3::new(0.05, 0.02, -0.03) * f64::from(step));
         editor.poll();
         let full = full_sum(&editor);
-        let drawn = &editor.solver().shape().positions;
+        let drawn = editor.solver().shape().positions();
         for (drawn, full) in drawn.iter().zip(&full) {
             assert!(
                 (*drawn - *full).abs().max_element() < 1e-5,
                 "{drawn} vs {full}"
             );
         }
-        summed_otherwise |= *drawn != full;
+        summed_otherwise |= drawn != full.as_slice();
         // The drag's normals are those of the positions drawn (to packing precision).
         let shape = editor.solver().shape();
-        let expected = vertex_normals(&shape.positions, &shape.triangles);
-        for (got, want) in shape.normals.iter().zip(&expected) {
+        let expected = vertex_normals(shape.positions(), &shape.triangles);
+        for (got, want) in shape.normals().iter().zip(&expected) {
             let (got, want) = (unpack_normal(*got), unpack_normal(*want));
             assert!((got - want).length() < 1e-3, "normal {got} vs {want}");
         }
@@ -396,8 +405,90 @@ fn a_drag_follows_eq2_and_its_last_frame_is_redrawn_with_the_full_sum() {
     editor.end_gesture();
     editor.poll();
     assert_eq!(
-        editor.solver().shape().positions,
+        editor.solver().shape().positions(),
         full_sum(&editor),
         "after the gesture, the pose is drawn exactly as from scratch"
     );
+}
+
+/// The octahedron's scene: 8 points around it and two keys that move corners 0 and 7.
+fn animated_octahedron_scene(folder: &std::path::Path) -> PathBuf {
+    let corners: Vec<[f64; 3]> = (0..8)
+        .map(|i| [0, 1, 2].map(|axis| if i >> axis & 1 == 1 { 1.5 } else { -1.5 }))
+        .collect();
+    let mut moved = corners.clone();
+    moved[0] = [-2.0, -1.5, -1.8];
+    moved[7] = [1.5, 2.2, 1.5];
+    let scene = serde_json::json!({
+        "version": 1,
+        "mesh": "octahedron.obj",
+        "control_points": corners.iter().map(|c| serde_json::json!({"rest": c})).collect::<Vec<_>>(),
+        "animation": {"keys": [
+            {"time": 0.0, "deformed": corners},
+            {"time": 1.0, "deformed": moved},
+        ]},
+    });
+    let path = folder.join("animated.json");
+    std::fs::write(&path, scene.to_string()).unwrap();
+    path
+}
+
+fn key_lengths(editor: &Editor) -> Vec<usize> {
+    let animation = editor.document().animation.as_ref().unwrap();
+    animation
+        .keys()
+        .iter()
+        .map(|key| key.targets.len())
+        .collect()
+}
+
+#[test]
+fn an_animated_scene_keeps_its_keys_through_edits_undo_and_save() {
+    let (folder, _) = octahedron_file("app-animation");
+    let scene = animated_octahedron_scene(&folder);
+    let mut editor = Editor::with_default_scene(None, true).unwrap();
+    editor.open(scene.clone());
+    assert_eq!(editor.error(), None);
+    let opened = editor.document().clone();
+    assert_eq!(key_lengths(&editor), [8, 8]);
+
+    // At rest, structural edits reach every key: the new point is keyed where the key's pose
+    // carries it (its rest position in the rest key), the deleted and moved ones follow.
+    let inside = DVec3::new(0.1, 0.2, -0.05);
+    editor.insert_point(inside);
+    editor.insert_point(DVec3::new(-0.3, 0.1, 0.2));
+    assert_eq!(key_lengths(&editor), [10, 10]);
+    let keys = editor.document().animation.as_ref().unwrap().keys();
+    assert!(keys[0].targets[8].distance(inside) < 1e-12);
+    assert!(keys[1].targets[8].distance(inside) > 1e-3, "key 1 moves it");
+    editor.reorder_point(9, 8);
+    let keys = editor.document().animation.as_ref().unwrap().keys();
+    assert!(keys[0].targets[9].distance(inside) < 1e-12);
+    editor.delete_point(9);
+    assert_eq!(key_lengths(&editor), [9, 9]);
+    assert_eq!(editor.error(), None);
+
+    // Posed, an edit would bake the rest shape under every key: refused, nothing changed.
+    editor.set_deformed(3, DVec3::new(1.6, 1.7, -1.5));
+    editor.end_gesture();
+    let posed = editor.document().clone();
+    editor.insert_point(DVec3::ZERO);
+    editor.delete_point(0);
+    assert!(
+        editor.error().unwrap().contains("animation"),
+        "{:?}",
+        editor.error()
+    );
+    assert_eq!(*editor.document(), posed);
+    editor.dismiss_error();
+
+    let saved = folder.join("saved.json");
+    editor.save_scene(&saved).unwrap();
+    let reloaded = cagefree_core::io::scene::Scene::load(&saved).unwrap();
+    assert_eq!(reloaded.animation, posed.animation);
+    for _ in 0..5 {
+        editor.undo();
+    }
+    assert_eq!(*editor.document(), opened);
+    std::fs::remove_dir_all(folder).unwrap();
 }

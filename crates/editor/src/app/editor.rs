@@ -10,19 +10,20 @@ use anyhow::Context as _;
 use cagefree_core::hull::ConvexHull;
 use cagefree_core::io::read_mesh;
 use cagefree_core::io::scene::{ControlPoint, Scene};
+use cagefree_core::posing::PosedMesh;
 use cagefree_core::{HandleMode, Mesh};
 use glam::DVec3;
 
 use super::background::{Poll, Task, Waker};
 use super::document::{Document, MeshOrigin};
 use super::history::{History, StateId};
-use super::solver::{Solved, Solver, SyncStatus};
+use super::solver::{Solver, SyncStatus, build_engine};
 
 /// A document read and solved off the UI thread.
 #[derive(Debug)]
 struct Loaded {
     document: Document,
-    solved: Solved,
+    engine: PosedMesh,
     scene_path: Option<PathBuf>,
 }
 
@@ -85,9 +86,9 @@ impl Editor {
         // Inside the spout's end of the body, so that it has a visible influence.
         let interior = lo + (hi - lo) * DVec3::new(0.62, 0.55, 0.5);
         document.points.push(ControlPoint::at_rest(interior));
-        let solved = Solved::build(mesh, document.rest_points())?;
+        let engine = build_engine(mesh, &document.rest_points())?;
         let mut solver = Solver::default();
-        solver.install(solved);
+        solver.install(engine);
         let mut editor = Self {
             document,
             history: History::default(),
@@ -196,7 +197,7 @@ impl Editor {
     /// Called when a frame's work is done, the shape uploaded: completes the notice of an open
     /// whose mesh this frame showed. Returns whether there is a new notice to show.
     pub fn frame_done(&mut self) -> bool {
-        if self.solver.current(&self.document).is_none() {
+        if self.solver.engine(&self.document).is_none() {
             return false;
         }
         let Some(opened) = self.opened.take() else {
@@ -242,7 +243,7 @@ impl Editor {
                 if before != self.document {
                     self.history.record(format!("Open {name}"), before);
                 }
-                self.solver.install(loaded.solved);
+                self.solver.install(loaded.engine);
                 self.scene_path = loaded.scene_path;
                 self.saved_state = self.history.current_id();
                 self.selection = None;
@@ -287,6 +288,12 @@ impl Editor {
         self.end_gesture();
         let mut document = self.document.clone();
         if document.is_deformed() {
+            if document.animation.is_some() {
+                self.fail(
+                    "this scene has an animation: adding or removing points while it is posed would change the shape of every key, so put all points back at rest first (Shift+R)",
+                );
+                return None;
+            }
             let Some(vertices) = self.solver.deformed_vertices(&self.document) else {
                 self.fail("the coordinates are still being computed: try again in a moment");
                 return None;
@@ -314,7 +321,10 @@ impl Editor {
         let Some(mut next) = self.baked() else {
             return;
         };
-        next.points.push(ControlPoint::at_rest(position));
+        if let Err(error) = next.push_point(position) {
+            self.fail(error.to_string());
+            return;
+        }
         if self.check_points(&next) {
             let index = next.points.len() - 1;
             self.commit(format!("Insert point {index}"), next);
@@ -330,7 +340,10 @@ impl Editor {
         let Some(mut next) = self.baked() else {
             return;
         };
-        next.points.remove(index);
+        if let Err(error) = next.remove_point(index) {
+            self.fail(error.to_string());
+            return;
+        }
         if self.check_points(&next) {
             self.commit(format!("Delete point {index}"), next);
             self.selection = None;
@@ -347,8 +360,10 @@ impl Editor {
         let Some(mut next) = self.baked() else {
             return;
         };
-        let point = next.points.remove(from);
-        next.points.insert(to, point);
+        if let Err(error) = next.move_point(from, to) {
+            self.fail(error.to_string());
+            return;
+        }
         self.commit(format!("Move point {from} to place {to}"), next);
         self.selection = Some(to);
     }
@@ -427,7 +442,12 @@ impl Editor {
             return;
         }
         let label = format!("Add {} surrounding points", missing.len());
-        next.points.extend(missing);
+        for corner in missing {
+            if let Err(error) = next.push_point(corner.rest) {
+                self.fail(error.to_string());
+                return;
+            }
+        }
         if self.check_points(&next) {
             self.commit(label, next);
         }
@@ -482,6 +502,7 @@ impl Editor {
             mesh_path: mesh_path.clone(),
             handles: self.document.mode,
             control_points: self.document.points.clone(),
+            animation: self.document.animation.clone(),
         };
         scene.save(path)?;
         // The rest mesh is now that file; not an edit, so no undo step.
@@ -503,6 +524,7 @@ fn load(path: &Path) -> anyhow::Result<Loaded> {
             mesh_origin: MeshOrigin::File(scene.mesh_path),
             points: scene.control_points,
             mode: scene.handles,
+            animation: scene.animation,
         };
         (document, Some(path.to_owned()))
     } else {
@@ -510,10 +532,10 @@ fn load(path: &Path) -> anyhow::Result<Loaded> {
         let origin = MeshOrigin::File(path.to_owned());
         (Document::with_surrounding_points(mesh, origin), None)
     };
-    let solved = Solved::build(Arc::clone(&document.mesh), document.rest_points())?;
+    let engine = build_engine(Arc::clone(&document.mesh), &document.rest_points())?;
     Ok(Loaded {
         document,
-        solved,
+        engine,
         scene_path,
     })
 }

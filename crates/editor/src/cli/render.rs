@@ -1,16 +1,19 @@
 //! `cagefree render`: a scene's deformed pose as a PNG or JPEG, without a window or display.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use anyhow::Context as _;
-use cagefree_core::Deformer;
 use cagefree_core::atomic_file::write_atomically;
+use cagefree_core::posing::{BuildParams, PosedMesh};
 use image::ImageEncoder as _;
 
 use super::loaded_scene::read_scene_and_mesh;
 use super::output_file::require_extension;
 
-use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions};
+use super::animate::animation_of;
+use crate::posed_scene::PosedScene;
+use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, RenderOptions};
 
 #[derive(Clone, Debug, clap::Args)]
 pub struct RenderArgs {
@@ -39,6 +42,10 @@ pub struct RenderArgs {
     /// yaw 30, pitch 20.
     #[arg(long, value_name = "yaw,pitch,distance", value_parser = parse_camera)]
     pub camera: Option<CameraPlacement>,
+    /// Render the pose of the scene's animation at this time in seconds instead of its deformed
+    /// pose (before the first key or after the last, that key's pose).
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true, value_parser = parse_time)]
+    pub time: Option<f64>,
 }
 
 /// The `--camera` argument: where the camera orbits, looking at the scene's centre.
@@ -52,13 +59,16 @@ pub struct CameraPlacement {
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let format = image_format(&args.out)?;
     let (scene, mesh) = read_scene_and_mesh(&args.scene, Some(&args.out))?;
-    let deformer = Deformer::new(&mesh.positions, &scene.rest_points())
+    let mut engine = PosedMesh::build(Arc::new(mesh), &scene.rest_points(), BuildParams::default())
         .context("the scene's control points cannot carry a deformation")?;
-    let mut posed =
-        PosedScene::deformed(&mesh, &deformer, &scene.deformed_points(), scene.handles)?;
+    let targets = match args.time {
+        None => scene.deformed_points(),
+        Some(time_s) => animation_of(&scene, &args.scene)?.sample(time_s),
+    };
+    let mut posed = PosedScene::deformed(&mut engine, &targets, scene.handles)?;
     if let Some(point) = args.heatmap {
         posed = posed
-            .with_coordinate_heatmap(&deformer, point)
+            .with_coordinate_heatmap(&engine, point)
             .context("--heatmap")?;
     }
     let geometry = posed.geometry();
@@ -130,6 +140,14 @@ fn parse_size(text: &str) -> Result<[u32; 2], String> {
         .ok_or_else(|| format!("expected WIDTHxHEIGHT in pixels, e.g. 1280x960, not `{text}`"))
 }
 
+fn parse_time(text: &str) -> Result<f64, String> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|time_s| time_s.is_finite())
+        .ok_or_else(|| format!("expected a time in seconds, e.g. 1.5, not `{text}`"))
+}
+
 fn parse_camera(text: &str) -> Result<CameraPlacement, String> {
     let values: Vec<f32> = text
         .split(',')
@@ -163,6 +181,15 @@ mod tests {
         assert!(parse_size("480").is_err());
         assert!(parse_size("0x360").is_err());
         assert!(parse_size("axb").is_err());
+    }
+
+    #[test]
+    fn time_parses_finite_seconds() {
+        assert_eq!(parse_time("1.25"), Ok(1.25));
+        assert_eq!(parse_time("-2"), Ok(-2.0));
+        assert!(parse_time("inf").is_err());
+        assert!(parse_time("NaN").is_err());
+        assert!(parse_time("1s").is_err());
     }
 
     #[test]
