@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use cagefree_core::io::{MeshFormat, read_mesh, read_mesh_bytes};
 use cagefree_core::normals::vertex_normals;
 use cagefree_core::posing::{BuildParams, PosedMesh};
-use cagefree_core::{HandleMode, Mesh};
+use cagefree_core::{CoordinateMode, HandleMode, Mesh};
 use cagefree_editor::posed_scene::PosedScene;
 use cagefree_editor::render::{
     AdapterChoice, Antialiasing, HeadlessRenderer, OrbitCamera, RenderOptions,
@@ -91,15 +91,25 @@ fn extreme_vertex(mesh: &Mesh, direction: DVec3) -> usize {
         .unwrap()
 }
 
-/// The teapot with its hull corners and two interior points, the spout tip (8) and the lid knob (9).
+/// The teapot with its hull corners and two interior points, the spout tip (8) and the lid knob
+/// (9), in the paper's coordinates.
 fn teapot_cage() -> (PosedMesh, Vec<DVec3>) {
+    teapot_cage_in(CoordinateMode::Paper)
+}
+
+/// [`teapot_cage`] in coordinate mode `coordinates`.
+fn teapot_cage_in(coordinates: CoordinateMode) -> (PosedMesh, Vec<DVec3>) {
     let mesh = teapot();
     let interior = [
         extreme_vertex(&mesh, DVec3::X),
         extreme_vertex(&mesh, DVec3::Y),
     ];
     let points = cage_points(&mesh, &interior);
-    let engine = PosedMesh::build(Arc::new(mesh), &points, BuildParams::default()).unwrap();
+    let params = BuildParams {
+        coordinates,
+        ..BuildParams::default()
+    };
+    let engine = PosedMesh::build(Arc::new(mesh), &points, params).unwrap();
     (engine, points)
 }
 
@@ -205,6 +215,16 @@ fn teapot_deformed() {
     let targets = teapot_targets(&points);
     let scene = PosedScene::deformed(&mut engine, &targets, HandleMode::Paper).unwrap();
     check_golden("teapot_deformed", &render(&scene, |_| {}));
+}
+
+/// The same pose in the smooth mode (default locality): the spout bends without the paper
+/// mode's creases along partition 1's faces.
+#[test]
+fn teapot_deformed_smooth() {
+    let (mut engine, points) = teapot_cage_in(CoordinateMode::SMOOTH);
+    let targets = teapot_targets(&points);
+    let scene = PosedScene::deformed(&mut engine, &targets, HandleMode::Paper).unwrap();
+    check_golden("teapot_deformed_smooth", &render(&scene, |_| {}));
 }
 
 #[test]

@@ -386,44 +386,6 @@ impl Coordinates {
         P::deform(self, deformed_points, out);
     }
 
-    /// Eq. 2 in `f64`, rounded to `P` at the end.
-    fn deform_exactly<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]) {
-        self.exact_rows(out, 1, |terms, out| {
-            let mut p = DVec3::ZERO;
-            terms.for_each(|point, w| p += deformed_points[point] * w);
-            out[0] = P::from_dvec3(p);
-        });
-    }
-
-    /// Eq. 2 in `f32` from [`Coordinates::render_weights`].
-    fn deform_f32(&self, deformed_points: &[DVec3], out: &mut [Vec3]) {
-        let h = self.hull.columns().len();
-        let hull_points: Vec<Vec3> = self
-            .hull
-            .columns()
-            .iter()
-            .map(|&c| deformed_points[c as usize].as_vec3())
-            .collect();
-        // The deformed corners of every cell slot, gathered once per frame rather than per vertex.
-        let cell_points: Vec<[Vec3; 4]> = self
-            .cell_corners
-            .iter()
-            .map(|corners| corners.map(|c| deformed_points[c as usize].as_vec3()))
-            .collect();
-        out.par_chunks_mut(CHUNK)
-            .zip(self.render_weights.par_chunks(CHUNK / BLOCK * (h + 4)))
-            .zip(self.cells.par_chunks(CHUNK))
-            .for_each(|((out, rows), cells)| {
-                for ((out, rows), cells) in out
-                    .chunks_mut(BLOCK)
-                    .zip(rows.chunks(h + 4))
-                    .zip(cells.chunks(BLOCK))
-                {
-                    deform_block(rows, cells, &cell_points, &hull_points, out);
-                }
-            });
-    }
-
     /// Heap bytes held by the coordinates (not counting the shared rest positions).
     pub fn memory_bytes(&self) -> usize {
         self.cells.capacity() * 4
@@ -720,13 +682,7 @@ fn deform_block(
 ) {
     let (hull_rows, cell_rows) = rows.split_at(hull_points.len());
     let mut sum = [[0.0f32; BLOCK]; 3];
-    for (row, q) in hull_rows.iter().zip(hull_points) {
-        for l in 0..BLOCK {
-            sum[0][l] += row[l] * q.x;
-            sum[1][l] += row[l] * q.y;
-            sum[2][l] += row[l] * q.z;
-        }
-    }
+    add_rows(hull_rows, hull_points, &mut sum);
     // One pass over the four cell rows per cell in the block (mesh vertices in file order are
     // spatially coherent: two or three cells per block), its lanes selected by a 0/1 factor.
     let mut lane_cells = [cells[0]; BLOCK];
@@ -751,8 +707,83 @@ fn deform_block(
             }
         }
     }
+    store_sum(&sum, out);
+}
+
+/// Eq. 2 for one block of dense rows in `f32` (one row per point, the smooth mode's storage):
+/// the hull rows' sum of [`deform_block`] over every point, in the same unfused order.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+pub(crate) fn deform_dense_block(rows: &[BlockRow<f32>], points: &[Vec3], out: &mut [Vec3]) {
+    let mut sum = [[0.0f32; BLOCK]; 3];
+    add_rows(rows, points, &mut sum);
+    store_sum(&sum, out);
+}
+
+/// `sum += Σ row q` lane by lane, inlined into each target's copy of its caller.
+#[inline(always)]
+fn add_rows(rows: &[BlockRow<f32>], points: &[Vec3], sum: &mut [[f32; BLOCK]; 3]) {
+    for (row, q) in rows.iter().zip(points) {
+        for l in 0..BLOCK {
+            sum[0][l] += row[l] * q.x;
+            sum[1][l] += row[l] * q.y;
+            sum[2][l] += row[l] * q.z;
+        }
+    }
+}
+
+#[inline(always)]
+fn store_sum(sum: &[[f32; BLOCK]; 3], out: &mut [Vec3]) {
     for (l, o) in out.iter_mut().enumerate() {
         *o = Vec3::new(sum[0][l], sum[1][l], sum[2][l]);
+    }
+}
+
+/// Stored weights that eq. 2 sums, in `f64` (recomputed) or in `f32` (as stored, every frame):
+/// the paper's [`Coordinates`] and the smooth mode's [`crate::smooth::SmoothMesh`].
+pub trait StoredWeights {
+    /// Eq. 2 in `f64`, rounded to `P` at the end.
+    fn deform_exactly<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]);
+    /// Eq. 2 in `f32` from the stored weights.
+    fn deform_f32(&self, deformed_points: &[DVec3], out: &mut [Vec3]);
+}
+
+impl StoredWeights for Coordinates {
+    /// Eq. 2 in `f64`, rounded to `P` at the end.
+    fn deform_exactly<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]) {
+        self.exact_rows(out, 1, |terms, out| {
+            let mut p = DVec3::ZERO;
+            terms.for_each(|point, w| p += deformed_points[point] * w);
+            out[0] = P::from_dvec3(p);
+        });
+    }
+
+    /// Eq. 2 in `f32` from [`Coordinates::render_weights`].
+    fn deform_f32(&self, deformed_points: &[DVec3], out: &mut [Vec3]) {
+        let h = self.hull.columns().len();
+        let hull_points: Vec<Vec3> = self
+            .hull
+            .columns()
+            .iter()
+            .map(|&c| deformed_points[c as usize].as_vec3())
+            .collect();
+        // The deformed corners of every cell slot, gathered once per frame rather than per vertex.
+        let cell_points: Vec<[Vec3; 4]> = self
+            .cell_corners
+            .iter()
+            .map(|corners| corners.map(|c| deformed_points[c as usize].as_vec3()))
+            .collect();
+        out.par_chunks_mut(CHUNK)
+            .zip(self.render_weights.par_chunks(CHUNK / BLOCK * (h + 4)))
+            .zip(self.cells.par_chunks(CHUNK))
+            .for_each(|((out, rows), cells)| {
+                for ((out, rows), cells) in out
+                    .chunks_mut(BLOCK)
+                    .zip(rows.chunks(h + 4))
+                    .zip(cells.chunks(BLOCK))
+                {
+                    deform_block(rows, cells, &cell_points, &hull_points, out);
+                }
+            });
     }
 }
 
@@ -761,7 +792,7 @@ pub trait FromDVec3: Send + Sized {
     fn from_dvec3(p: DVec3) -> Self;
 
     /// Eq. 2 into `out` (computed in `f64` unless the type has a faster path).
-    fn deform(coordinates: &Coordinates, deformed_points: &[DVec3], out: &mut [Self]) {
+    fn deform<W: StoredWeights>(coordinates: &W, deformed_points: &[DVec3], out: &mut [Self]) {
         coordinates.deform_exactly(deformed_points, out);
     }
 }
@@ -778,7 +809,7 @@ impl FromDVec3 for Vec3 {
     }
 
     /// In `f32` from weights rounded to `f32`: the GPU draws in `f32`, and this runs every frame.
-    fn deform(coordinates: &Coordinates, deformed_points: &[DVec3], out: &mut [Self]) {
+    fn deform<W: StoredWeights>(coordinates: &W, deformed_points: &[DVec3], out: &mut [Self]) {
         coordinates.deform_f32(deformed_points, out);
     }
 }

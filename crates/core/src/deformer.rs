@@ -1,12 +1,19 @@
 //! The whole pipeline of the paper for one mesh and one set of control points, with incremental
 //! edits: hull (partition 0), partition 1, coordinates, and eq. 2.
+//!
+//! In the smooth mode ([`CoordinateMode::Smooth`]) the hull and partition 1 are kept the same
+//! way (the view draws them, and they cost little), but the coordinates read neither cells nor
+//! insertion order: every edit of the points recomputes them all ([`SmoothMesh`]).
 
+use crate::coordinate_mode::CoordinateMode;
 use crate::coordinates::{Coordinates, FromDVec3, NO_CELL};
 use crate::error::CageError;
 use crate::handles::HandleMode;
 use crate::hull::{ConvexHull, validate_points};
+use crate::mesh_coordinates::MeshCoordinates;
 use crate::mvc::{HullMvc, MvcScratch};
 use crate::partition::{CellChange, Partition};
+use crate::smooth::{SmoothMesh, SmoothScratch};
 use glam::DVec3;
 use std::sync::Arc;
 use std::time::Instant;
@@ -54,9 +61,9 @@ pub struct Deformer {
     hull: ConvexHull,
     hull_mvc: HullMvc,
     partition: Partition,
-    coordinates: Coordinates,
-    /// Hull weights of each interior point's rest position, for interpolating handles:
-    /// `(point, weights per hull column)`.
+    coordinates: MeshCoordinates,
+    /// Hull weights of each interior point's rest position, for the paper mode's interpolating
+    /// handles: `(point, weights per hull column)` (the smooth mode keeps its own).
     interior_hull_weights: Vec<(u32, Vec<f64>)>,
     timings: Timings,
 }
@@ -67,29 +74,50 @@ fn elapsed_ms(start: Instant) -> f64 {
 
 impl Deformer {
     /// Builds everything for `rest_vertices` (mesh vertices in file order) and `points`
-    /// (control points in insertion order).
+    /// (control points in insertion order), in the paper's mode.
     pub fn new(rest_vertices: &[DVec3], points: &[DVec3]) -> Result<Self, CageError> {
+        Self::with_mode(rest_vertices, points, CoordinateMode::Paper)
+    }
+
+    /// [`Self::new`] in coordinate mode `mode`.
+    pub fn with_mode(
+        rest_vertices: &[DVec3],
+        points: &[DVec3],
+        mode: CoordinateMode,
+    ) -> Result<Self, CageError> {
         if let Some(index) = rest_vertices.iter().position(|p| !p.is_finite()) {
             return Err(CageError::NonFiniteVertex { index });
         }
         let rest_vertices = rest_vertices.into();
         let start = Instant::now();
         let hull = ConvexHull::new(points)?;
-        Ok(Self::assemble(rest_vertices, points.to_vec(), hull, start))
+        Self::assemble(rest_vertices, points.to_vec(), hull, start, mode)
     }
 
-    /// Everything after the hull, which is the only step that can fail.
+    /// Everything after the hull.
     fn assemble(
         rest_vertices: Arc<[DVec3]>,
         points: Vec<DVec3>,
         hull: ConvexHull,
         start: Instant,
-    ) -> Self {
+        mode: CoordinateMode,
+    ) -> Result<Self, CageError> {
         let partition = Partition::build(&points, &hull, &hull.interior_points());
         let hull_mvc = HullMvc::new(&hull, &points);
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
-        let coordinates = Coordinates::compute(rest_vertices, &points, &hull_mvc, &partition);
+        let coordinates =
+            match mode {
+                CoordinateMode::Paper => MeshCoordinates::Paper(Coordinates::compute(
+                    rest_vertices,
+                    &points,
+                    &hull_mvc,
+                    &partition,
+                )),
+                CoordinateMode::Smooth { locality } => MeshCoordinates::Smooth(
+                    SmoothMesh::compute(rest_vertices, &points, &hull, locality)?,
+                ),
+            };
         let gbc_ms = elapsed_ms(start);
         let mut deformer = Self {
             points,
@@ -104,10 +132,19 @@ impl Deformer {
             },
         };
         deformer.refresh_interior_hull_weights();
-        deformer
+        Ok(deformer)
+    }
+
+    /// The coordinate mode the deformer was built in.
+    pub fn mode(&self) -> CoordinateMode {
+        self.coordinates.mode()
     }
 
     fn refresh_interior_hull_weights(&mut self) {
+        if self.coordinates.paper().is_none() {
+            self.interior_hull_weights.clear();
+            return;
+        }
         let mut scratch = MvcScratch::default();
         let h = self.hull_mvc.columns().len();
         self.interior_hull_weights = (0..self.points.len() as u32)
@@ -127,7 +164,7 @@ impl Deformer {
         let hull = ConvexHull::new(&points)?;
         let removed = self.partition.cell_ids();
         let rest_vertices = Arc::clone(self.coordinates.vertices());
-        *self = Self::assemble(rest_vertices, points, hull, start);
+        *self = Self::assemble(rest_vertices, points, hull, start, self.mode())?;
         Ok(Change {
             hull_changed: true,
             cells: CellChange {
@@ -150,7 +187,9 @@ impl Deformer {
     }
 
     /// Appends a control point. Strictly inside the hull, only the cells containing it are
-    /// split and only their vertices recomputed; elsewhere the hull changes and all is rebuilt.
+    /// split and, in the paper's mode, only their vertices recomputed (in the smooth mode every
+    /// vertex is: each weight depends on every point); elsewhere the hull changes and all is
+    /// rebuilt.
     pub fn insert_point(&mut self, p: DVec3) -> Result<Change, CageError> {
         let mut points = self.points.clone();
         points.push(p);
@@ -160,35 +199,39 @@ impl Deformer {
         }
         let start = Instant::now();
         let index = self.points.len() as u32;
-        self.points = points;
-        self.hull.is_vertex.push(false);
+        let mut hull = self.hull.clone();
+        hull.is_vertex.push(false);
         let was_hull = self.partition.is_hull();
-        let cells = self.partition.insert(&self.points, &self.hull, index);
+        let mut partition = self.partition.clone();
+        let cells = partition.insert(&points, &hull, index);
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
-        // A vertex is stale if its cell was split; when partition 1 was the hull itself, every
-        // vertex inside the hull is (it had no cell).
-        let mut split = vec![false; self.partition.slot_count()];
-        for &id in &cells.removed {
-            split[id as usize] = true;
-        }
-        let stale = |cell: u32| {
-            if cell == NO_CELL {
-                was_hull
-            } else {
-                split[cell as usize]
+        let vertices = match &mut self.coordinates {
+            MeshCoordinates::Paper(coordinates) => {
+                // A vertex is stale if its cell was split; when partition 1 was the hull
+                // itself, every vertex inside the hull is (it had no cell).
+                let mut split = vec![false; partition.slot_count()];
+                for &id in &cells.removed {
+                    split[id as usize] = true;
+                }
+                let stale = |cell: u32| {
+                    if cell == NO_CELL {
+                        was_hull
+                    } else {
+                        split[cell as usize]
+                    }
+                };
+                coordinates.add_point();
+                ChangedVertices::Some(coordinates.relocate(&partition, &cells.added, stale))
+            }
+            MeshCoordinates::Smooth(smooth) => {
+                let vertices = Arc::clone(smooth.vertices());
+                *smooth = SmoothMesh::compute(vertices, &points, &hull, smooth.locality())?;
+                ChangedVertices::All
             }
         };
-        self.coordinates.add_point();
-        let vertices = self
-            .coordinates
-            .relocate(&self.partition, &cells.added, stale);
-        Ok(self.finish_partition_edit(
-            connectivity_ms,
-            start,
-            cells,
-            ChangedVertices::Some(vertices),
-        ))
+        (self.points, self.hull, self.partition) = (points, hull, partition);
+        Ok(self.finish_partition_edit(connectivity_ms, start, cells, vertices))
     }
 
     /// What every edit that keeps the hull ends with: the interpolating-handle weights, the
@@ -213,8 +256,9 @@ impl Deformer {
     }
 
     /// Deletes control point `index`; later points shift down by one. Deleting an interior
-    /// point rebuilds partition 1 (later insertions depended on it) but keeps the hull weights;
-    /// deleting a hull point rebuilds everything.
+    /// point rebuilds partition 1 (later insertions depended on it) but keeps the hull weights
+    /// in the paper's mode (the smooth mode recomputes every vertex); deleting a hull point
+    /// rebuilds everything.
     pub fn remove_point(&mut self, index: usize) -> Result<Change, CageError> {
         let count = self.points.len();
         if index >= count {
@@ -229,22 +273,31 @@ impl Deformer {
         let start = Instant::now();
         let removed = index as u32;
         let renumber = |v: u32| if v > removed { v - 1 } else { v };
-        self.points = points;
-        self.hull.is_vertex.remove(index);
-        for t in &mut self.hull.triangles {
+        let mut hull = self.hull.clone();
+        hull.is_vertex.remove(index);
+        for t in &mut hull.triangles {
             *t = t.map(renumber);
         }
-        self.hull_mvc = HullMvc::new(&self.hull, &self.points);
-        let old_cells = self.partition.cell_ids();
-        self.partition = Partition::build(&self.points, &self.hull, &self.hull.interior_points());
+        let hull_mvc = HullMvc::new(&hull, &points);
+        let partition = Partition::build(&points, &hull, &hull.interior_points());
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
-        self.coordinates.forget_point(removed, &self.hull_mvc);
-        self.coordinates.relocate_all(&self.partition);
+        match &mut self.coordinates {
+            MeshCoordinates::Paper(coordinates) => {
+                coordinates.forget_point(removed, &hull_mvc);
+                coordinates.relocate_all(&partition);
+            }
+            MeshCoordinates::Smooth(smooth) => {
+                let vertices = Arc::clone(smooth.vertices());
+                *smooth = SmoothMesh::compute(vertices, &points, &hull, smooth.locality())?;
+            }
+        }
         let cells = CellChange {
-            removed: old_cells,
-            added: self.partition.cell_ids(),
+            removed: self.partition.cell_ids(),
+            added: partition.cell_ids(),
         };
+        (self.points, self.hull, self.hull_mvc) = (points, hull, hull_mvc);
+        self.partition = partition;
         Ok(self.finish_partition_edit(connectivity_ms, start, cells, ChangedVertices::All))
     }
 
@@ -305,17 +358,29 @@ impl Deformer {
         1 + self.partition.convex_count()
     }
 
-    pub fn coordinates(&self) -> &Coordinates {
+    pub fn coordinates(&self) -> &MeshCoordinates {
         &self.coordinates
     }
 
     /// The coordinates of an arbitrary point `x` (one per control point), as a mesh vertex at
     /// `x` would get them.
     pub fn coordinates_at(&self, x: DVec3) -> Vec<f64> {
-        let single =
-            Coordinates::compute(Arc::new([x]), &self.points, &self.hull_mvc, &self.partition);
         let mut row = vec![0.0; self.points.len()];
-        single.row(0, &mut row);
+        match &self.coordinates {
+            MeshCoordinates::Paper(_) => {
+                let single = Coordinates::compute(
+                    Arc::new([x]),
+                    &self.points,
+                    &self.hull_mvc,
+                    &self.partition,
+                );
+                single.row(0, &mut row);
+            }
+            MeshCoordinates::Smooth(smooth) => {
+                let scratch = &mut SmoothScratch::default();
+                smooth.coordinates().weights(x, scratch, &mut row);
+            }
+        }
         row
     }
 
@@ -338,6 +403,11 @@ impl Deformer {
                 expected: self.points.len(),
                 actual: targets.len(),
             });
+        }
+        if let (MeshCoordinates::Smooth(smooth), HandleMode::Interpolating) =
+            (&self.coordinates, mode)
+        {
+            return Ok(smooth.handles()?.effective_points(targets));
         }
         let mut effective = targets.to_vec();
         if mode == HandleMode::Interpolating {

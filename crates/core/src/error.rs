@@ -1,5 +1,6 @@
 //! Why a set of control points cannot carry a deformation, and how to fix it.
 
+use crate::smooth::SmoothError;
 use thiserror::Error;
 
 /// An edit or a point set the partitions cannot be built from. Every variant names the points
@@ -46,4 +47,7 @@ pub enum CageError {
         "expected {expected} drawn positions (one per mesh vertex), got {actual}: pass the positions eq. 2 gave for these coordinates"
     )]
     WrongVertexCount { expected: usize, actual: usize },
+
+    #[error(transparent)]
+    Smooth(#[from] SmoothError),
 }

@@ -37,14 +37,14 @@ fn seeded_random_edit_sequences_equal_rebuilds() {
             match rng.u32(0..10) {
                 0..=5 => {
                     let p = jitter(&mut rng, 0.8);
-                    let before = deformer.coordinates().cells().to_vec();
+                    let before = paper_cells(&deformer).to_vec();
                     let rows_before = deformer.coordinates().to_dense();
                     let change = deformer.insert_point(p).unwrap();
                     assert_neighbors_match_shared_faces(deformer.partition());
                     if let ChangedVertices::Some(changed) = &change.vertices {
                         assert!(changed.windows(2).all(|w| w[0] < w[1]), "{context}: order");
                         // Only vertices in split cells changed, and only those are listed.
-                        let now = deformer.coordinates().cells();
+                        let now = paper_cells(&deformer);
                         let rows_now = deformer.coordinates().to_dense();
                         for v in 0..before.len() {
                             let listed = changed.contains(&(v as u32));
@@ -151,4 +151,10 @@ fn failed_edits_keep_the_state_and_say_why() {
         Deformer::new(&[DVec3::new(0.0, f64::INFINITY, 0.0)], &tet),
         Err(CageError::NonFiniteVertex { index: 0 })
     ));
+}
+
+/// The partition-1 cell of each vertex (the deformer is in the paper's mode).
+fn paper_cells(deformer: &Deformer) -> &[u32] {
+    let paper = deformer.coordinates().paper();
+    paper.expect("the paper's mode").cells()
 }

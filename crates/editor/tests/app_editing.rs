@@ -238,3 +238,56 @@ fn side_panel_buttons_delete_reorder_and_refuse_a_flat_hull() {
     assert!(error.contains("at least 4 points"), "{error}");
     harness.get_by_label(&format!("Error: {error}"));
 }
+
+#[test]
+fn the_coordinate_switch_rebuilds_in_smooth_mode_undoably_and_the_shape_follows() {
+    use cagefree_core::CoordinateMode;
+    let mut harness = harness();
+    harness.run_steps(3);
+    // A pose, so that the two modes draw different shapes.
+    let point = harness.state().editor().document().points.len() - 1;
+    let lifted = harness.state().editor().document().points[point].rest + DVec3::new(0.0, 4.0, 0.0);
+    harness.state_mut().editor_mut().set_deformed(point, lifted);
+    harness.state_mut().editor_mut().end_gesture();
+    harness.run_steps(2);
+    let paper_shape = harness
+        .state()
+        .editor()
+        .solver()
+        .shape()
+        .positions_in_file_order();
+    harness.get_by_label("smooth").click();
+    harness.run_steps(3);
+    let editor = harness.state().editor();
+    assert_eq!(editor.document().coordinates, CoordinateMode::SMOOTH);
+    let engine = editor.solver().engine(editor.document()).unwrap();
+    assert_eq!(engine.deformer().mode(), CoordinateMode::SMOOTH);
+    // The shape on screen is eq. 2 of the smooth coordinates, not the paper's.
+    let document = editor.document();
+    let expected = Deformer::with_mode(
+        &document.mesh.positions,
+        &document.rest_points(),
+        CoordinateMode::SMOOTH,
+    )
+    .unwrap()
+    .deform(&document.deformed_points(), document.mode)
+    .unwrap();
+    let shown = editor.solver().shape().positions_in_file_order();
+    for (shown, expected) in shown.iter().zip(&expected) {
+        assert!(
+            shown.as_dvec3().distance(*expected) < 1e-5,
+            "{shown} vs {expected}"
+        );
+    }
+    assert!(shown != paper_shape, "the smooth mode draws another shape");
+    // The slider is there in the smooth mode; the switch is one undo step.
+    harness.get_by_label("locality γ");
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    harness.run_steps(3);
+    let editor = harness.state().editor();
+    assert_eq!(editor.document().coordinates, CoordinateMode::Paper);
+    assert_eq!(
+        editor.solver().shape().positions_in_file_order(),
+        paper_shape
+    );
+}

@@ -2,15 +2,21 @@
 //!
 //! ```json
 //! {"version": 1, "mesh": "bunny.obj", "handles": "paper",
+//!  "coordinates": "smooth", "locality": 2,
 //!  "control_points": [{"rest": [0, 0, 0], "deformed": [0, 0.1, 0]}, ...]}
 //! ```
-//! `mesh` is relative to the scene file; `deformed` defaults to `rest`. An optional
-//! `"animation"` holds keyframes of the points' targets ([`super::scene_animation`]).
+//! `mesh` is relative to the scene file; `deformed` defaults to `rest`. `coordinates` defaults
+//! to `"paper"` (scenes written before the smooth mode load unchanged, and a paper scene is
+//! written without it); `locality`, the smooth mode's γ, to
+//! [`DEFAULT_LOCALITY`](crate::smooth::DEFAULT_LOCALITY). An optional `"animation"` holds
+//! keyframes of the points' targets ([`super::scene_animation`]).
 
 use super::scene_animation::AnimationFile;
 use crate::animation::{Animation, AnimationError};
 use crate::atomic_file::write_atomically;
+use crate::coordinate_mode::CoordinateMode;
 use crate::handles::HandleMode;
+use crate::smooth::{Locality, SmoothError};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::io::{BufRead, BufReader};
@@ -44,6 +50,7 @@ impl ControlPoint {
 pub struct Scene {
     pub mesh_path: PathBuf,
     pub handles: HandleMode,
+    pub coordinates: CoordinateMode,
     pub control_points: Vec<ControlPoint>,
     pub animation: Option<Animation>,
 }
@@ -90,6 +97,17 @@ pub enum SceneError {
         file.display()
     )]
     EmptyMeshPath { file: PathBuf },
+    #[error("scene {}: \"locality\": {problem}", file.display())]
+    Locality {
+        file: PathBuf,
+        #[source]
+        problem: SmoothError,
+    },
+    #[error(
+        "scene {}: \"locality\" is the smooth coordinates' γ, but \"coordinates\" is \"paper\"; set \"coordinates\": \"smooth\" or remove \"locality\"",
+        file.display()
+    )]
+    LocalityWithoutSmooth { file: PathBuf },
     #[error("scene {}: \"animation\": {problem}", file.display())]
     Animation {
         file: PathBuf,
@@ -105,10 +123,29 @@ struct SceneFile {
     mesh: PathBuf,
     #[serde(default)]
     handles: HandleMode,
+    #[serde(default, skip_serializing_if = "CoordinatesFile::is_paper")]
+    coordinates: CoordinatesFile,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    locality: Option<f64>,
     #[serde(default)]
     control_points: Vec<PointFile>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     animation: Option<AnimationFile>,
+}
+
+/// `"coordinates"` as spelled in the file; its locality is a key of its own.
+#[derive(Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum CoordinatesFile {
+    #[default]
+    Paper,
+    Smooth,
+}
+
+impl CoordinatesFile {
+    fn is_paper(&self) -> bool {
+        *self == Self::Paper
+    }
 }
 
 #[derive(Serialize, Deserialize)]
@@ -185,10 +222,27 @@ impl Scene {
                 file: path.to_owned(),
                 problem,
             })?;
+        let coordinates = match (raw.coordinates, raw.locality) {
+            (CoordinatesFile::Paper, None) => CoordinateMode::Paper,
+            (CoordinatesFile::Paper, Some(_)) => {
+                return Err(SceneError::LocalityWithoutSmooth {
+                    file: path.to_owned(),
+                });
+            }
+            (CoordinatesFile::Smooth, locality) => CoordinateMode::Smooth {
+                locality: locality
+                    .map_or(Ok(Locality::DEFAULT), Locality::new)
+                    .map_err(|problem| SceneError::Locality {
+                        file: path.to_owned(),
+                        problem,
+                    })?,
+            },
+        };
         let folder = path.parent().unwrap_or(Path::new(""));
         Ok(Self {
             mesh_path: folder.join(raw.mesh),
             handles: raw.handles,
+            coordinates,
             control_points,
             animation,
         })
@@ -211,6 +265,11 @@ impl Scene {
             version: SCENE_VERSION,
             mesh,
             handles: self.handles,
+            coordinates: match self.coordinates {
+                CoordinateMode::Paper => CoordinatesFile::Paper,
+                CoordinateMode::Smooth { .. } => CoordinatesFile::Smooth,
+            },
+            locality: self.coordinates.locality().map(Locality::get),
             control_points: self
                 .control_points
                 .iter()
@@ -281,6 +340,61 @@ mod tests {
         assert_eq!(Scene::load(&path).unwrap(), scene);
         let saved = std::fs::read_to_string(&path).unwrap();
         assert!(saved.contains("\"m/teapot.obj\""), "{saved}");
+    }
+
+    #[test]
+    fn the_coordinate_mode_defaults_to_paper_and_round_trips_with_its_locality() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.json");
+        let old = Scene::parse(r#"{"version": 1, "mesh": "a.obj"}"#, &path).unwrap();
+        assert_eq!(old.coordinates, CoordinateMode::Paper);
+        old.save(&path).unwrap();
+        let saved = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            !saved.contains("coordinates") && !saved.contains("locality"),
+            "a paper scene is written as before: {saved}"
+        );
+        let smooth = Scene::parse(
+            r#"{"version": 1, "mesh": "a.obj", "coordinates": "smooth"}"#,
+            &path,
+        )
+        .unwrap();
+        assert_eq!(smooth.coordinates, CoordinateMode::SMOOTH);
+        let text = r#"{"version": 1, "mesh": "a.obj", "coordinates": "smooth", "locality": 3.5}"#;
+        let scene = Scene::parse(text, &path).unwrap();
+        let locality = Locality::new(3.5).unwrap();
+        assert_eq!(scene.coordinates, CoordinateMode::Smooth { locality });
+        scene.save(&path).unwrap();
+        assert_eq!(Scene::load(&path).unwrap(), scene);
+        let saved = std::fs::read_to_string(&path).unwrap();
+        assert!(saved.contains("\"locality\": 3.5"), "{saved}");
+    }
+
+    #[test]
+    fn a_bad_locality_or_mode_says_how_to_fix_it() {
+        for locality in ["0", "-1", "9", "1e300"] {
+            let text = format!(
+                r#"{{"version": 1, "mesh": "a.obj", "coordinates": "smooth", "locality": {locality}}}"#
+            );
+            let error = parse_error(&text);
+            assert!(
+                error.contains("bad.json")
+                    && error.contains("\"locality\"")
+                    && error.contains("greater than 0 and at most 8"),
+                "{error}"
+            );
+        }
+        let paper = parse_error(r#"{"version": 1, "mesh": "a.obj", "locality": 2}"#);
+        assert!(
+            paper.contains("set \"coordinates\": \"smooth\" or remove \"locality\""),
+            "{paper}"
+        );
+        let mode = parse_error(r#"{"version": 1, "mesh": "a.obj", "coordinates": "harmonic"}"#);
+        assert!(mode.contains("paper") && mode.contains("smooth"), "{mode}");
+        let text = parse_error(
+            r#"{"version": 1, "mesh": "a.obj", "coordinates": "smooth", "locality": "high"}"#,
+        );
+        assert!(text.contains("line 1"), "{text}");
     }
 
     /// The message of the error that parsing `text` gives.

@@ -12,8 +12,8 @@
 //! when the gesture ends. The normals follow the same split ([`crate::normals`]'s drag sums)
 //! for up to three points, and take the patches' pass over the triangles beyond.
 
-use crate::coordinates::Coordinates;
 use crate::huge_pages::filled_vec;
+use crate::mesh_coordinates::MeshCoordinates;
 use crate::normals::{DragNormals, VertexNormals};
 use crate::packed_normal::PackedNormal;
 use glam::{DVec3, Vec3};
@@ -53,7 +53,7 @@ impl Drag {
     pub(crate) fn start(
         &mut self,
         state: u64,
-        (coordinates, patches): (&Coordinates, &VertexNormals),
+        (coordinates, patches): (&MeshCoordinates, &VertexNormals),
         (base, positions): (&[DVec3], &[Vec3]),
         points: &[usize],
     ) {

@@ -161,11 +161,15 @@ impl PosedMesh {
         self.mesh.vertex_count()
     }
 
-    /// Whether `edit` is quick, well within a frame: an insertion strictly inside the hull
-    /// only splits the cells around it. Other edits may take long (a worker's job).
+    /// Whether `edit` is quick, well within a frame: in the paper's mode, an insertion strictly
+    /// inside the hull only splits the cells around it. Other edits, and every edit in the smooth
+    /// mode (which recomputes every vertex), may take long (a worker's job).
     pub fn edits_locally(&self, edit: &Edit) -> bool {
         match edit {
-            Edit::Insert(p) => self.deformer.hull().strictly_contains(self.points(), *p),
+            Edit::Insert(p) => {
+                self.params.coordinates == CoordinateMode::Paper
+                    && self.deformer.hull().strictly_contains(self.points(), *p)
+            }
             _ => false,
         }
     }
@@ -221,14 +225,16 @@ impl PosedMesh {
     /// The effective points that move with target points `points` under `handles`, ascending:
     /// the same ones with the paper's handles; with interpolating handles a hull point also
     /// moves every interior point's effective position (its target's image through the hull
-    /// weights, which are positive inside the hull).
+    /// weights, which are positive inside the hull), and in the smooth mode any point does
+    /// (each interior point's effective position mixes every target, [`crate::smooth::handles`]).
     pub fn moving_effective_points(&self, points: &[usize], handles: HandleMode) -> Vec<usize> {
         let count = self.points().len();
         let kind = |i| self.deformer.point_kind(i);
+        let smooth = self.params.coordinates != CoordinateMode::Paper;
         let moves_interior = handles == HandleMode::Interpolating
             && points
                 .iter()
-                .any(|&p| p < count && kind(p) == PointKind::Hull);
+                .any(|&p| p < count && (smooth || kind(p) == PointKind::Hull));
         (0..count)
             .filter(|&i| points.contains(&i) || (moves_interior && kind(i) == PointKind::Interior))
             .collect()
@@ -386,9 +392,7 @@ fn new_deformer(
     rest_vertices: &[DVec3],
     points: &[DVec3],
 ) -> Result<Deformer, CageError> {
-    match mode {
-        CoordinateMode::Paper => Deformer::new(rest_vertices, points),
-    }
+    Deformer::with_mode(rest_vertices, points, mode)
 }
 
 /// The change of a rebuild that replaced cells `removed` by `deformer`'s.

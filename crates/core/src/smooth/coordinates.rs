@@ -258,8 +258,25 @@ impl SmoothCoordinates {
     pub fn weights_of(&self, xs: &[DVec3]) -> Vec<f64> {
         let m = self.point_count();
         let mut dense = vec![0.0; xs.len() * m];
+        self.fill_rows(xs, &mut dense, m, |rows, lane, out| {
+            for (w, row) in out.iter_mut().zip(rows) {
+                *w = row[lane];
+            }
+        });
         dense
-            .par_chunks_mut(CHUNK * m)
+    }
+
+    /// `fill(rows, lane, outputs)` for every point of `xs`, `per_point` outputs each, in
+    /// parallel: `rows[i][lane]` is the point's `α_i` in `f64`.
+    pub(crate) fn fill_rows<T: Send>(
+        &self,
+        xs: &[DVec3],
+        out: &mut [T],
+        per_point: usize,
+        fill: impl Fn(&[BlockRow<f64>], usize, &mut [T]) + Sync,
+    ) {
+        let m = self.point_count();
+        out.par_chunks_mut(CHUNK * per_point)
             .zip(xs.par_chunks(CHUNK))
             .for_each_init(
                 || (SmoothScratch::default(), Vec::new(), Vec::new()),
@@ -267,15 +284,11 @@ impl SmoothCoordinates {
                     blocks.resize(xs.len().div_ceil(BLOCK) * m, BlockRow::splat(0.0));
                     outside.resize(xs.len(), false);
                     self.chunk_weights(xs, scratch, blocks, outside);
-                    for (v, out) in out.chunks_mut(m).enumerate() {
-                        let rows = &blocks[v / BLOCK * m..][..m];
-                        for (w, row) in out.iter_mut().zip(rows) {
-                            *w = row[v % BLOCK];
-                        }
+                    for (v, out) in out.chunks_mut(per_point).enumerate() {
+                        fill(&blocks[v / BLOCK * m..][..m], v % BLOCK, out);
                     }
                 },
             );
-        dense
     }
 
     /// `α` of the points `xs` (at most [`CHUNK`]) into `rows` (per block of [`BLOCK`] points,

@@ -17,14 +17,42 @@ pub const DEFAULT_LOCALITY: f64 = 2.0;
 /// 1e-9 on a third of the mesh.
 pub const MAX_LOCALITY: f64 = 8.0;
 
+/// A usable γ: greater than 0 and at most [`MAX_LOCALITY`] (never NaN, so it compares as a
+/// value). Scenes, the engine and the editor carry it checked, so a mode cannot hold a locality
+/// that would fail later.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Locality(f64);
+
+impl Eq for Locality {}
+
+impl Default for Locality {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+impl Locality {
+    pub const DEFAULT: Self = Self(DEFAULT_LOCALITY);
+
+    /// `locality` if it is usable, else an error that gives the range.
+    pub fn new(locality: f64) -> Result<Self, SmoothError> {
+        match locality > 0.0 && locality <= MAX_LOCALITY {
+            true => Ok(Self(locality)),
+            false => Err(SmoothError::InvalidLocality {
+                locality,
+                max: MAX_LOCALITY,
+            }),
+        }
+    }
+
+    pub fn get(self) -> f64 {
+        self.0
+    }
+}
+
 /// `β` for the control points `points` (at least two, distinct) and locality `locality`.
 pub fn beta(points: &[DVec3], locality: f64) -> Result<f64, SmoothError> {
-    if !(locality > 0.0 && locality <= MAX_LOCALITY) {
-        return Err(SmoothError::InvalidLocality {
-            locality,
-            max: MAX_LOCALITY,
-        });
-    }
+    let locality = Locality::new(locality)?.get();
     let spacing = mean_nearest_distance(points);
     Ok(locality / (spacing * spacing))
 }

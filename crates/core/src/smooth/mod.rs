@@ -23,6 +23,7 @@
 //! - [`coordinates`]: `α`, and its extension outside the hull.
 //! - [`weights`]: `α` of every mesh vertex, stored for eq. 2.
 //! - [`handles`]: interpolating handles.
+//! - [`mesh`]: all of it for one mesh, as the posing engine holds it.
 
 pub mod coordinates;
 pub mod error;
@@ -35,6 +36,7 @@ mod kernel;
 pub mod lme;
 pub mod lme_batch;
 pub mod locality;
+pub mod mesh;
 pub mod newton;
 #[cfg(test)]
 mod tests;
@@ -45,6 +47,7 @@ pub use error::SmoothError;
 pub use handles::SmoothHandles;
 pub use lme::{LmeScratch, LocalMaxEntropy};
 pub use lme_batch::smooth_kernel;
-pub use locality::DEFAULT_LOCALITY;
+pub use locality::{DEFAULT_LOCALITY, Locality};
+pub use mesh::SmoothMesh;
 pub use newton::Solution;
 pub use weights::SmoothWeights;

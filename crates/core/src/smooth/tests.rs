@@ -11,7 +11,7 @@ use crate::smooth::lme_batch::{LmeBatchScratch, UPDATE_ROUNDING, every_kernel};
 use crate::smooth::newton::{
     CERTIFIED_L1, Problem, RESIDUAL_TOLERANCE_RELATIVE, evaluation_rounding,
 };
-use crate::{Deformer, PointKind};
+use crate::{CoordinateMode, Deformer, PointKind};
 use glam::DVec3;
 
 fn random(rng: &mut fastrand::Rng) -> DVec3 {
@@ -170,9 +170,18 @@ fn along_lines_through_the_hull_smooth_mode_is_smooth_and_the_paper_mode_is_not(
         .map(|(a, b)| (a, a + (b - a).normalize() * 0.8))
         .collect();
     let m = points.len();
-    let coordinates = smooth(&points, 2.0);
-    let smooth_mode = |xs: &[DVec3]| coordinates.weights_of(xs);
-    let paper_mode = |xs: &[DVec3]| Deformer::new(xs, &points).unwrap().coordinates().to_dense();
+    // Both through the engine's seam: a deformer of the samples in each mode.
+    let points = &points;
+    let in_mode = |mode: CoordinateMode| {
+        move |xs: &[DVec3]| {
+            let deformer = Deformer::with_mode(xs, points, mode).unwrap();
+            deformer.coordinates().to_dense()
+        }
+    };
+    let (smooth_mode, paper_mode) = (
+        in_mode(CoordinateMode::SMOOTH),
+        in_mode(CoordinateMode::Paper),
+    );
     let [smooth_coarse, smooth_fine, paper_coarse, paper_fine] = [
         (1e-3, &smooth_mode as &dyn Fn(&[DVec3]) -> Vec<f64>),
         (1e-4, &smooth_mode),

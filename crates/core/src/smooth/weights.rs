@@ -7,10 +7,11 @@
 //! id). Computed like the paper's coordinates: in parallel chunks, written first by the thread
 //! that computes them, in huge pages.
 
+use crate::coordinates::deform_dense_block;
 use crate::huge_pages::{Spare, filled_chunks, filled_vec_from};
 use crate::mvc_batch::{BLOCK, BlockRow};
 use crate::smooth::coordinates::{CHUNK, SmoothCoordinates, SmoothScratch};
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
 /// The buffers of the last weights dropped, for the next ones computed (as the paper's
@@ -69,13 +70,38 @@ impl SmoothWeights {
 
     /// `α_point` of every vertex (a heatmap, or what a drag of the point adds up).
     pub fn column(&self, point: usize) -> Vec<f32> {
-        let mut column: Vec<f32> = self
-            .rows
-            .par_chunks(self.point_count)
-            .flat_map_iter(|block| block[point].0)
-            .collect();
-        column.truncate(self.vertex_count);
+        let mut column = Vec::new();
+        self.column_into(point, &mut column);
         column
+    }
+
+    /// [`Self::column`] into `column` (replacing its contents, reusing its memory): row `point`
+    /// of every block, as a drag of the paper's mode copies a hull point's row.
+    pub fn column_into(&self, point: usize, column: &mut Vec<f32>) {
+        column.resize(self.vertex_count, 0.0);
+        column
+            .par_chunks_mut(BLOCK)
+            .zip(self.rows.par_chunks(self.point_count))
+            .with_min_len(64)
+            .for_each(|(column, block)| column.copy_from_slice(&block[point][..column.len()]));
+    }
+
+    /// Eq. 2 in `f32` for `deformed_points` (one per control point) into `out` (one per vertex).
+    pub fn deform_f32(&self, deformed_points: &[DVec3], out: &mut [Vec3]) {
+        let m = self.point_count;
+        let points: Vec<Vec3> = deformed_points.iter().map(|p| p.as_vec3()).collect();
+        out.par_chunks_mut(CHUNK)
+            .zip(self.rows.par_chunks(CHUNK / BLOCK * m))
+            .for_each(|(out, rows)| {
+                for (out, rows) in out.chunks_mut(BLOCK).zip(rows.chunks(m)) {
+                    deform_dense_block(rows, &points, out);
+                }
+            });
+    }
+
+    /// Whether vertex `vertex` lies outside the hull.
+    pub fn is_outside(&self, vertex: usize) -> bool {
+        self.outside[vertex]
     }
 
     /// The weights of vertex `vertex`, one per control point.

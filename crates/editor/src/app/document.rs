@@ -1,5 +1,5 @@
-//! What the user edits: a rest mesh, control points in insertion order, the handle mode, and
-//! the keyframes of a scene's animation. Plain data, cloned whole into the undo history (the
+//! What the user edits: a rest mesh, control points in insertion order, the handle mode, the
+//! coordinate mode, and the keyframes of a scene's animation. Plain data, cloned whole into the undo history (the
 //! mesh is shared, so a snapshot costs only the control points and keys).
 
 use std::path::PathBuf;
@@ -9,7 +9,7 @@ use cagefree_core::animation::Animation;
 use cagefree_core::io::scene::ControlPoint;
 use cagefree_core::layout::surrounding_points;
 use cagefree_core::point_insertion::PointInsertion;
-use cagefree_core::{CageError, HandleMode, Mesh};
+use cagefree_core::{CageError, CoordinateMode, HandleMode, Mesh};
 use glam::DVec3;
 
 /// Where the rest mesh came from, which decides how a saved scene refers to it.
@@ -42,6 +42,8 @@ pub struct Document {
     /// In insertion order, which is the order partition 1 is built in.
     pub points: Vec<ControlPoint>,
     pub mode: HandleMode,
+    /// The coordinates the engine computes (the scene's `"coordinates"` and `"locality"`).
+    pub coordinates: CoordinateMode,
     /// Keys of the points' targets, one target per point: the point edits below keep them so.
     pub animation: Option<Animation>,
 }
@@ -54,6 +56,7 @@ impl PartialEq for Document {
             && self.mesh_origin == other.mesh_origin
             && self.points == other.points
             && self.mode == other.mode
+            && self.coordinates == other.coordinates
             && self.animation == other.animation
     }
 }
@@ -67,6 +70,7 @@ impl Document {
             mesh_origin,
             points,
             mode: HandleMode::default(),
+            coordinates: CoordinateMode::default(),
             animation: None,
         }
     }

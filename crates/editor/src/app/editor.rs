@@ -11,7 +11,7 @@ use cagefree_core::hull::ConvexHull;
 use cagefree_core::io::read_mesh;
 use cagefree_core::io::scene::{ControlPoint, Scene};
 use cagefree_core::posing::PosedMesh;
-use cagefree_core::{HandleMode, Mesh};
+use cagefree_core::{CoordinateMode, HandleMode, Mesh};
 use glam::DVec3;
 
 use super::background::{Poll, Task, Waker};
@@ -86,7 +86,7 @@ impl Editor {
         // Inside the spout's end of the body, so that it has a visible influence.
         let interior = lo + (hi - lo) * DVec3::new(0.62, 0.55, 0.5);
         document.points.push(ControlPoint::at_rest(interior));
-        let engine = build_engine(mesh, &document.rest_points())?;
+        let engine = build_engine(mesh, &document.rest_points(), document.coordinates)?;
         let mut solver = Solver::default();
         solver.install(engine);
         let mut editor = Self {
@@ -420,6 +420,21 @@ impl Editor {
         self.commit(format!("Handles: {}", mode.name()), next);
     }
 
+    /// Switches the coordinate mode (or the smooth mode's locality): one undo step; the engine
+    /// is rebuilt in the background.
+    pub fn set_coordinates(&mut self, coordinates: CoordinateMode) {
+        if coordinates == self.document.coordinates {
+            return;
+        }
+        let mut next = self.document.clone();
+        next.coordinates = coordinates;
+        let label = match coordinates.locality() {
+            None => "Coordinates: paper".to_owned(),
+            Some(locality) => format!("Coordinates: smooth, locality {}", locality.get()),
+        };
+        self.commit(label, next);
+    }
+
     /// The one-click fix for vertices outside the hull: adds the 8 points around the (current)
     /// mesh's bounding box, which enclose every vertex.
     pub fn add_surrounding_points(&mut self) {
@@ -501,6 +516,7 @@ impl Editor {
         let scene = Scene {
             mesh_path: mesh_path.clone(),
             handles: self.document.mode,
+            coordinates: self.document.coordinates,
             control_points: self.document.points.clone(),
             animation: self.document.animation.clone(),
         };
@@ -524,6 +540,7 @@ fn load(path: &Path) -> anyhow::Result<Loaded> {
             mesh_origin: MeshOrigin::File(scene.mesh_path),
             points: scene.control_points,
             mode: scene.handles,
+            coordinates: scene.coordinates,
             animation: scene.animation,
         };
         (document, Some(path.to_owned()))
@@ -532,7 +549,8 @@ fn load(path: &Path) -> anyhow::Result<Loaded> {
         let origin = MeshOrigin::File(path.to_owned());
         (Document::with_surrounding_points(mesh, origin), None)
     };
-    let engine = build_engine(Arc::clone(&document.mesh), &document.rest_points())?;
+    let mesh = Arc::clone(&document.mesh);
+    let engine = build_engine(mesh, &document.rest_points(), document.coordinates)?;
     Ok(Loaded {
         document,
         engine,

@@ -397,6 +397,8 @@ impl EditorApp {
                         self.editor.set_mode(mode);
                     }
                 }
+                ui.separator();
+                super::coordinates_ui::coordinates_menu_ui(ui, &mut self.editor);
             });
             ui.menu_button("Help", |ui| item(ui, Command::Help, &mut run));
         });

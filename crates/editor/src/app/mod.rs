@@ -6,6 +6,7 @@
 
 mod background;
 mod camera_control;
+mod coordinates_ui;
 mod document;
 mod editor;
 mod editor_app;

@@ -73,6 +73,7 @@ fn document_ui(ui: &mut egui::Ui, editor: &mut Editor) {
         "paper: eq. 2 as written (the mesh near an interior point moves about half as far as \
          the point). interpolating: the mesh at an interior point follows it exactly.",
     );
+    super::coordinates_ui::coordinates_ui(ui, editor);
 }
 
 fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {

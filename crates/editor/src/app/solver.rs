@@ -18,18 +18,23 @@ use std::sync::Arc;
 use cagefree_core::posing::{BuildParams, Drawn, Edit, Frame, PosedMesh, Summation};
 use cagefree_core::ray::{Hit, Ray};
 use cagefree_core::vertex_order::VertexOrder;
-use cagefree_core::{CageError, Mesh};
+use cagefree_core::{CageError, CoordinateMode, Mesh};
 use glam::{DVec3, Vec3};
 
 use super::background::{Poll, Task, Waker};
 use super::document::Document;
 
-/// The engine for a document's rest state, built from scratch (opening a file).
-pub fn build_engine(mesh: Arc<Mesh>, rest: &[DVec3]) -> Result<PosedMesh, CageError> {
+/// The engine for a document's rest state, built from scratch (opening a file, another
+/// coordinate mode).
+pub fn build_engine(
+    mesh: Arc<Mesh>,
+    rest: &[DVec3],
+    coordinates: CoordinateMode,
+) -> Result<PosedMesh, CageError> {
     let params = BuildParams {
+        coordinates,
         // The first click on a freshly opened mesh should not wait for the hierarchy.
         picking_ahead: true,
-        ..BuildParams::default()
     };
     PosedMesh::build(mesh, rest, params)
 }
@@ -37,14 +42,16 @@ pub fn build_engine(mesh: Arc<Mesh>, rest: &[DVec3]) -> Result<PosedMesh, CageEr
 /// A failed solve hands its starting point back, so the state before the edit stays usable.
 pub type SolveFailure = (CageError, Option<Box<PosedMesh>>);
 
-/// Brings `base` (the engine of some other state, or nothing) to the rest state `mesh` + `rest`.
+/// Brings `base` (the engine of some other state, or nothing) to the rest state `mesh` + `rest`
+/// in coordinate mode `coordinates` (an engine of another mode is built afresh).
 fn solve(
     base: Option<PosedMesh>,
     mesh: Arc<Mesh>,
     rest: &[DVec3],
+    coordinates: CoordinateMode,
 ) -> Result<PosedMesh, SolveFailure> {
-    let Some(mut engine) = base else {
-        return build_engine(mesh, rest).map_err(|e| (e, None));
+    let Some(mut engine) = base.filter(|base| base.params().coordinates == coordinates) else {
+        return build_engine(mesh, rest, coordinates).map_err(|e| (e, None));
     };
     let Some(edit) = Edit::between((engine.mesh(), engine.points()), (&mesh, rest)) else {
         return Ok(engine);
@@ -101,6 +108,7 @@ struct Job {
     task: Task<Result<PosedMesh, SolveFailure>>,
     mesh: Arc<Mesh>,
     rest: Vec<DVec3>,
+    coordinates: CoordinateMode,
 }
 
 /// What [`Solver::sync`] found.
@@ -123,7 +131,7 @@ pub struct Solver {
     job: Option<Job>,
     shape: Shape,
     /// The rest state a worker last failed to solve, so it is not retried every frame.
-    failed: Option<(Arc<Mesh>, Vec<DVec3>)>,
+    failed: Option<(Arc<Mesh>, Vec<DVec3>, CoordinateMode)>,
     /// Whether a gesture is under way, so that its frames may be drawn by a drag.
     in_gesture: bool,
     /// Milliseconds of CPU work in the last shape update (eq. 2 and normals, or readying a
@@ -174,9 +182,15 @@ impl Solver {
             if self.job.is_some() {
                 return SyncStatus::Busy;
             }
-            if self.failed.as_ref().is_some_and(|(mesh, rest)| {
-                Arc::ptr_eq(mesh, &document.mesh) && *rest == document.rest_points()
-            }) {
+            if self
+                .failed
+                .as_ref()
+                .is_some_and(|(mesh, rest, coordinates)| {
+                    Arc::ptr_eq(mesh, &document.mesh)
+                        && *rest == document.rest_points()
+                        && *coordinates == document.coordinates
+                })
+            {
                 return SyncStatus::Busy;
             }
             if let Some(failure) = self.start(document, waker) {
@@ -205,10 +219,11 @@ impl Solver {
             )),
         };
         let job = self.job.take()?;
-        let for_current_state =
-            Arc::ptr_eq(&job.mesh, &document.mesh) && job.rest == document.rest_points();
+        let for_current_state = Arc::ptr_eq(&job.mesh, &document.mesh)
+            && job.rest == document.rest_points()
+            && job.coordinates == document.coordinates;
         if result.is_err() {
-            self.failed = Some((Arc::clone(&job.mesh), job.rest.clone()));
+            self.failed = Some((Arc::clone(&job.mesh), job.rest.clone(), job.coordinates));
         }
         let (engine, error) = match result {
             Ok(engine) => (Some(engine), None),
@@ -228,6 +243,7 @@ impl Solver {
     fn start(&mut self, document: &Document, waker: &Waker) -> Option<String> {
         let rest = document.rest_points();
         if let Some(engine) = &mut self.engine
+            && engine.params().coordinates == document.coordinates
             && let Some(edit) =
                 Edit::between((engine.mesh(), engine.points()), (&document.mesh, &rest))
             && engine.edits_locally(&edit)
@@ -249,10 +265,14 @@ impl Solver {
         };
         let job_mesh = Arc::clone(&mesh);
         let job_rest = rest.clone();
+        let coordinates = document.coordinates;
         self.job = Some(Job {
-            task: Task::spawn(label, waker, move || solve(base, job_mesh, &job_rest)),
+            task: Task::spawn(label, waker, move || {
+                solve(base, job_mesh, &job_rest, coordinates)
+            }),
             mesh,
             rest,
+            coordinates,
         });
         None
     }
@@ -340,7 +360,8 @@ impl Solver {
     }
 }
 
-/// Whether `engine` is for `document`'s rest state.
+/// Whether `engine` is for `document`'s rest state, in its coordinate mode.
 fn is_for(engine: &PosedMesh, document: &Document) -> bool {
-    engine.is_for(&document.mesh, &document.rest_points())
+    engine.params().coordinates == document.coordinates
+        && engine.is_for(&document.mesh, &document.rest_points())
 }

@@ -1,7 +1,9 @@
 //! `cagefree bench`: Table 1 of the paper reproduced, plus the per-frame costs of the editor.
 //!
 //! Every mesh gets the same seeded layout (8 points around its bounding box, 6 interior); each
-//! figure is the median of several runs. Everything runs through the posing engine the editor
+//! figure is the median of several runs. The paper's coordinate mode is measured in full; the
+//! smooth mode's figures (`*_smooth_ms`) are those it changes: its build, an insertion, which
+//! recomputes every vertex, and a drag frame, which should cost what the paper's does. Everything runs through the posing engine the editor
 //! uses ([`PosedMesh`], which numbers the vertices as the editor does), so the per-frame
 //! figures are the editor's.
 
@@ -13,7 +15,7 @@ use cagefree_core::io::{read_mesh, write_shape_animation};
 use cagefree_core::layout::benchmark_points;
 use cagefree_core::mvc_batch::single_precision_kernel;
 use cagefree_core::posing::{BuildParams, Drawn, Edit, Frame, Posed, PosedMesh, Summation};
-use cagefree_core::{HandleMode, Mesh};
+use cagefree_core::{CoordinateMode, HandleMode, Mesh, Timings};
 use glam::{DQuat, DVec3};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -91,6 +93,12 @@ pub struct BenchRow {
     pub insert_ms: f64,
     /// Inserting the first interior point (partition 1 was the hull: every vertex gets a cell).
     pub insert_first_ms: f64,
+    /// GBC in the smooth mode at the default locality (median of all builds).
+    pub gbc_smooth_ms: f64,
+    /// Inserting one interior point in the smooth mode (every vertex recomputed).
+    pub insert_smooth_ms: f64,
+    /// Eq. 2 in a frame of a drag of one point in the smooth mode.
+    pub drag_deform_smooth_ms: f64,
     /// Exporting an animation of 10 keys, as `cagefree animate` does once the scene is open:
     /// eq. 2 and normals per key, and the GLB written (atomically) to a temporary file.
     pub animate_10_keys_ms: f64,
@@ -122,19 +130,7 @@ pub fn measure(
         .ok_or_else(|| anyhow::anyhow!("{model}: the mesh has no vertices"))?;
     let points = benchmark_points(lo, hi, LAYOUT_SEED);
     let params = BuildParams::default();
-    // One build at a time, each dropped before the next, as the editor drops an engine once it
-    // has replaced it. Holding them all made every run write memory new to the process, which
-    // this VM's host backs on first touch (5-30 ms a build, measured here). The first build
-    // pays that, as opening a mesh does, and is reported on its own.
-    let mut builds = Vec::new();
-    let mut engine = None;
-    for _ in 0..runs {
-        drop(engine.take());
-        let built = PosedMesh::build(Arc::clone(mesh), &points, params)?;
-        builds.push(built.deformer().timings());
-        engine = Some(built);
-    }
-    let mut engine = engine.ok_or_else(|| anyhow::anyhow!("no run"))?;
+    let (builds, mut engine) = timed_builds(mesh, &points, params, runs)?;
     let gbc_first_ms = builds[0].gbc_ms;
     let connectivity_ms = median(builds.iter().map(|t| t.connectivity_ms).collect());
     let gbc_ms = median(builds.iter().map(|t| t.gbc_ms).collect());
@@ -156,12 +152,21 @@ pub fn measure(
         .transpose()?;
     let inserted = (lo + hi) * 0.5 + (hi - lo) * DVec3::new(0.03, -0.02, 0.01);
     let insert_ms = median_insert_ms(&engine, inserted, runs)?;
-    let deformer = engine.deformer();
     // The layout lists its hull points first.
-    let hull_count = points.len() - deformer.interior_count();
+    let hull_count = points.len() - engine.deformer().interior_count();
     let hull_only = PosedMesh::build(Arc::clone(mesh), &points[..hull_count], params)?;
     let insert_first_ms = median_insert_ms(&hull_only, points[hull_count], runs)?;
     let animate_10_keys_ms = median_animate_ms(&engine, &points, runs)?;
+    let smooth = BuildParams {
+        coordinates: CoordinateMode::SMOOTH,
+        ..params
+    };
+    drop(hull_only);
+    let (smooth_builds, mut smooth_engine) = timed_builds(mesh, &points, smooth, runs)?;
+    let gbc_smooth_ms = median(smooth_builds.iter().map(|t| t.gbc_ms).collect());
+    let insert_smooth_ms = median_insert_ms(&smooth_engine, inserted, runs)?;
+    let smooth_drag = one_point_drag(&mut smooth_engine, &targets, runs)?;
+    let deformer = engine.deformer();
     Ok(BenchRow {
         model,
         model_points: mesh.vertex_count(),
@@ -186,10 +191,37 @@ pub fn measure(
         render_ms,
         insert_ms,
         insert_first_ms,
+        gbc_smooth_ms,
+        insert_smooth_ms,
+        drag_deform_smooth_ms: smooth_drag.deform_ms,
         animate_10_keys_ms,
         coordinates_mib: deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0),
         hull_kernel: single_precision_kernel(),
     })
+}
+
+/// `runs` builds of the engine for `mesh` and `points`, and the last one.
+///
+/// One build at a time, each dropped before the next, as the editor drops an engine once it has
+/// replaced it. Holding them all made every run write memory new to the process, which this
+/// VM's host backs on first touch (5-30 ms a build, measured here). The first build pays that,
+/// as opening a mesh does, and is reported on its own.
+fn timed_builds(
+    mesh: &Arc<Mesh>,
+    points: &[DVec3],
+    params: BuildParams,
+    runs: u32,
+) -> anyhow::Result<(Vec<Timings>, PosedMesh)> {
+    let mut builds = Vec::new();
+    let mut engine = None;
+    for _ in 0..runs {
+        drop(engine.take());
+        let built = PosedMesh::build(Arc::clone(mesh), points, params)?;
+        builds.push(built.deformer().timings());
+        engine = Some(built);
+    }
+    let engine = engine.ok_or_else(|| anyhow::anyhow!("no run"))?;
+    Ok((builds, engine))
 }
 
 /// Per-frame medians, in milliseconds (see [`BenchRow`]).
@@ -248,22 +280,11 @@ fn frame_figures(
         gpu.finish()?;
     }
     let mut upload_samples = Vec::new();
-    let step = 1e-3 * targets[0].distance(targets[1]);
-    let drag = gesture_figures(
-        engine,
-        &mut frame,
-        targets,
-        &[0],
-        runs,
-        |pose, _| {
-            pose[0].x += step;
-        },
-        |frame| {
-            let upload_ms = upload(gpu.as_deref_mut(), frame)?;
-            upload_samples.extend(upload_ms);
-            Ok(upload_ms)
-        },
-    )?;
+    let drag = drag_of_point_0(engine, &mut frame, targets, runs, |frame| {
+        let upload_ms = upload(gpu.as_deref_mut(), frame)?;
+        upload_samples.extend(upload_ms);
+        Ok(upload_ms)
+    })?;
     let selection: Vec<usize> = (targets.len() - SELECTION..targets.len()).collect();
     let median_point =
         selection.iter().map(|&i| targets[i]).sum::<DVec3>() / selection.len() as f64;
@@ -289,6 +310,30 @@ fn frame_figures(
         drag,
         transform,
     })
+}
+
+/// The drag of point 0 (a hull corner) from `targets`, uploaded by `upload`.
+fn drag_of_point_0(
+    engine: &mut PosedMesh,
+    frame: &mut Frame,
+    targets: &[DVec3],
+    runs: u32,
+    upload: impl FnMut(&Frame) -> anyhow::Result<Option<f64>>,
+) -> anyhow::Result<GestureFigures> {
+    let step = 1e-3 * targets[0].distance(targets[1]);
+    let move_on = |pose: &mut [DVec3], _: &[usize]| pose[0].x += step;
+    gesture_figures(engine, frame, targets, &[0], runs, move_on, upload)
+}
+
+/// [`drag_of_point_0`] on a fresh frame drawn at `targets`, without uploads.
+fn one_point_drag(
+    engine: &mut PosedMesh,
+    targets: &[DVec3],
+    runs: u32,
+) -> anyhow::Result<GestureFigures> {
+    let mut frame = Frame::default();
+    engine.pose(targets, HandleMode::Paper, Summation::Full, &mut frame)?;
+    drag_of_point_0(engine, &mut frame, targets, runs, |_| Ok(None))
 }
 
 /// A gesture moving `selection` from `targets` as the editor runs one: readied before the first
@@ -384,11 +429,7 @@ fn median_insert_ms(engine: &PosedMesh, p: DVec3, runs: u32) -> anyhow::Result<f
 
 /// Median time of exporting an animation of [`ANIMATION_KEYS`] poses of `points` (each key
 /// lifts a different third of the points) to a temporary GLB file.
-fn median_animate_ms(
-    engine: &PosedMesh,
-    points: &[DVec3],
-    runs: u32,
-) -> anyhow::Result<f64> {
+fn median_animate_ms(engine: &PosedMesh, points: &[DVec3], runs: u32) -> anyhow::Result<f64> {
     let mesh = engine.mesh();
     let (lo, hi) = mesh
         .bounds()
@@ -431,7 +472,7 @@ fn optional_ms(ms: Option<f64>) -> String {
 
 fn table(rows: &[BenchRow]) -> String {
     let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>20} {:>21} {:>22} {:>21} {:>11} {:>11} {:>17} {:>20} {:>10} {:>13}\n",
+        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>20} {:>21} {:>22} {:>21} {:>11} {:>11} {:>17} {:>15} {:>18} {:>23} {:>20} {:>10} {:>13}\n",
         "Model",
         "Model points",
         "|Q|",
@@ -455,13 +496,16 @@ fn table(rows: &[BenchRow]) -> String {
         "Render (ms)",
         "Insert (ms)",
         "Insert first (ms)",
+        "GBC smooth (ms)",
+        "Insert smooth (ms)",
+        "Drag deform smooth (ms)",
         "Animate 10 keys (ms)",
         "Coords MiB",
         "Hull kernel"
     );
     for r in rows {
         text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>20.2} {:>21.2} {:>22.2} {:>21} {:>11} {:>11.2} {:>17.2} {:>20.1} {:>10.1} {:>13}\n",
+            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>20.2} {:>21.2} {:>22.2} {:>21} {:>11} {:>11.2} {:>17.2} {:>15.2} {:>18.2} {:>23.2} {:>20.1} {:>10.1} {:>13}\n",
             r.model,
             r.model_points,
             r.q,
@@ -485,6 +529,9 @@ fn table(rows: &[BenchRow]) -> String {
             optional_ms(r.render_ms),
             r.insert_ms,
             r.insert_first_ms,
+            r.gbc_smooth_ms,
+            r.insert_smooth_ms,
+            r.drag_deform_smooth_ms,
             r.animate_10_keys_ms,
             r.coordinates_mib,
             r.hull_kernel

@@ -27,6 +27,11 @@ pub struct SceneInfo {
     pub vertices_outside_hull: usize,
     pub coordinates_bytes: usize,
     pub handles: &'static str,
+    /// `"paper"` or `"smooth"`, as the scene's `"coordinates"`.
+    pub coordinates: &'static str,
+    /// The smooth mode's γ (absent in the paper's mode).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub locality: Option<f64>,
 }
 
 impl SceneInfo {
@@ -49,6 +54,8 @@ impl SceneInfo {
             vertices_outside_hull: deformer.outside_count(),
             coordinates_bytes: deformer.coordinates().memory_bytes(),
             handles: loaded.scene.handles.name(),
+            coordinates: deformer.mode().name(),
+            locality: deformer.mode().locality().map(|locality| locality.get()),
         }
     }
 
@@ -60,7 +67,7 @@ impl SceneInfo {
                 .join(", ")
         };
         let mut text = format!(
-            "mesh: {} ({} vertices)\ncontrol points: {}\nhull points ({}): {}\ninterior points ({}): {}\nconvexes: partition 0: {}, partition 1: {} (total {})\nvertices outside the hull: {}\ncoordinates: {:.1} MiB\nhandles: {}",
+            "mesh: {} ({} vertices)\ncontrol points: {}\nhull points ({}): {}\ninterior points ({}): {}\nconvexes: partition 0: {}, partition 1: {} (total {})\nvertices outside the hull: {}\ncoordinates: {}{} ({:.1} MiB)\nhandles: {}",
             self.mesh,
             self.mesh_vertices,
             self.control_points,
@@ -72,11 +79,17 @@ impl SceneInfo {
             self.convexes_per_partition[1],
             self.convexes_per_partition.iter().sum::<usize>(),
             self.vertices_outside_hull,
+            self.coordinates,
+            self.locality
+                .map_or_else(String::new, |locality| format!(", locality {locality}")),
             self.coordinates_bytes as f64 / (1024.0 * 1024.0),
             self.handles,
         );
         if self.vertices_outside_hull > 0 {
-            text.push_str("\nwarning: vertices outside the hull follow the hull's mean value coordinates alone; add control points around them");
+            text.push_str(match self.coordinates {
+                "paper" => "\nwarning: vertices outside the hull follow the hull's mean value coordinates alone; add control points around them",
+                _ => "\nwarning: vertices outside the hull follow an extension of the coordinates (their weights can be negative); add control points around them",
+            });
         }
         text
     }

@@ -3,10 +3,10 @@
 
 use super::output_file::refuse_input;
 use anyhow::Context as _;
-use cagefree_core::Mesh;
 use cagefree_core::io::read_mesh_and_inputs;
 use cagefree_core::io::scene::Scene;
 use cagefree_core::posing::{BuildParams, PosedMesh};
+use cagefree_core::{CageError, Mesh};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -29,7 +29,7 @@ impl LoadedScene {
 
     fn open_for(scene_path: &Path, output: Option<&Path>) -> anyhow::Result<Self> {
         let (scene, mesh) = read_scene_and_mesh(scene_path, output)?;
-        let engine = PosedMesh::build(Arc::new(mesh), &scene.rest_points(), BuildParams::default())
+        let engine = build_engine(&scene, mesh)
             .with_context(|| format!("scene {}: control_points", scene_path.display()))?;
         Ok(Self { scene, engine })
     }
@@ -45,6 +45,15 @@ impl LoadedScene {
             triangles: self.engine.mesh().triangles.clone(),
         })
     }
+}
+
+/// The posing engine of `scene`'s rest state on `mesh`, in the scene's coordinate mode.
+pub fn build_engine(scene: &Scene, mesh: Mesh) -> Result<PosedMesh, CageError> {
+    let params = BuildParams {
+        coordinates: scene.coordinates,
+        ..BuildParams::default()
+    };
+    PosedMesh::build(Arc::new(mesh), &scene.rest_points(), params)
 }
 
 /// Reads the scene and its mesh. With an `output`, refuses it when it is the scene, the mesh or

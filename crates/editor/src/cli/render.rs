@@ -1,14 +1,12 @@
 //! `cagefree render`: a scene's deformed pose as a PNG or JPEG, without a window or display.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use anyhow::Context as _;
 use cagefree_core::atomic_file::write_atomically;
-use cagefree_core::posing::{BuildParams, PosedMesh};
 use image::ImageEncoder as _;
 
-use super::loaded_scene::read_scene_and_mesh;
+use super::loaded_scene::{build_engine, read_scene_and_mesh};
 use super::output_file::require_extension;
 
 use super::animate::animation_of;
@@ -59,7 +57,7 @@ pub struct CameraPlacement {
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let format = image_format(&args.out)?;
     let (scene, mesh) = read_scene_and_mesh(&args.scene, Some(&args.out))?;
-    let mut engine = PosedMesh::build(Arc::new(mesh), &scene.rest_points(), BuildParams::default())
+    let mut engine = build_engine(&scene, mesh)
         .context("the scene's control points cannot carry a deformation")?;
     let targets = match args.time {
         None => scene.deformed_points(),

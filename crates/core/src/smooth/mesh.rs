@@ -1,0 +1,107 @@
+//! The smooth mode's coordinates of a mesh, as the engine holds them: the stored `f32` rows eq. 2
+//! and drags read, the prepared points for the `f64` weights files and analysis get, and the
+//! interpolating handles.
+//!
+//! Every vertex's weights depend on every control point (through `λ*` and through `β`, which
+//! follows the points' mean spacing), so an edit of the points recomputes them all: a build.
+
+use crate::coordinates::{FromDVec3, StoredWeights};
+use crate::hull::ConvexHull;
+use crate::smooth::coordinates::SmoothCoordinates;
+use crate::smooth::error::SmoothError;
+use crate::smooth::handles::SmoothHandles;
+use crate::smooth::locality::Locality;
+use crate::smooth::weights::SmoothWeights;
+use glam::{DVec3, Vec3};
+use std::sync::Arc;
+
+/// Smooth coordinates of every vertex of a mesh for one set of control points.
+#[derive(Clone, Debug)]
+pub struct SmoothMesh {
+    vertices: Arc<[DVec3]>,
+    locality: Locality,
+    coordinates: SmoothCoordinates,
+    weights: SmoothWeights,
+    /// Solved with the weights; an error where the interior points' system is singular, which
+    /// only interpolating handles need.
+    handles: Result<SmoothHandles, SmoothError>,
+}
+
+impl SmoothMesh {
+    /// The coordinates of `vertices` for `points`, whose hull is `hull`, at `locality`.
+    pub fn compute(
+        vertices: Arc<[DVec3]>,
+        points: &[DVec3],
+        hull: &ConvexHull,
+        locality: Locality,
+    ) -> Result<Self, SmoothError> {
+        let coordinates = SmoothCoordinates::new(points, hull, locality.get())?;
+        let (weights, handles) = rayon::join(
+            || SmoothWeights::compute(&vertices, &coordinates),
+            || coordinates.interpolating_handles(&hull.interior_points()),
+        );
+        Ok(Self {
+            vertices,
+            locality,
+            coordinates,
+            weights,
+            handles,
+        })
+    }
+
+    pub fn vertices(&self) -> &Arc<[DVec3]> {
+        &self.vertices
+    }
+
+    pub fn locality(&self) -> Locality {
+        self.locality
+    }
+
+    pub fn coordinates(&self) -> &SmoothCoordinates {
+        &self.coordinates
+    }
+
+    /// The stored `f32` weights.
+    pub fn weights(&self) -> &SmoothWeights {
+        &self.weights
+    }
+
+    /// The interpolating handles, or why the interior points' system cannot be solved.
+    pub fn handles(&self) -> Result<&SmoothHandles, SmoothError> {
+        self.handles.as_ref().map_err(Clone::clone)
+    }
+
+    /// The dense N x M matrix in `f64`, row-major.
+    pub fn to_dense(&self) -> Vec<f64> {
+        self.coordinates.weights_of(&self.vertices)
+    }
+
+    /// The `f64` weights of vertex `vertex`, one per control point.
+    pub fn row(&self, vertex: usize, row: &mut [f64]) {
+        row.copy_from_slice(&self.coordinates.weights_of(&[self.vertices[vertex]]));
+    }
+
+    /// Heap bytes held (not counting the shared rest positions).
+    pub fn memory_bytes(&self) -> usize {
+        self.weights.memory_bytes()
+    }
+}
+
+impl StoredWeights for SmoothMesh {
+    fn deform_exactly<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]) {
+        let vertices = &self.vertices;
+        self.coordinates
+            .fill_rows(vertices, out, 1, |rows, lane, out| {
+                let p: DVec3 = rows
+                    .iter()
+                    .zip(deformed_points)
+                    .map(|(row, &q)| q * row[lane])
+                    .sum();
+                out[0] = P::from_dvec3(p);
+            });
+    }
+
+    fn deform_f32(&self, deformed_points: &[DVec3], out: &mut [Vec3]) {
+        self.weights.deform_f32(deformed_points, out);
+    }
+}
