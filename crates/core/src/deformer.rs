@@ -6,8 +6,10 @@ use crate::error::CageError;
 use crate::handles::HandleMode;
 use crate::hull::{ConvexHull, validate_points};
 use crate::mvc::{HullMvc, MvcScratch};
+use crate::normalized_frame::bounds;
 use crate::partition::{CellChange, Partition};
 use glam::DVec3;
+use rayon::prelude::*;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -48,9 +50,17 @@ pub struct Timings {
 }
 
 /// Control points, their nested partitions and the coordinates of a mesh.
+///
+/// Positions in and out are in the user's units. The hull, partition 1 and the coordinates are
+/// computed in the hull's [`crate::normalized_frame::NormalizedFrame`], so that no result
+/// depends on those units.
 #[derive(Clone, Debug)]
 pub struct Deformer {
     points: Vec<DVec3>,
+    /// `points` in the hull's frame.
+    normalized_points: Vec<DVec3>,
+    /// The mesh at rest, in user units (the coordinates hold it in the frame).
+    rest_vertices: Arc<[DVec3]>,
     hull: ConvexHull,
     hull_mvc: HullMvc,
     partition: Partition,
@@ -59,6 +69,65 @@ pub struct Deformer {
     /// `(point, weights per hull column)`.
     interior_hull_weights: Vec<(u32, Vec<f64>)>,
     timings: Timings,
+}
+
+/// Mesh vertices farther than this many diagonals of the control points' bounding box from its
+/// centre are refused. Out there a vertex has the hull's mean value coordinates alone, which
+/// grow with the distance and lose digits to cancellation: at 1e3 diagonals they reproduce
+/// the vertex to 1e-5 of the box (measured on a cube), at 1e4 only to a fifth of it, at 1e16
+/// they are no longer finite.
+pub const FARTHEST_VERTEX_DIAGONALS: f64 = 1e3;
+
+/// The mesh at rest in the hull's frame (the same buffer when the frame is the identity), or the
+/// first vertex too far from the control `points` for finite coordinates.
+fn normalized_vertices(
+    rest_vertices: &Arc<[DVec3]>,
+    hull: &ConvexHull,
+    points: &[DVec3],
+    normalized_points: &[DVec3],
+) -> Result<Arc<[DVec3]>, CageError> {
+    let frame = hull.frame();
+    let normalized: Arc<[DVec3]> = if frame.is_identity() {
+        Arc::clone(rest_vertices)
+    } else {
+        rest_vertices
+            .par_iter()
+            .map(|&v| frame.normalized_from_user(v))
+            .collect::<Vec<_>>()
+            .into()
+    };
+    let (centre, diagonal) = centre_and_diagonal(normalized_points);
+    let limit = diagonal * FARTHEST_VERTEX_DIAGONALS;
+    // Also refuses a vertex whose frame coordinates overflowed (its square is infinite).
+    let too_far = |v: &DVec3| {
+        let squared = (*v - centre).length_squared();
+        squared.is_nan() || squared > limit * limit
+    };
+    if let Some(index) = normalized.par_iter().position_first(too_far) {
+        let (centre, diagonal) = centre_and_diagonal(points);
+        return Err(CageError::VertexTooFar {
+            index,
+            distance: length(rest_vertices[index] - centre),
+            limit: diagonal * FARTHEST_VERTEX_DIAGONALS,
+        });
+    }
+    Ok(normalized)
+}
+
+/// The centre and the diagonal of the bounding box of `points`.
+fn centre_and_diagonal(points: &[DVec3]) -> (DVec3, f64) {
+    let (lo, hi) = bounds(points).unwrap_or_default();
+    (lo * 0.5 + hi * 0.5, length(hi * 0.5 - lo * 0.5) * 2.0)
+}
+
+/// The length of `v`, without overflowing where its square would.
+fn length(v: DVec3) -> f64 {
+    let largest = v.abs().max_element();
+    if largest > 0.0 && largest.is_finite() {
+        largest * (v / largest).length()
+    } else {
+        largest
+    }
 }
 
 fn elapsed_ms(start: Instant) -> f64 {
@@ -75,24 +144,34 @@ impl Deformer {
         let rest_vertices = rest_vertices.into();
         let start = Instant::now();
         let hull = ConvexHull::new(points)?;
-        Ok(Self::assemble(rest_vertices, points.to_vec(), hull, start))
+        Self::assemble(rest_vertices, points.to_vec(), hull, start)
     }
 
-    /// Everything after the hull, which is the only step that can fail.
+    /// Everything after the hull: fails only for a mesh vertex too far from the points.
     fn assemble(
         rest_vertices: Arc<[DVec3]>,
         points: Vec<DVec3>,
         hull: ConvexHull,
         start: Instant,
-    ) -> Self {
-        let partition = Partition::build(&points, &hull, &hull.interior_points());
-        let hull_mvc = HullMvc::new(&hull, &points);
+    ) -> Result<Self, CageError> {
+        let normalized_points = hull.normalized(&points);
+        let normalized_vertices =
+            normalized_vertices(&rest_vertices, &hull, &points, &normalized_points)?;
+        let partition = Partition::build(&normalized_points, &hull, &hull.interior_points());
+        let hull_mvc = HullMvc::new(&hull, &normalized_points);
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
-        let coordinates = Coordinates::compute(rest_vertices, &points, &hull_mvc, &partition);
+        let coordinates = Coordinates::compute(
+            normalized_vertices,
+            &normalized_points,
+            &hull_mvc,
+            &partition,
+        );
         let gbc_ms = elapsed_ms(start);
         let mut deformer = Self {
             points,
+            normalized_points,
+            rest_vertices,
             hull,
             hull_mvc,
             partition,
@@ -104,7 +183,21 @@ impl Deformer {
             },
         };
         deformer.refresh_interior_hull_weights();
-        deformer
+        deformer.debug_validate();
+        Ok(deformer)
+    }
+
+    /// Debug builds check the hull and partition 1 after every edit; a failure is a bug.
+    fn debug_validate(&self) {
+        if cfg!(debug_assertions) {
+            let checked = self
+                .hull
+                .validate_normalized(&self.normalized_points)
+                .and_then(|()| self.partition.validate(&self.normalized_points, &self.hull));
+            if let Err(error) = checked {
+                panic!("invalid partitions after an edit: {error}");
+            }
+        }
     }
 
     fn refresh_interior_hull_weights(&mut self) {
@@ -115,7 +208,7 @@ impl Deformer {
             .map(|i| {
                 let mut w = vec![0.0; h];
                 self.hull_mvc
-                    .weights(self.points[i as usize], &mut scratch, &mut w);
+                    .weights(self.normalized_points[i as usize], &mut scratch, &mut w);
                 (i, w)
             })
             .collect();
@@ -126,8 +219,8 @@ impl Deformer {
         let start = Instant::now();
         let hull = ConvexHull::new(&points)?;
         let removed = self.partition.cell_ids();
-        let rest_vertices = Arc::clone(self.coordinates.vertices());
-        *self = Self::assemble(rest_vertices, points, hull, start);
+        let rest_vertices = Arc::clone(&self.rest_vertices);
+        *self = Self::assemble(rest_vertices, points, hull, start)?;
         Ok(Change {
             hull_changed: true,
             cells: CellChange {
@@ -161,9 +254,14 @@ impl Deformer {
         let start = Instant::now();
         let index = self.points.len() as u32;
         self.points = points;
+        // Inside the hull, so inside the points' bounding box: the frame stays.
+        self.normalized_points
+            .push(self.hull.frame().normalized_from_user(p));
         self.hull.is_vertex.push(false);
         let was_hull = self.partition.is_hull();
-        let cells = self.partition.insert(&self.points, &self.hull, index);
+        let cells = self
+            .partition
+            .insert(&self.normalized_points, &self.hull, index);
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
         // A vertex is stale if its cell was split; when partition 1 was the hull itself, every
@@ -201,6 +299,7 @@ impl Deformer {
         vertices: ChangedVertices,
     ) -> Change {
         self.refresh_interior_hull_weights();
+        self.debug_validate();
         self.timings = Timings {
             connectivity_ms,
             gbc_ms: elapsed_ms(gbc_start),
@@ -230,13 +329,19 @@ impl Deformer {
         let removed = index as u32;
         let renumber = |v: u32| if v > removed { v - 1 } else { v };
         self.points = points;
+        // An interior point is inside the points' bounding box: the frame stays.
+        self.normalized_points.remove(index);
         self.hull.is_vertex.remove(index);
         for t in &mut self.hull.triangles {
             *t = t.map(renumber);
         }
-        self.hull_mvc = HullMvc::new(&self.hull, &self.points);
+        self.hull_mvc = HullMvc::new(&self.hull, &self.normalized_points);
         let old_cells = self.partition.cell_ids();
-        self.partition = Partition::build(&self.points, &self.hull, &self.hull.interior_points());
+        self.partition = Partition::build(
+            &self.normalized_points,
+            &self.hull,
+            &self.hull.interior_points(),
+        );
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
         self.coordinates.forget_point(removed, &self.hull_mvc);
@@ -253,7 +358,7 @@ impl Deformer {
     }
 
     pub fn rest_vertices(&self) -> &[DVec3] {
-        self.coordinates.vertices()
+        &self.rest_vertices
     }
 
     pub fn point_kind(&self, index: usize) -> PointKind {
@@ -277,8 +382,22 @@ impl Deformer {
         &self.hull.triangles
     }
 
+    /// Partition 1, whose cells are in the hull's frame: locate points of
+    /// [`Deformer::normalized_points`].
     pub fn partition(&self) -> &Partition {
         &self.partition
+    }
+
+    /// The control points in the hull's frame, the one every geometric computation runs in.
+    pub fn normalized_points(&self) -> &[DVec3] {
+        &self.normalized_points
+    }
+
+    /// The lowest shape quality of partition 1's cells ([`crate::tetrahedron::quality`]: 1 for
+    /// a regular tetrahedron, 0 for a flat one), `None` while partition 1 is the hull. Below
+    /// [`crate::partition::POOR_QUALITY`] a coordinate ramps steeply across that cell.
+    pub fn worst_cell_quality(&self) -> Option<f64> {
+        self.partition.worst_quality(&self.normalized_points)
     }
 
     /// Edges of partition 1's cells (the hull's edges when it has none), for drawing.
@@ -312,8 +431,13 @@ impl Deformer {
     /// The coordinates of an arbitrary point `x` (one per control point), as a mesh vertex at
     /// `x` would get them.
     pub fn coordinates_at(&self, x: DVec3) -> Vec<f64> {
-        let single =
-            Coordinates::compute(Arc::new([x]), &self.points, &self.hull_mvc, &self.partition);
+        let x = self.hull.frame().normalized_from_user(x);
+        let single = Coordinates::compute(
+            Arc::new([x]),
+            &self.normalized_points,
+            &self.hull_mvc,
+            &self.partition,
+        );
         let mut row = vec![0.0; self.points.len()];
         single.row(0, &mut row);
         row
@@ -366,10 +490,14 @@ impl Deformer {
         Ok(())
     }
 
-    /// Eq. 2, allocating the result.
+    /// Eq. 2, allocating the result; refused where a position overflows `f64` (targets near
+    /// the limits of `f64`, extrapolated outside the hull).
     pub fn deform(&self, targets: &[DVec3], mode: HandleMode) -> Result<Vec<DVec3>, CageError> {
         let mut out = vec![DVec3::ZERO; self.coordinates.vertex_count()];
         self.deform_into(targets, mode, &mut out)?;
-        Ok(out)
+        match out.par_iter().position_first(|p| !p.is_finite()) {
+            Some(vertex) => Err(CageError::PoseOverflow { vertex }),
+            None => Ok(out),
+        }
     }
 }

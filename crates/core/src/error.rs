@@ -34,6 +34,20 @@ pub enum CageError {
     )]
     NonFiniteVertex { index: usize },
 
+    #[error(
+        "mesh vertex {index} is {distance:.3e} from the centre of the control points' bounding box, more than {limit:.3e} (1000 of its diagonals), where its coordinates no longer reproduce it: place control points around it or delete it from the mesh"
+    )]
+    VertexTooFar {
+        index: usize,
+        distance: f64,
+        limit: f64,
+    },
+
+    #[error(
+        "the deformed position of mesh vertex {vertex} overflows the range of f64: drag the control points less far"
+    )]
+    PoseOverflow { vertex: usize },
+
     #[error("there is no control point #{index} (there are {count}): pick an index below {count}")]
     NoSuchPoint { index: usize, count: usize },
 

@@ -4,10 +4,16 @@
 //! (on a hull face or edge) becomes a hull vertex: the faces around it are split so that it is a
 //! corner of the triangulation. That way every control point has influence on the mesh, and the
 //! boundary triangles of partition 1 are exactly the hull triangles.
+//!
+//! Everything is decided in the [`NormalizedFrame`] of the points, so that no result depends on
+//! their units; the methods take the points in user units and map them.
 
 use crate::error::CageError;
+use crate::normalized_frame::NormalizedFrame;
 use crate::predicates::{InTriangle, collinear, locate_in_triangle, orient3d};
+use crate::validation_error::ValidationError;
 use glam::DVec3;
+use std::collections::HashMap;
 
 /// Points closer than this fraction of their bounding-box diagonal are duplicates: the
 /// partitions would get cells too thin to give meaningful coordinates.
@@ -20,9 +26,13 @@ pub struct ConvexHull {
     pub triangles: Vec<[u32; 3]>,
     /// `true` for control points that are hull vertices (corners or boundary points).
     pub is_vertex: Vec<bool>,
+    /// The frame of the points' bounding box, which the hull's vertices span: interior points
+    /// added or removed keep it.
+    frame: NormalizedFrame,
 }
 
-/// Rejects point sets that cannot span a volume, naming the offending points.
+/// Rejects point sets that cannot span a volume, naming the offending points (distances in the
+/// points' units).
 pub fn validate_points(points: &[DVec3]) -> Result<(), CageError> {
     if let Some(index) = points.iter().position(|p| !p.is_finite()) {
         return Err(CageError::NonFinitePoint { index });
@@ -32,7 +42,9 @@ pub fn validate_points(points: &[DVec3]) -> Result<(), CageError> {
             count: points.len(),
         });
     }
-    let tolerance = duplicate_tolerance(points);
+    let frame = NormalizedFrame::of_points(points);
+    let points = frame.all_normalized_from_user(points);
+    let tolerance = duplicate_tolerance(&points);
     let mut order: Vec<usize> = (0..points.len()).collect();
     order.sort_by(|&a, &b| points[a].x.total_cmp(&points[b].x));
     for (k, &i) in order.iter().enumerate() {
@@ -45,8 +57,8 @@ pub fn validate_points(points: &[DVec3]) -> Result<(), CageError> {
                 return Err(CageError::DuplicatePoints {
                     first: i.min(j),
                     second: i.max(j),
-                    distance,
-                    tolerance,
+                    distance: frame.user_length(distance),
+                    tolerance: frame.user_length(tolerance),
                 });
             }
         }
@@ -55,10 +67,7 @@ pub fn validate_points(points: &[DVec3]) -> Result<(), CageError> {
 }
 
 fn duplicate_tolerance(points: &[DVec3]) -> f64 {
-    let (lo, hi) = points.iter().fold(
-        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-        |(lo, hi), &p| (lo.min(p), hi.max(p)),
-    );
+    let (lo, hi) = crate::normalized_frame::bounds(points).unwrap_or_default();
     lo.distance(hi) * DUPLICATE_TOLERANCE_RELATIVE
 }
 
@@ -66,6 +75,8 @@ impl ConvexHull {
     /// The hull of `points`, which must pass [`validate_points`] (checked here too).
     pub fn new(points: &[DVec3]) -> Result<Self, CageError> {
         validate_points(points)?;
+        let frame = NormalizedFrame::of_points(points);
+        let points = &frame.all_normalized_from_user(points);
         let simplex = initial_simplex(points)?;
         let mut triangles = simplex_faces(points, simplex);
         for (i, &p) in points.iter().enumerate() {
@@ -76,6 +87,7 @@ impl ConvexHull {
         let mut hull = Self {
             is_vertex: vec![false; points.len()],
             triangles,
+            frame,
         };
         hull.refresh_vertices();
         for i in 0..points.len() {
@@ -85,6 +97,17 @@ impl ConvexHull {
         }
         hull.refresh_vertices();
         Ok(hull)
+    }
+
+    /// The frame every computation on these points runs in.
+    pub fn frame(&self) -> NormalizedFrame {
+        self.frame
+    }
+
+    /// `points` (in user units, the ones the hull was built from) in [`ConvexHull::frame`]:
+    /// what the partitions and the coordinates are computed on.
+    pub fn normalized(&self, points: &[DVec3]) -> Vec<DVec3> {
+        self.frame.all_normalized_from_user(points)
     }
 
     fn refresh_vertices(&mut self) {
@@ -129,23 +152,118 @@ impl ConvexHull {
             .collect()
     }
 
-    /// Whether `p` is strictly inside the hull (not on its boundary), decided exactly.
+    /// Whether `p` is strictly inside the hull of `points` (not on its boundary), decided
+    /// exactly in the hull's frame.
     pub fn strictly_contains(&self, points: &[DVec3], p: DVec3) -> bool {
+        let p = self.frame.normalized_from_user(p);
         self.triangles.iter().all(|t| {
-            let [a, b, c] = t.map(|v| points[v as usize]);
+            let [a, b, c] = t.map(|v| self.frame.normalized_from_user(points[v as usize]));
             orient3d(a, b, c, p) > 0.0
         })
     }
 
-    /// Volume enclosed by the hull.
+    /// Volume enclosed by the hull of `points`, in their units (infinite beyond `f64`).
     pub fn volume(&self, points: &[DVec3]) -> f64 {
+        self.frame
+            .user_volume(self.normalized_volume(&self.normalized(points)))
+    }
+
+    /// Volume enclosed by the hull of `normalized` points, in the frame.
+    pub(crate) fn normalized_volume(&self, normalized: &[DVec3]) -> f64 {
         self.triangles
             .iter()
             .map(|t| {
-                let [a, b, c] = t.map(|v| points[v as usize]);
+                let [a, b, c] = t.map(|v| normalized[v as usize]);
                 a.dot(b.cross(c)) / 6.0
             })
             .sum()
+    }
+
+    /// Checks the hull against `points` (user units), exactly in its frame: a closed surface of
+    /// non-degenerate triangles, each with no point beyond it, `is_vertex` flagging exactly
+    /// their corners, and no point on the boundary that is not a corner. Debug builds run it
+    /// after every edit.
+    pub fn validate(&self, points: &[DVec3]) -> Result<(), ValidationError> {
+        self.validate_normalized(&self.normalized(points))
+    }
+
+    /// [`ConvexHull::validate`] of points already in the frame.
+    pub(crate) fn validate_normalized(&self, points: &[DVec3]) -> Result<(), ValidationError> {
+        if self.is_vertex.len() != points.len() {
+            return Err(ValidationError::PointCount {
+                flags: self.is_vertex.len(),
+                points: points.len(),
+            });
+        }
+        let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
+        for (t, triangle) in self.triangles.iter().enumerate() {
+            if let Some(&v) = triangle.iter().find(|&&v| v as usize >= points.len()) {
+                return Err(ValidationError::NoSuchCorner { point: v });
+            }
+            let [a, b, c] = triangle.map(|v| points[v as usize]);
+            if collinear(a, b, c) {
+                return Err(ValidationError::FlatHullTriangle { triangle: t });
+            }
+            for e in 0..3 {
+                let edge = (triangle[e], triangle[(e + 1) % 3]);
+                if directed.insert(edge, t).is_some() {
+                    return Err(ValidationError::HullNotClosed {
+                        from: edge.0,
+                        to: edge.1,
+                    });
+                }
+            }
+        }
+        if let Some(&(from, to)) = directed
+            .keys()
+            .find(|&&(a, b)| !directed.contains_key(&(b, a)))
+        {
+            return Err(ValidationError::HullNotClosed { from, to });
+        }
+        let mut corners = vec![false; points.len()];
+        for &v in self.triangles.iter().flatten() {
+            corners[v as usize] = true;
+        }
+        if let Some(point) = (0..points.len()).find(|&i| corners[i] != self.is_vertex[i]) {
+            return Err(ValidationError::HullVertexFlag {
+                point: point as u32,
+                flagged: self.is_vertex[point],
+            });
+        }
+        // Euler: a closed surface of genus 0 has V - E + F = 2.
+        let (v, e, f) = (
+            corners.iter().filter(|&&c| c).count() as i64,
+            directed.len() as i64 / 2,
+            self.triangles.len() as i64,
+        );
+        if v - e + f != 2 {
+            return Err(ValidationError::HullNotASphere {
+                euler_characteristic: v - e + f,
+            });
+        }
+        for (t, triangle) in self.triangles.iter().enumerate() {
+            let corners = triangle.map(|v| points[v as usize]);
+            for (i, &p) in points.iter().enumerate() {
+                let i = i as u32;
+                if triangle.contains(&i) {
+                    continue;
+                }
+                let side = orient3d(corners[0], corners[1], corners[2], p);
+                if side < 0.0 {
+                    return Err(ValidationError::PointOutsideHull {
+                        point: i,
+                        triangle: t,
+                    });
+                }
+                if side == 0.0 && locate_in_triangle(corners, p) != InTriangle::Outside {
+                    return Err(ValidationError::BoundaryPointNotCorner {
+                        point: i,
+                        triangle: t,
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 }
 
@@ -300,6 +418,58 @@ mod tests {
     }
 
     #[test]
+    fn validate_accepts_built_hulls_and_names_what_a_broken_one_breaks() {
+        let mut points = cube();
+        points.push(DVec3::new(0.5, 0.5, 0.0));
+        points.push(DVec3::splat(0.5));
+        let hull = ConvexHull::new(&points).unwrap();
+        assert_eq!(hull.validate(&points), Ok(()));
+
+        let mut flipped = hull.clone();
+        flipped.triangles[0].swap(0, 1);
+        assert!(matches!(
+            flipped.validate(&points),
+            Err(ValidationError::HullNotClosed { .. })
+        ));
+        let mut open = hull.clone();
+        open.triangles.pop();
+        assert!(matches!(
+            open.validate(&points),
+            Err(ValidationError::HullNotClosed { .. })
+        ));
+        let mut flag = hull.clone();
+        flag.is_vertex[9] = true;
+        assert_eq!(
+            flag.validate(&points),
+            Err(ValidationError::HullVertexFlag {
+                point: 9,
+                flagged: true
+            })
+        );
+        // The face-centre point left out of the triangulation, its square not split.
+        let unsplit = ConvexHull::new(&[&cube()[..], &[DVec3::splat(0.5)]].concat()).unwrap();
+        let mut missing = unsplit.clone();
+        missing.is_vertex.insert(8, false);
+        for t in &mut missing.triangles {
+            *t = t.map(|v| if v >= 8 { v + 1 } else { v });
+        }
+        assert!(matches!(
+            missing.validate(&points),
+            Err(ValidationError::BoundaryPointNotCorner { point: 8, .. })
+        ));
+        let mut beyond = points.clone();
+        beyond[9] = DVec3::splat(2.0);
+        assert!(matches!(
+            hull.validate(&beyond),
+            Err(ValidationError::PointOutsideHull { point: 9, .. })
+        ));
+        assert!(matches!(
+            hull.validate(&points[..9]),
+            Err(ValidationError::PointCount { .. })
+        ));
+    }
+
+    #[test]
     fn seeded_random_clouds_give_closed_hulls_with_every_point_inside() {
         let mut rng = fastrand::Rng::with_seed(7);
         for _ in 0..200 {
@@ -309,6 +479,7 @@ mod tests {
                 .collect();
             let hull = ConvexHull::new(&points).unwrap();
             assert_closed_and_outward(&hull, &points);
+            assert_eq!(hull.validate(&points), Ok(()));
             for (i, &p) in points.iter().enumerate() {
                 assert_eq!(!hull.is_vertex[i], hull.strictly_contains(&points, p));
             }

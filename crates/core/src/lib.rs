@@ -22,6 +22,7 @@ pub mod layout;
 pub mod mesh;
 pub mod mvc;
 pub mod mvc_batch;
+pub mod normalized_frame;
 pub mod normals;
 pub mod packed_normal;
 pub mod partition;
@@ -29,6 +30,7 @@ pub mod point_drag;
 pub mod predicates;
 pub mod ray;
 pub mod tetrahedron;
+pub mod validation_error;
 pub mod vertex_order;
 
 pub use coordinates::Coordinates;

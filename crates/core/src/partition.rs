@@ -6,15 +6,30 @@
 //! That one rule covers a point inside a cell (1 cell into 4), on a face (both cells sharing it,
 //! 2 into 6) and on an edge (every cell around it, n into 2n), so partition 1 stays conforming:
 //! no hanging vertex, no zero-volume cell.
+//!
+//! Where the paper is silent: a point *near* a face or an edge would make a sliver cell, across
+//! which its coordinate jumps from 0 to 1 (a tear once the point is dragged). When the paper's
+//! split would make a sliver ([`SLIVER_VOLUME_RATIO`]), the point is inserted by the smallest
+//! valid face or edge split around it without one, as if it were on that face or edge
+//! ([`Partition::insert`]).
+//!
+//! The points given to a partition are in the hull's normalized frame
+//! ([`ConvexHull::normalized`]), as are the points it locates.
 
 use crate::hull::ConvexHull;
 use crate::mvc_batch::{BlockPoints, BlockRow};
 use crate::predicates::orient3d;
-use crate::tetrahedron::{TetFrame, clamp_to_simplex};
+use crate::tetrahedron::{TetFrame, clamp_to_simplex, quality, volume};
+use crate::validation_error::ValidationError;
 use glam::DVec3;
+use std::collections::HashSet;
 
 /// Marks a cell face on the hull boundary.
 pub const NO_NEIGHBOR: u32 = u32::MAX;
+
+/// How far apart [`Partition::validate`] lets the cells' volume and the hull's be, relative to
+/// the hull's: the rounding of a few hundred cell volumes, each a sum of a few products.
+const VOLUME_TOLERANCE_RELATIVE: f64 = 1e-9;
 
 /// Barycentric weights down to this (negative) value still count as inside while walking.
 const WALK_TOLERANCE: f64 = 1e-12;
@@ -38,6 +53,52 @@ pub struct Partition {
     frames: Vec<TetFrame>,
     /// `neighbors[c][k]`: the cell across the face opposite corner `k`, or [`NO_NEIGHBOR`].
     neighbors: Vec<[u32; 4]>,
+}
+
+/// A new cell with less than this fraction of the volume of the cell it is cut from is a sliver.
+/// For the paper's split that is a point within 1% of its cell's height from a face (or two
+/// faces: an edge): across the sliver a coordinate then ramps from 0 to 1 a hundred times more
+/// steeply than across the cell it split, which looks like a tear once the point is dragged. The
+/// ratio is free of units and of the cell's own shape, so a scene whose cells are all thin
+/// (a flat box) keeps the paper's cells for points away from their faces.
+pub const SLIVER_VOLUME_RATIO: f64 = 0.01;
+
+/// Below this [`quality`] `cagefree info` and the editor warn about a cell: a coordinate ramps
+/// across it about a thousand times more steeply than across a regular cell of its size.
+pub const POOR_QUALITY: f64 = 1e-3;
+
+/// A candidate insertion: the cells it removes and the cells that replace them.
+#[derive(Clone, Debug)]
+struct Split {
+    /// Ascending cell ids.
+    cavity: Vec<u32>,
+    cells: Vec<[u32; 4]>,
+    /// The lowest [`quality`] of the new cells.
+    worst_quality: f64,
+    /// Whether a new cell has less than [`SLIVER_VOLUME_RATIO`] of the volume of its cavity cell.
+    has_sliver: bool,
+}
+
+impl Split {
+    /// The order of [`Partition::best_split`]: without a sliver before with one; then, without,
+    /// fewer cells first; then the better worst cell.
+    fn is_better_than(&self, other: &Split) -> bool {
+        match (self.has_sliver, other.has_sliver) {
+            (false, true) => true,
+            (true, false) => false,
+            (false, false) if self.cells.len() != other.cells.len() => {
+                self.cells.len() < other.cells.len()
+            }
+            _ => self.worst_quality > other.worst_quality,
+        }
+    }
+
+    fn is_valid(&self, points: &[DVec3]) -> bool {
+        self.cells.iter().all(|cell| {
+            let [a, b, c, d] = cell.map(|v| points[v as usize]);
+            orient3d(a, b, c, d) > 0.0
+        })
+    }
 }
 
 /// Cells an edit removed and added.
@@ -123,33 +184,151 @@ impl Partition {
         edges
     }
 
-    /// Inserts interior point `index`, splitting every cell whose closed tetrahedron contains it.
+    /// Inserts interior point `index`: the cells that contain it are replaced by the cone from
+    /// it to their boundary (Algorithm 2; on a face or an edge, every cell around it), unless
+    /// that makes a sliver, in which case [`Partition::best_split`] decides.
     pub fn insert(&mut self, points: &[DVec3], hull: &ConvexHull, index: u32) -> CellChange {
-        let p = points[index as usize];
-        let mut change = CellChange::default();
-        let mut new_cells = Vec::new();
-        if self.is_hull() {
-            new_cells.extend(hull.triangles.iter().map(|&[a, b, c]| [a, b, c, index]));
+        let split = if self.is_hull() {
+            Split {
+                cavity: Vec::new(),
+                cells: hull
+                    .triangles
+                    .iter()
+                    .map(|&[a, b, c]| [a, b, c, index])
+                    .collect(),
+                worst_quality: 0.0,
+                has_sliver: false,
+            }
         } else {
-            for (id, signs) in self.cells_containing(points, p) {
-                change.removed.push(id);
-                let cell = self.cells[id as usize].unwrap_or_default();
-                for (k, sign) in signs.into_iter().enumerate() {
-                    if sign > 0.0 {
-                        let mut split = cell;
-                        split[k] = index;
-                        new_cells.push(split);
-                    }
+            self.best_split(points, index)
+        };
+        self.replace(points, split)
+    }
+
+    /// The split that inserts point `index`: the paper's (the cells containing the point, coned
+    /// from it) unless it makes a sliver ([`SLIVER_VOLUME_RATIO`]). Then the splits of the cells
+    /// around the point are tried too: a cell with its neighbour across a face (2 cells into 6)
+    /// and the ring around an interior edge (n into 2n). A split is valid when the exact
+    /// predicate finds every new cell positively oriented: the new cells then tile the region
+    /// the old ones did, so the partition stays a conforming tiling of the hull. Of the valid
+    /// splits without a sliver, the smallest wins (the least departure from the paper: a point
+    /// near a face is split as on that face, near an edge as on that edge), the best worst cell
+    /// ([`quality`]) among equals; when each has a sliver, the best worst cell, the paper's on
+    /// ties.
+    fn best_split(&self, points: &[DVec3], index: u32) -> Split {
+        let p = points[index as usize];
+        let containing: Vec<u32> = self
+            .cells_containing(points, p)
+            .into_iter()
+            .map(|(id, _)| id)
+            .collect();
+        let paper = self.split(points, index, containing);
+        if !paper.has_sliver {
+            return paper;
+        }
+        let around = paper.cavity.clone();
+        let mut tried = vec![paper.cavity.clone()];
+        let mut best = paper;
+        for &cell in &around {
+            for mut cavity in self.cavities_around(cell) {
+                cavity.sort_unstable();
+                if tried.contains(&cavity) {
+                    continue;
+                }
+                tried.push(cavity.clone());
+                let split = self.split(points, index, cavity);
+                if split.is_better_than(&best) && split.is_valid(points) {
+                    best = split;
                 }
             }
         }
+        best
+    }
+
+    /// The cavities a split around `cell` may replace: the cell alone, with each neighbour
+    /// across a face, and the ring of cells around each of its edges that is closed (an edge
+    /// inside the hull; the ring around a hull edge would put the point on the boundary).
+    fn cavities_around(&self, cell: u32) -> Vec<Vec<u32>> {
+        let corners = self.cells[cell as usize].unwrap_or_default();
+        let mut cavities = vec![vec![cell]];
+        cavities.extend(
+            self.neighbors[cell as usize]
+                .into_iter()
+                .filter(|&n| n != NO_NEIGHBOR)
+                .map(|n| vec![cell, n]),
+        );
+        for (i, j) in [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)] {
+            cavities.extend(self.ring_around(cell, [corners[i], corners[j]]));
+        }
+        cavities
+    }
+
+    /// The cells around edge `edge` of cell `start`, walking across the faces that contain the
+    /// edge; `None` when the walk meets the hull boundary.
+    fn ring_around(&self, start: u32, edge: [u32; 2]) -> Option<Vec<u32>> {
+        let mut ring = vec![start];
+        let (mut previous, mut current) = (NO_NEIGHBOR, start);
+        while ring.len() <= self.cells.len() {
+            let corners = self.cells[current as usize]?;
+            let links = self.neighbors[current as usize];
+            let mut across = (0..4)
+                .filter(|&k| !edge.contains(&corners[k]))
+                .map(|k| links[k]);
+            let (first, second) = (across.next()?, across.next()?);
+            let next = if first == previous { second } else { first };
+            if next == NO_NEIGHBOR {
+                return None;
+            }
+            if next == start {
+                return Some(ring);
+            }
+            ring.push(next);
+            (previous, current) = (current, next);
+        }
+        None
+    }
+
+    /// The cone from point `index` to the boundary of `cavity` (cells ascending): each face of
+    /// a cavity cell whose neighbour is outside the cavity gets a new cell, that cell with the
+    /// corner opposite the face replaced by the point, so keeping its orientation.
+    fn split(&self, points: &[DVec3], index: u32, cavity: Vec<u32>) -> Split {
+        let corners_of = |cell: [u32; 4]| cell.map(|v| points[v as usize]);
+        let mut cells = Vec::new();
+        let (mut worst_quality, mut has_sliver) = (f64::INFINITY, false);
+        for &id in &cavity {
+            let corners = self.cells[id as usize].unwrap_or_default();
+            let parent_volume = volume(corners_of(corners));
+            for (k, neighbor) in self.neighbors[id as usize].into_iter().enumerate() {
+                if !cavity.contains(&neighbor) {
+                    let mut cell = corners;
+                    cell[k] = index;
+                    worst_quality = worst_quality.min(quality(corners_of(cell)));
+                    has_sliver |= volume(corners_of(cell)) < SLIVER_VOLUME_RATIO * parent_volume;
+                    cells.push(cell);
+                }
+            }
+        }
+        Split {
+            cavity,
+            cells,
+            worst_quality,
+            has_sliver,
+        }
+    }
+
+    /// Replaces the cavity of `split` by its new cells, reusing the cavity's slots.
+    fn replace(&mut self, points: &[DVec3], split: Split) -> CellChange {
+        let mut change = CellChange {
+            removed: split.cavity,
+            added: Vec::new(),
+        };
         // The faces around the cavity, seen from outside it, before its slots are reused.
         let mut faces = self.faces_around(&change.removed);
         for &id in &change.removed {
             self.cells[id as usize] = None;
         }
         let mut free = change.removed.clone();
-        for cell in new_cells {
+        for cell in split.cells {
             let frame = TetFrame::new(cell.map(|v| points[v as usize]));
             let id = match free.pop() {
                 Some(id) => {
@@ -338,6 +517,93 @@ impl Partition {
         }
     }
 
+    /// The lowest [`quality`] of the cells of `points` (normalized), `None` while partition 1
+    /// is the hull itself.
+    pub fn worst_quality(&self, points: &[DVec3]) -> Option<f64> {
+        self.cells()
+            .map(|(_, cell)| quality(cell.map(|v| points[v as usize])))
+            .min_by(f64::total_cmp)
+    }
+
+    /// Checks the partition against `points` (normalized) and `hull`, as spade validates its
+    /// triangulations: every cell positively oriented (exact predicate), neighbour links
+    /// symmetric and through a shared face, every face without a neighbour a hull triangle
+    /// (and every hull triangle such a face), every interior point a corner, and the cells'
+    /// volumes summing to the hull's to rounding. Together these make the cells a conforming
+    /// tiling of the hull: no overlap, no gap, no vertex inside another cell's face. Debug
+    /// builds run it after every edit.
+    pub fn validate(&self, points: &[DVec3], hull: &ConvexHull) -> Result<(), ValidationError> {
+        if self.is_hull() {
+            return Ok(());
+        }
+        let mut hull_faces: HashSet<u128> = hull
+            .triangles
+            .iter()
+            .map(|t| Self::face_key([t[0], t[1], t[2], t[0]], 3))
+            .collect();
+        let hull_triangles = hull_faces.len();
+        let mut boundary_faces = 0;
+        let mut corners = vec![false; points.len()];
+        for (id, cell) in self.cells() {
+            if let Some(&point) = cell.iter().find(|&&v| v as usize >= points.len()) {
+                return Err(ValidationError::NoSuchCorner { point });
+            }
+            for &v in &cell {
+                corners[v as usize] = true;
+            }
+            let [a, b, c, d] = cell.map(|v| points[v as usize]);
+            if orient3d(a, b, c, d) <= 0.0 {
+                return Err(ValidationError::CellNotPositive { cell: id });
+            }
+            for (k, neighbor) in self.neighbors[id as usize].into_iter().enumerate() {
+                let key = Self::face_key(cell, k);
+                if neighbor == NO_NEIGHBOR {
+                    if !hull_faces.remove(&key) {
+                        return Err(ValidationError::FaceNotShared {
+                            cell: id,
+                            corner: k,
+                        });
+                    }
+                    boundary_faces += 1;
+                    continue;
+                }
+                let links_back = self.cell(neighbor).is_some_and(|other| {
+                    (0..4).any(|j| {
+                        self.neighbors[neighbor as usize][j] == id
+                            && Self::face_key(other, j) == key
+                    })
+                });
+                if !links_back {
+                    return Err(ValidationError::NeighborNotSymmetric {
+                        cell: id,
+                        corner: k,
+                    });
+                }
+            }
+        }
+        if boundary_faces != hull_triangles || !hull_faces.is_empty() {
+            return Err(ValidationError::BoundaryIsNotTheHull {
+                cell_faces: boundary_faces,
+                hull_triangles,
+            });
+        }
+        if let Some(point) = hull
+            .interior_points()
+            .into_iter()
+            .find(|&i| !corners[i as usize])
+        {
+            return Err(ValidationError::InteriorPointMissing { point });
+        }
+        let (cells, hull_volume) = (self.volume(points), hull.normalized_volume(points));
+        if (cells - hull_volume).abs() > VOLUME_TOLERANCE_RELATIVE * hull_volume {
+            return Err(ValidationError::VolumeMismatch {
+                cells,
+                hull: hull_volume,
+            });
+        }
+        Ok(())
+    }
+
     /// Total volume of the cells (equals the hull volume for a conforming partition).
     pub fn volume(&self, points: &[DVec3]) -> f64 {
         self.cells()
@@ -346,5 +612,79 @@ impl Partition {
                 orient3d(a, b, c, d) / 6.0
             })
             .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A jittered box with interior points, and its partition 1 (the frame is the identity).
+    fn scene(seed: u64, interior: usize) -> (Vec<DVec3>, ConvexHull, Partition) {
+        let mut rng = fastrand::Rng::with_seed(seed);
+        let mut random = |r: f64| DVec3::new(rng.f64(), rng.f64(), rng.f64()) * 2.0 * r - r;
+        let mut points: Vec<DVec3> = (0..8)
+            .map(|i| {
+                let c = DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64);
+                (c - 0.5) * 2.0 + random(0.1)
+            })
+            .collect();
+        points.extend((0..interior).map(|_| random(0.6)));
+        let hull = ConvexHull::new(&points).unwrap();
+        let partition = Partition::build(&points, &hull, &hull.interior_points());
+        (points, hull, partition)
+    }
+
+    #[test]
+    fn validate_accepts_built_partitions_and_names_what_a_broken_one_breaks() {
+        for seed in 0..20 {
+            let (points, hull, partition) = scene(seed, 1 + seed as usize % 7);
+            assert_eq!(partition.validate(&points, &hull), Ok(()), "seed {seed}");
+        }
+        let (points, hull, partition) = scene(1, 4);
+        let id = partition.any_cell().unwrap_or_default();
+
+        let mut inverted = partition.clone();
+        if let Some(cell) = &mut inverted.cells[id as usize] {
+            cell.swap(0, 1);
+        }
+        assert!(matches!(
+            inverted.validate(&points, &hull),
+            Err(ValidationError::CellNotPositive { cell }) if cell == id
+        ));
+
+        let inner = (0..4)
+            .find(|&k| partition.neighbors[id as usize][k] != NO_NEIGHBOR)
+            .unwrap_or_default();
+        let mut one_way = partition.clone();
+        let neighbor = one_way.neighbors[id as usize][inner];
+        if let Some(back) = one_way.neighbors[neighbor as usize]
+            .iter_mut()
+            .find(|n| **n == id)
+        {
+            *back = NO_NEIGHBOR;
+        }
+        assert!(one_way.validate(&points, &hull).is_err());
+
+        let mut cut = partition.clone();
+        cut.neighbors[id as usize][inner] = NO_NEIGHBOR;
+        assert!(matches!(
+            cut.validate(&points, &hull),
+            Err(ValidationError::FaceNotShared { cell, corner }) if cell == id && corner == inner
+        ));
+
+        // A cell removed leaves a hole: its faces have no twin across them.
+        let mut holed = partition.clone();
+        holed.cells[id as usize] = None;
+        assert!(holed.validate(&points, &hull).is_err());
+
+        // The partition of fewer interior points misses one.
+        let mut fewer = hull.interior_points();
+        let last = fewer.pop().unwrap_or_default();
+        let partial = Partition::build(&points, &hull, &fewer);
+        assert_eq!(
+            partial.validate(&points, &hull),
+            Err(ValidationError::InteriorPointMissing { point: last })
+        );
     }
 }

@@ -53,6 +53,28 @@ fn barycentric_block(origin: DVec3, m: DMat3, xs: &BlockPoints) -> [BlockRow<f64
     w
 }
 
+/// The shape quality of tetrahedron `corners`, free of scale: `6√2 V / ℓ³` with `V` its volume,
+/// signed as [`crate::predicates::orient3d`] (positive for the cells of a partition), and `ℓ`
+/// its longest edge. 1 for the regular tetrahedron; about `1.2 d / ℓ` for a sliver
+/// of thickness `d` over a face of size `ℓ` (and small for needles and caps too, whose volume
+/// vanishes against their longest edge); 0 when flat, negative when inverted. Its gradients
+/// are those of the barycentric coordinates inside it: a coordinate ramps from 0 to 1 across
+/// the cell's smallest height, which a low quality makes short against the cell's size.
+pub fn quality(corners: [DVec3; 4]) -> f64 {
+    let [a, b, c, d] = corners;
+    let longest = [(a, b), (a, c), (a, d), (b, c), (b, d), (c, d)]
+        .iter()
+        .map(|&(p, q)| p.distance(q))
+        .fold(0.0, f64::max);
+    6.0 * std::f64::consts::SQRT_2 * volume(corners) / (longest * longest * longest)
+}
+
+/// The volume of tetrahedron `corners`, signed as [`crate::predicates::orient3d`] (rounded).
+pub fn volume(corners: [DVec3; 4]) -> f64 {
+    let [a, b, c, d] = corners;
+    (a - d).dot((b - d).cross(c - d)) / 6.0
+}
+
 /// Clamps tiny negative weights that rounding leaves on cell boundaries and renormalises, so a
 /// point on a shared face gets the same weights from both cells.
 pub fn clamp_to_simplex(weights: [f64; 4]) -> [f64; 4] {
@@ -85,6 +107,33 @@ mod tests {
                     "lane {l}, weight {k}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn quality_is_one_for_the_regular_tetrahedron_and_the_thickness_ratio_for_slivers() {
+        let regular = [
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(1.0, -1.0, -1.0),
+            DVec3::new(-1.0, 1.0, -1.0),
+            DVec3::new(-1.0, -1.0, 1.0),
+        ];
+        assert!((quality(regular) - 1.0).abs() < 1e-12);
+        let scaled = regular.map(|p| p * 1e-3 + DVec3::splat(7.0));
+        assert!((quality(scaled) - 1.0).abs() < 1e-9);
+        let inverted = [regular[1], regular[0], regular[2], regular[3]];
+        assert!((quality(inverted) + 1.0).abs() < 1e-12);
+        assert!(crate::predicates::orient3d(regular[0], regular[1], regular[2], regular[3]) > 0.0);
+        // A sliver of thickness d below an equilateral face of side 1: 6√2 (√3/4 · d / 3) = 1.22 d.
+        let face = [
+            DVec3::ZERO,
+            DVec3::X,
+            DVec3::new(0.5, 3f64.sqrt() / 2.0, 0.0),
+        ];
+        for d in [1e-3, 1e-9] {
+            let apex = DVec3::new(0.5, 0.3, -d);
+            let q = quality([face[0], face[1], face[2], apex]);
+            assert!((q / d - 6f64.sqrt() / 2.0).abs() < 1e-6, "{d}: {q}");
         }
     }
 

@@ -4,25 +4,11 @@
 mod common;
 
 use cagefree_core::mvc::FACE_TOLERANCE_RELATIVE;
-use cagefree_core::partition::Partition;
 use cagefree_core::{Deformer, HandleMode, PointKind};
 use common::{
-    assert_neighbors_match_shared_faces, cell_face, jitter, max_abs_difference, random_points,
-    random_vertices,
+    assert_conforming, face_counts, jitter, max_abs_difference, random_points, random_vertices,
 };
 use glam::{DMat3, DVec3};
-use std::collections::HashMap;
-
-/// How many cells of partition 1 share each triangle (vertex indices sorted).
-fn face_counts(partition: &Partition) -> HashMap<[u32; 3], usize> {
-    let mut faces = HashMap::new();
-    for (_, cell) in partition.cells() {
-        for k in 0..4 {
-            *faces.entry(cell_face(cell, k)).or_default() += 1;
-        }
-    }
-    faces
-}
 
 fn dense(deformer: &Deformer) -> Vec<f64> {
     deformer.coordinates().to_dense()
@@ -173,39 +159,10 @@ fn partition_1_is_conforming_and_fills_the_hull() {
     for interior in [1, 3, 10, 30] {
         let points = random_points(&mut rng, interior);
         let deformer = Deformer::new(&[], &points).unwrap();
-        let faces = face_counts(deformer.partition());
-        assert_neighbors_match_shared_faces(deformer.partition());
-        let mut hull_faces: Vec<[u32; 3]> = deformer
-            .hull_triangles()
-            .iter()
-            .map(|t| {
-                let mut t = *t;
-                t.sort_unstable();
-                t
-            })
-            .collect();
-        hull_faces.sort_unstable();
-        let mut boundary: Vec<[u32; 3]> = faces
-            .iter()
-            .filter(|(_, n)| **n == 1)
-            .map(|(f, _)| *f)
-            .collect();
-        boundary.sort_unstable();
-        assert_eq!(
-            boundary, hull_faces,
-            "boundary of partition 1 is not the hull"
-        );
-        assert!(
-            faces.values().all(|&n| n <= 2),
-            "a face is shared by more than two cells"
-        );
+        assert_conforming(&deformer, &format!("{interior} interior points"));
         let hull_volume = deformer.hull().volume(&points);
         let cells_volume = deformer.partition().volume(&points);
         assert!((hull_volume - cells_volume).abs() < 1e-12 * hull_volume);
-        assert!(deformer.partition().cells().all(|(_, c)| {
-            let [a, b, c, d] = c.map(|i| points[i as usize]);
-            cagefree_core::predicates::orient3d(a, b, c, d) > 0.0
-        }));
     }
 }
 

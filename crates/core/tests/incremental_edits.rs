@@ -5,7 +5,8 @@ mod common;
 
 use cagefree_core::{CageError, ChangedVertices, Deformer};
 use common::{
-    assert_neighbors_match_shared_faces, jitter, max_abs_difference, random_points, random_vertices,
+    assert_conforming, assert_neighbors_match_shared_faces, jitter, max_abs_difference,
+    random_points, random_vertices,
 };
 use glam::DVec3;
 
@@ -67,6 +68,7 @@ fn seeded_random_edit_sequences_equal_rebuilds() {
                 }
                 _ => continue,
             }
+            assert_conforming(&deformer, &context);
             assert_same_coordinates(&deformer, &context);
         }
     }

@@ -1,7 +1,10 @@
 //! Seeded random scenes shared by the core's property tests.
 
+use cagefree_core::Deformer;
 use cagefree_core::partition::{NO_NEIGHBOR, Partition};
+use cagefree_core::predicates::{InTriangle, locate_in_triangle, orient3d};
 use glam::DVec3;
+use std::collections::HashMap;
 
 /// Eight hull points around the unit cube, jittered into general position, then `interior`
 /// points strictly inside.
@@ -60,6 +63,79 @@ pub fn assert_neighbors_match_shared_faces(partition: &Partition) {
                 partition.neighbors(id)[k],
                 twin,
                 "cell {id} {cell:?}, face opposite corner {k}"
+            );
+        }
+    }
+}
+
+/// How many cells of partition 1 share each triangle (vertex indices sorted).
+pub fn face_counts(partition: &Partition) -> HashMap<[u32; 3], usize> {
+    let mut faces = HashMap::new();
+    for (_, cell) in partition.cells() {
+        for k in 0..4 {
+            *faces.entry(cell_face(cell, k)).or_default() += 1;
+        }
+    }
+    faces
+}
+
+/// Partition 1 of `deformer` is a conforming tiling of its hull, checked by `validate` and again
+/// by brute force: every interior face shared by exactly two cells, the boundary faces exactly
+/// the hull triangles, every cell positively oriented, neighbour links matching shared faces,
+/// and no control point inside another cell's face (decided exactly).
+pub fn assert_conforming(deformer: &Deformer, context: &str) {
+    let points = deformer.normalized_points();
+    let partition = deformer.partition();
+    deformer
+        .hull()
+        .validate(deformer.points())
+        .unwrap_or_else(|e| panic!("{context}: {e}"));
+    partition
+        .validate(points, deformer.hull())
+        .unwrap_or_else(|e| panic!("{context}: {e}"));
+    if partition.is_hull() {
+        return;
+    }
+    assert_neighbors_match_shared_faces(partition);
+    let faces = face_counts(partition);
+    let mut hull_faces: Vec<[u32; 3]> = deformer
+        .hull_triangles()
+        .iter()
+        .map(|t| {
+            let mut t = *t;
+            t.sort_unstable();
+            t
+        })
+        .collect();
+    hull_faces.sort_unstable();
+    let mut boundary: Vec<[u32; 3]> = faces
+        .iter()
+        .filter(|(_, n)| **n == 1)
+        .map(|(f, _)| *f)
+        .collect();
+    boundary.sort_unstable();
+    assert_eq!(boundary, hull_faces, "{context}: boundary is not the hull");
+    assert!(
+        faces.values().all(|&n| n <= 2),
+        "{context}: a face is shared by more than two cells"
+    );
+    for (id, cell) in partition.cells() {
+        let [a, b, c, d] = cell.map(|i| points[i as usize]);
+        assert!(
+            orient3d(a, b, c, d) > 0.0,
+            "{context}: cell {id} is not positive"
+        );
+    }
+    for face in faces.keys() {
+        let corners = face.map(|i| points[i as usize]);
+        for (v, &p) in points.iter().enumerate() {
+            if face.contains(&(v as u32)) {
+                continue;
+            }
+            let coplanar = orient3d(corners[0], corners[1], corners[2], p) == 0.0;
+            assert!(
+                !coplanar || locate_in_triangle(corners, p) == InTriangle::Outside,
+                "{context}: point {v} lies on face {face:?} without being its corner"
             );
         }
     }

@@ -2,6 +2,7 @@
 
 use super::loaded_scene::LoadedScene;
 use cagefree_core::PointKind;
+use cagefree_core::partition::POOR_QUALITY;
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -25,6 +26,9 @@ pub struct SceneInfo {
     /// Convexes of partition 0 (the hull) and partition 1.
     pub convexes_per_partition: [usize; 2],
     pub vertices_outside_hull: usize,
+    /// The lowest shape quality of partition 1's cells (1 for a regular tetrahedron, 0 for a
+    /// flat one); `null` while partition 1 is the hull itself.
+    pub worst_cell_quality: Option<f64>,
     pub coordinates_bytes: usize,
     pub handles: &'static str,
 }
@@ -47,6 +51,7 @@ impl SceneInfo {
             interior_points: of_kind(PointKind::Interior),
             convexes_per_partition: [1, deformer.partition().convex_count()],
             vertices_outside_hull: deformer.outside_count(),
+            worst_cell_quality: deformer.worst_cell_quality(),
             coordinates_bytes: deformer.coordinates().memory_bytes(),
             handles: loaded.scene.handles.name(),
         }
@@ -59,8 +64,12 @@ impl SceneInfo {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
+        let quality = self.worst_cell_quality.map_or_else(
+            || "- (partition 1 is the hull)".to_owned(),
+            |q| format!("{q:.3}"),
+        );
         let mut text = format!(
-            "mesh: {} ({} vertices)\ncontrol points: {}\nhull points ({}): {}\ninterior points ({}): {}\nconvexes: partition 0: {}, partition 1: {} (total {})\nvertices outside the hull: {}\ncoordinates: {:.1} MiB\nhandles: {}",
+            "mesh: {} ({} vertices)\ncontrol points: {}\nhull points ({}): {}\ninterior points ({}): {}\nconvexes: partition 0: {}, partition 1: {} (total {})\nworst cell quality: {}\nvertices outside the hull: {}\ncoordinates: {:.1} MiB\nhandles: {}",
             self.mesh,
             self.mesh_vertices,
             self.control_points,
@@ -71,10 +80,14 @@ impl SceneInfo {
             self.convexes_per_partition[0],
             self.convexes_per_partition[1],
             self.convexes_per_partition.iter().sum::<usize>(),
+            quality,
             self.vertices_outside_hull,
             self.coordinates_bytes as f64 / (1024.0 * 1024.0),
             self.handles,
         );
+        if self.worst_cell_quality.is_some_and(|q| q < POOR_QUALITY) {
+            text.push_str(&format!("\nwarning: a cell of partition 1 is poorly shaped (quality below {POOR_QUALITY}): coordinates ramp steeply across it; move interior points away from the hull's faces and from each other"));
+        }
         if self.vertices_outside_hull > 0 {
             text.push_str("\nwarning: vertices outside the hull follow the hull's mean value coordinates alone; add control points around them");
         }
