@@ -1,6 +1,7 @@
 //! The side panel: handle mode, the paper's Table 1 columns live, warnings, the control points in
 //! insertion order with numeric editing, and numeric insertion.
 
+use cagefree_core::partition::POOR_QUALITY;
 use cagefree_core::{HandleMode, PointKind};
 use egui::{DragValue, RichText};
 use glam::DVec3;
@@ -89,6 +90,7 @@ fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {
     let interior = deformer.interior_count();
     let convexes = deformer.convex_count();
     let outside = deformer.outside_count();
+    let quality = deformer.worst_cell_quality();
     let memory_mib = deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0);
     egui::Grid::new("table 1")
         .num_columns(2)
@@ -104,6 +106,10 @@ fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {
             row("Interior Q", interior.to_string());
             row("Convexes", convexes.to_string());
             row(
+                "Worst cell quality",
+                quality.map_or_else(|| "-".to_owned(), |q| format!("{q:.3}")),
+            );
+            row(
                 "Connectivity (ms)",
                 format!("{:.3}", timings.connectivity_ms),
             );
@@ -113,6 +119,13 @@ fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {
             row("Eq. 2 + normals (ms)", format!("{:.1}", times.pose_ms));
             row("Upload (ms)", format!("{:.1}", times.upload_ms));
         });
+    if quality.is_some_and(|q| q < POOR_QUALITY) {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            "Warning: a cell of partition 1 is poorly shaped: the coordinates ramp steeply across \
+             it. Move interior points away from the hull's faces and from each other.",
+        );
+    }
     if outside > 0 {
         ui.colored_label(
             ui.visuals().warn_fg_color,
