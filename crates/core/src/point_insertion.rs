@@ -2,7 +2,7 @@
 //! every key of its animation.
 //!
 //! The rule keeps each pose's shape. A point inserted strictly inside the hull, once partition 1
-//! has cells, only splits the cells containing it: the hull and its mean value coordinates stay,
+//! has cells, by the paper's split (the cell containing it into four) changes only that cell: the hull and its mean value coordinates stay,
 //! and barycentric coordinates in the split cells refine the old cell's,
 //! `λ_j(p) = λ'_j(p) + λ'_new(p) λ_j(rest)` (both sides are the affine coordinates of `p`). So if
 //! the new point's *effective* position (what eq. 2 multiplies, see [`HandleMode`]) is where the
@@ -18,6 +18,12 @@
 //! the target is eq. 2 at the rest position, `Σ_h mvc_h(rest) t_h`: the point is carried where
 //! the pose carries the point of space it was placed at, and each pose's shape changes a little,
 //! as a structural edit of a posed scene without keys does.
+//!
+//! A point near a face or an edge of its cell is inserted as if on it, splitting the neighbours
+//! across that face or around that edge too (see [`crate::partition`]). Its target is still
+//! where its cell's map sends it, the continuous extension of the exact case, but the
+//! neighbours' maps disagree with that one off the face by the point's small distance to it:
+//! each pose's shape moves a little there, and [`PointInsertion::keeps_shapes`] says so.
 
 use crate::deformer::Deformer;
 use crate::error::CageError;
@@ -39,6 +45,8 @@ pub struct PointInsertion {
     /// The corners of the cell of partition 1 containing `rest`, with its barycentric
     /// coordinates there, when the insertion only splits cells.
     cell: Option<[(usize, f64); 4]>,
+    /// Whether the insertion is the paper's split of that cell alone.
+    splits_one_cell: bool,
 }
 
 impl PointInsertion {
@@ -69,18 +77,23 @@ impl PointInsertion {
                     (corners[j] as usize, location.weights[j])
                 }))
             });
+        let splits_one_cell = cell.is_some() && {
+            let change = before.clone().insert_point(rest)?;
+            change.cells.removed.len() == 1
+        };
         Ok(Self {
             handles,
             before,
             hull_weights,
             cell,
+            splits_one_cell,
         })
     }
 
     /// Whether the insertion leaves the mesh's shape unchanged in every pose (see the module
     /// documentation for when it does).
     pub fn keeps_shapes(&self) -> bool {
-        self.cell.is_some()
+        self.splits_one_cell
     }
 
     /// The new point's target in the pose where the points before it have `targets`.
