@@ -24,6 +24,7 @@ pub mod layout;
 pub mod mesh;
 pub mod mvc;
 pub mod mvc_batch;
+pub mod normalized_frame;
 pub mod normals;
 pub mod packed_normal;
 pub mod partition;
@@ -32,6 +33,7 @@ pub mod posing;
 pub mod predicates;
 pub mod ray;
 pub mod tetrahedron;
+pub mod validation_error;
 pub mod vertex_order;
 
 pub use coordinate_mode::CoordinateMode;
