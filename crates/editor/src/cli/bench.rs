@@ -384,11 +384,7 @@ fn median_insert_ms(engine: &PosedMesh, p: DVec3, runs: u32) -> anyhow::Result<f
 
 /// Median time of exporting an animation of [`ANIMATION_KEYS`] poses of `points` (each key
 /// lifts a different third of the points) to a temporary GLB file.
-fn median_animate_ms(
-    engine: &PosedMesh,
-    points: &[DVec3],
-    runs: u32,
-) -> anyhow::Result<f64> {
+fn median_animate_ms(engine: &PosedMesh, points: &[DVec3], runs: u32) -> anyhow::Result<f64> {
     let mesh = engine.mesh();
     let (lo, hi) = mesh
         .bounds()
