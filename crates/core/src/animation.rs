@@ -6,10 +6,10 @@
 //! under either handle mode, so the mesh moves linearly between the keyed shapes too: a morph
 //! target per key with linearly interpolated weights reproduces every frame exactly.
 
-use crate::Deformer;
 use crate::error::CageError;
 use crate::handles::HandleMode;
 use crate::point_insertion::PointInsertion;
+use crate::posing::PosedMesh;
 use glam::{DVec3, Vec3};
 
 /// The control points' targets at one time.
@@ -159,21 +159,23 @@ impl Animation {
             .collect()
     }
 
-    /// The mesh's shape at every key: eq. 2 of the key's targets under `handles`, by the `f32`
-    /// kernel the editor draws with (within the bound the README states of the `f64` shape).
+    /// The mesh's shape at every key, in file order: eq. 2 of the key's targets under
+    /// `handles`, by the `f32` kernel the editor draws with (within the bound the README states
+    /// of the `f64` shape).
     pub fn shapes(
         &self,
-        deformer: &Deformer,
+        engine: &PosedMesh,
         handles: HandleMode,
     ) -> Result<Vec<KeyShape>, CageError> {
+        let deformer = engine.deformer();
+        let mut positions = vec![Vec3::ZERO; deformer.rest_vertices().len()];
         self.keys
             .iter()
             .map(|key| {
-                let mut positions = vec![Vec3::ZERO; deformer.rest_vertices().len()];
                 deformer.deform_into(&key.targets, handles, &mut positions)?;
                 Ok(KeyShape {
                     time_s: key.time_s,
-                    positions,
+                    positions: engine.in_file_order(&positions),
                 })
             })
             .collect()

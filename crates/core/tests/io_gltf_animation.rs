@@ -3,11 +3,13 @@
 //! targets and sampler give back the keyed shapes and times.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use cagefree_core::animation::{Animation, KeyShape, PoseKey};
 use cagefree_core::io::{MeshIoError, read_mesh, write_shape_animation};
 use cagefree_core::layout::surrounding_points;
-use cagefree_core::{Deformer, HandleMode, Mesh};
+use cagefree_core::posing::{BuildParams, PosedMesh};
+use cagefree_core::{HandleMode, Mesh};
 use glam::{DVec3, Vec3};
 use gltf::json;
 use json::validation::Checked::Valid;
@@ -36,9 +38,10 @@ fn teapot_keys(mesh: &Mesh, mode: HandleMode) -> Vec<KeyShape> {
         })
         .collect();
     let animation = Animation::new(keys, points.len()).expect("keys in ascending time");
-    let deformer = Deformer::new(&mesh.positions, &points).expect("points enclosing a volume");
+    let engine = PosedMesh::build(Arc::new(mesh.clone()), &points, BuildParams::default())
+        .expect("points enclosing a volume");
     animation
-        .shapes(&deformer, mode)
+        .shapes(&engine, mode)
         .expect("one target per point")
 }
 

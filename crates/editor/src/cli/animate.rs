@@ -24,9 +24,9 @@ pub fn run(args: &AnimateArgs) -> anyhow::Result<()> {
     let loaded = LoadedScene::open_to_write(&args.scene, &args.out)?;
     let animation = animation_of(&loaded.scene, &args.scene)?;
     let keys = animation
-        .shapes(&loaded.deformer, loaded.scene.handles)
+        .shapes(&loaded.engine, loaded.scene.handles)
         .with_context(|| format!("scene {}: \"animation\"", args.scene.display()))?;
-    write_shape_animation(&args.out, &loaded.mesh, &keys)?;
+    write_shape_animation(&args.out, loaded.engine.mesh(), &keys)?;
     Ok(())
 }
 

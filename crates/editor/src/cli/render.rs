@@ -1,17 +1,19 @@
 //! `cagefree render`: a scene's deformed pose as a PNG or JPEG, without a window or display.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use anyhow::Context as _;
-use cagefree_core::Deformer;
 use cagefree_core::atomic_file::write_atomically;
+use cagefree_core::posing::{BuildParams, PosedMesh};
 use image::ImageEncoder as _;
 
 use super::loaded_scene::read_scene_and_mesh;
 use super::output_file::require_extension;
 
 use super::animate::animation_of;
-use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, PosedScene, RenderOptions};
+use crate::posed_scene::PosedScene;
+use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, RenderOptions};
 
 #[derive(Clone, Debug, clap::Args)]
 pub struct RenderArgs {
@@ -57,16 +59,16 @@ pub struct CameraPlacement {
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let format = image_format(&args.out)?;
     let (scene, mesh) = read_scene_and_mesh(&args.scene, Some(&args.out))?;
-    let deformer = Deformer::new(&mesh.positions, &scene.rest_points())
+    let mut engine = PosedMesh::build(Arc::new(mesh), &scene.rest_points(), BuildParams::default())
         .context("the scene's control points cannot carry a deformation")?;
     let targets = match args.time {
         None => scene.deformed_points(),
         Some(time_s) => animation_of(&scene, &args.scene)?.sample(time_s),
     };
-    let mut posed = PosedScene::deformed(&mesh, &deformer, &targets, scene.handles)?;
+    let mut posed = PosedScene::deformed(&mut engine, &targets, scene.handles)?;
     if let Some(point) = args.heatmap {
         posed = posed
-            .with_coordinate_heatmap(&deformer, point)
+            .with_coordinate_heatmap(&engine, point)
             .context("--heatmap")?;
     }
     let geometry = posed.geometry();
