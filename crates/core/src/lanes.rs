@@ -632,7 +632,37 @@ pub(crate) use check_each_register_type;
 mod tests {
     use super::*;
 
-    fn inverse_sqrt_within_two_ulps<V: Lanes>() {
+    /// A bound on [`Lanes::inverse_sqrt`]'s relative error, derived from the estimate
+    /// instruction's *specified* accuracy: vendors' estimates differ, and this CPU's may be
+    /// better than another's (u = 2⁻²⁴ below).
+    trait SpecifiedInverseSqrtError: Lanes {
+        const BOUND: f64;
+    }
+
+    impl SpecifiedInverseSqrtError for Avx512 {
+        /// Two Newton steps leave `1.5 (1.5 · 2⁻²⁸)²`, far below the last step's roundings.
+        const BOUND: f64 = 2.0 * f64::EPSILON;
+    }
+
+    impl SpecifiedInverseSqrtError for Avx512Single {
+        /// One step from `2⁻¹⁴` leaves `1.5 · 2⁻²⁸` (0.1 u) and rounds twice (1.5 u).
+        const BOUND: f64 = 2.0 * f32::EPSILON as f64;
+    }
+
+    impl SpecifiedInverseSqrtError for Avx2 {
+        /// A correctly rounded square root and division.
+        const BOUND: f64 = 2.0 * f64::EPSILON;
+    }
+
+    impl SpecifiedInverseSqrtError for Avx2Single {
+        /// A Newton step from a relative error `e` leaves `1.5 e² + 0.5 e³`: 3.4 u from the
+        /// specified `e = 1.5 · 2⁻¹²`, plus 1.5 u of rounding, below 5 u (the figure
+        /// `mvc_batch::single_precision_error_bound` counts). This CPU's estimate may be better
+        /// (1.06 · 2⁻¹² on the Zen 5 it was written on, 3.2 u): the bound is the specification's.
+        const BOUND: f64 = 2.5 * f32::EPSILON as f64;
+    }
+
+    fn inverse_sqrt_within_its_specified_bound<V: SpecifiedInverseSqrtError>() {
         let mut rng = fastrand::Rng::with_seed(3);
         let mut out = [V::Element::default(); 16];
         for _ in 0..100_000 {
@@ -641,15 +671,12 @@ mod tests {
             let x: f64 = out[0].into();
             V::splat(x).inverse_sqrt().store(&mut out);
             let (got, exact): (f64, f64) = (out[0].into(), 1.0 / x.sqrt());
-            assert!(
-                (got - exact).abs() <= 2.0 * V::EPSILON * exact,
-                "1 / √{x}: {got}"
-            );
+            assert!((got - exact).abs() <= V::BOUND * exact, "1 / √{x}: {got}");
         }
     }
 
     #[test]
-    fn inverse_square_roots_are_within_two_ulps() {
-        check_each_register_type!(inverse_sqrt_within_two_ulps);
+    fn inverse_square_roots_are_within_their_specified_bounds() {
+        check_each_register_type!(inverse_sqrt_within_its_specified_bound);
     }
 }
