@@ -492,3 +492,23 @@ fn an_animated_scene_keeps_its_keys_through_edits_undo_and_save() {
     assert_eq!(*editor.document(), opened);
     std::fs::remove_dir_all(folder).unwrap();
 }
+
+#[cfg(unix)]
+#[test]
+fn saving_over_the_rest_mesh_is_refused_and_the_mesh_kept() {
+    let (folder, path) = octahedron_file("app-save-over-mesh");
+    let before = std::fs::read(&path).unwrap();
+    let mut editor = Editor::with_default_scene(None, true).unwrap();
+    editor.open(path.clone());
+    let document = editor.document().clone();
+    let link = folder.join("link.obj");
+    std::os::unix::fs::symlink(&path, &link).unwrap();
+    for target in [&path, &link] {
+        let error = editor.save_scene(target).unwrap_err().to_string();
+        assert!(error.contains("rest mesh"), "{error}");
+    }
+    assert_eq!(std::fs::read(&path).unwrap(), before);
+    assert_eq!(*editor.document(), document);
+    editor.save_scene(&folder.join("scene.json")).unwrap();
+    std::fs::remove_dir_all(folder).unwrap();
+}

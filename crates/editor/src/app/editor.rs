@@ -486,9 +486,25 @@ impl Editor {
         })
     }
 
+    /// Refuses `path` when it is the file the rest mesh was read from (compared as files, so a
+    /// link or another spelling of it too): a scene or an export written there would replace
+    /// the mesh the scene needs.
+    pub fn refuse_rest_mesh(&self, path: &Path) -> anyhow::Result<()> {
+        if let MeshOrigin::File(mesh_path) = &self.document.mesh_origin
+            && same_file::is_same_file(path, mesh_path).unwrap_or(false)
+        {
+            anyhow::bail!(
+                "{} is the rest mesh of this scene; writing there would replace it, choose another file",
+                path.display()
+            );
+        }
+        Ok(())
+    }
+
     /// Saves the scene to `path` (atomically). A rest mesh that is not exactly a file on disk
     /// (the embedded teapot, a baked shape) is written next to it as `<scene>.rest.ply`.
     pub fn save_scene(&mut self, path: &Path) -> anyhow::Result<()> {
+        self.refuse_rest_mesh(path)?;
         self.end_gesture();
         let mesh_path = match &self.document.mesh_origin {
             MeshOrigin::File(mesh_path) => mesh_path.clone(),

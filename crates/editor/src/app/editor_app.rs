@@ -255,6 +255,7 @@ impl EditorApp {
     }
 
     fn export_deformed(&self, path: &Path) -> anyhow::Result<()> {
+        self.editor.refuse_rest_mesh(path)?;
         let mesh = self
             .editor
             .deformed_mesh()
@@ -265,6 +266,7 @@ impl EditorApp {
 
     /// The deformed mesh coloured by the selected point's coordinate, as the heatmap shows it.
     fn export_heatmap(&self, path: &Path) -> anyhow::Result<()> {
+        self.editor.refuse_rest_mesh(path)?;
         let point = self
             .editor
             .selection()
