@@ -12,9 +12,11 @@ use crate::handles::HandleMode;
 use crate::hull::{ConvexHull, validate_points};
 use crate::mesh_coordinates::MeshCoordinates;
 use crate::mvc::{HullMvc, MvcScratch};
+use crate::normalized_frame::bounds;
 use crate::partition::{CellChange, Partition};
 use crate::smooth::{SmoothMesh, SmoothScratch};
 use glam::DVec3;
+use rayon::prelude::*;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -55,9 +57,17 @@ pub struct Timings {
 }
 
 /// Control points, their nested partitions and the coordinates of a mesh.
+///
+/// Positions in and out are in the user's units. The hull, partition 1 and the coordinates are
+/// computed in the hull's [`crate::normalized_frame::NormalizedFrame`], so that no result
+/// depends on those units.
 #[derive(Clone, Debug)]
 pub struct Deformer {
     points: Vec<DVec3>,
+    /// `points` in the hull's frame.
+    normalized_points: Vec<DVec3>,
+    /// The mesh at rest, in user units (the coordinates hold it in the frame).
+    rest_vertices: Arc<[DVec3]>,
     hull: ConvexHull,
     hull_mvc: HullMvc,
     partition: Partition,
@@ -68,13 +78,72 @@ pub struct Deformer {
     timings: Timings,
 }
 
+/// Mesh vertices farther than this many diagonals of the control points' bounding box from its
+/// centre are refused. Out there a vertex has the hull's mean value coordinates alone, which
+/// grow with the distance and lose digits to cancellation: at 1e3 diagonals they reproduce
+/// the vertex to 1e-5 of the box (measured on a cube), at 1e4 only to a fifth of it, at 1e16
+/// they are no longer finite.
+pub const FARTHEST_VERTEX_DIAGONALS: f64 = 1e3;
+
+/// The mesh at rest in the hull's frame (the same buffer when the frame is the identity), or the
+/// first vertex too far from the control `points` for finite coordinates.
+fn normalized_vertices(
+    rest_vertices: &Arc<[DVec3]>,
+    hull: &ConvexHull,
+    points: &[DVec3],
+    normalized_points: &[DVec3],
+) -> Result<Arc<[DVec3]>, CageError> {
+    let frame = hull.frame();
+    let normalized: Arc<[DVec3]> = if frame.is_identity() {
+        Arc::clone(rest_vertices)
+    } else {
+        rest_vertices
+            .par_iter()
+            .map(|&v| frame.normalized_from_user(v))
+            .collect::<Vec<_>>()
+            .into()
+    };
+    let (centre, diagonal) = centre_and_diagonal(normalized_points);
+    let limit = diagonal * FARTHEST_VERTEX_DIAGONALS;
+    // Also refuses a vertex whose frame coordinates overflowed (its square is infinite).
+    let too_far = |v: &DVec3| {
+        let squared = (*v - centre).length_squared();
+        squared.is_nan() || squared > limit * limit
+    };
+    if let Some(index) = normalized.par_iter().position_first(too_far) {
+        let (centre, diagonal) = centre_and_diagonal(points);
+        return Err(CageError::VertexTooFar {
+            index,
+            distance: length(rest_vertices[index] - centre),
+            limit: diagonal * FARTHEST_VERTEX_DIAGONALS,
+        });
+    }
+    Ok(normalized)
+}
+
+/// The centre and the diagonal of the bounding box of `points`.
+fn centre_and_diagonal(points: &[DVec3]) -> (DVec3, f64) {
+    let (lo, hi) = bounds(points).unwrap_or_default();
+    (lo * 0.5 + hi * 0.5, length(hi * 0.5 - lo * 0.5) * 2.0)
+}
+
+/// The length of `v`, without overflowing where its square would.
+fn length(v: DVec3) -> f64 {
+    let largest = v.abs().max_element();
+    if largest > 0.0 && largest.is_finite() {
+        largest * (v / largest).length()
+    } else {
+        largest
+    }
+}
+
 fn elapsed_ms(start: Instant) -> f64 {
     start.elapsed().as_secs_f64() * 1e3
 }
 
 impl Deformer {
     /// Builds everything for `rest_vertices` (mesh vertices in file order) and `points`
-    /// (control points in insertion order), in the paper's mode.
+    /// (control points in insertion order).
     pub fn new(rest_vertices: &[DVec3], points: &[DVec3]) -> Result<Self, CageError> {
         Self::with_mode(rest_vertices, points, CoordinateMode::Paper)
     }
@@ -94,7 +163,7 @@ impl Deformer {
         Self::assemble(rest_vertices, points.to_vec(), hull, start, mode)
     }
 
-    /// Everything after the hull.
+    /// Everything after the hull: fails only for a mesh vertex too far from the points.
     fn assemble(
         rest_vertices: Arc<[DVec3]>,
         points: Vec<DVec3>,
@@ -102,25 +171,30 @@ impl Deformer {
         start: Instant,
         mode: CoordinateMode,
     ) -> Result<Self, CageError> {
-        let partition = Partition::build(&points, &hull, &hull.interior_points());
-        let hull_mvc = HullMvc::new(&hull, &points);
+        let normalized_points = hull.normalized(&points);
+        let normalized_vertices =
+            normalized_vertices(&rest_vertices, &hull, &points, &normalized_points)?;
+        let partition = Partition::build(&normalized_points, &hull, &hull.interior_points());
+        let hull_mvc = HullMvc::new(&hull, &normalized_points);
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
         let coordinates =
             match mode {
                 CoordinateMode::Paper => MeshCoordinates::Paper(Coordinates::compute(
-                    rest_vertices,
-                    &points,
+                    normalized_vertices,
+                    &normalized_points,
                     &hull_mvc,
                     &partition,
                 )),
                 CoordinateMode::Smooth { locality } => MeshCoordinates::Smooth(
-                    SmoothMesh::compute(rest_vertices, &points, &hull, locality)?,
+                    SmoothMesh::compute(normalized_vertices, &normalized_points, &hull, locality)?,
                 ),
             };
         let gbc_ms = elapsed_ms(start);
         let mut deformer = Self {
             points,
+            normalized_points,
+            rest_vertices,
             hull,
             hull_mvc,
             partition,
@@ -132,7 +206,21 @@ impl Deformer {
             },
         };
         deformer.refresh_interior_hull_weights();
+        deformer.debug_validate();
         Ok(deformer)
+    }
+
+    /// Debug builds check the hull and partition 1 after every edit; a failure is a bug.
+    fn debug_validate(&self) {
+        if cfg!(debug_assertions) {
+            let checked = self
+                .hull
+                .validate_normalized(&self.normalized_points)
+                .and_then(|()| self.partition.validate(&self.normalized_points, &self.hull));
+            if let Err(error) = checked {
+                panic!("invalid partitions after an edit: {error}");
+            }
+        }
     }
 
     /// The coordinate mode the deformer was built in.
@@ -152,7 +240,7 @@ impl Deformer {
             .map(|i| {
                 let mut w = vec![0.0; h];
                 self.hull_mvc
-                    .weights(self.points[i as usize], &mut scratch, &mut w);
+                    .weights(self.normalized_points[i as usize], &mut scratch, &mut w);
                 (i, w)
             })
             .collect();
@@ -163,7 +251,7 @@ impl Deformer {
         let start = Instant::now();
         let hull = ConvexHull::new(&points)?;
         let removed = self.partition.cell_ids();
-        let rest_vertices = Arc::clone(self.coordinates.vertices());
+        let rest_vertices = Arc::clone(&self.rest_vertices);
         *self = Self::assemble(rest_vertices, points, hull, start, self.mode())?;
         Ok(Change {
             hull_changed: true,
@@ -189,7 +277,7 @@ impl Deformer {
     /// Appends a control point. Strictly inside the hull, only the cells containing it are
     /// split and, in the paper's mode, only their vertices recomputed (in the smooth mode every
     /// vertex is: each weight depends on every point); elsewhere the hull changes and all is
-    /// rebuilt.
+    /// rebuilt. The new state is built aside, so that an error keeps `self`.
     pub fn insert_point(&mut self, p: DVec3) -> Result<Change, CageError> {
         let mut points = self.points.clone();
         points.push(p);
@@ -199,11 +287,14 @@ impl Deformer {
         }
         let start = Instant::now();
         let index = self.points.len() as u32;
+        // Inside the hull, so inside the points' bounding box: the frame stays.
+        let mut normalized_points = self.normalized_points.clone();
+        normalized_points.push(self.hull.frame().normalized_from_user(p));
         let mut hull = self.hull.clone();
         hull.is_vertex.push(false);
         let was_hull = self.partition.is_hull();
         let mut partition = self.partition.clone();
-        let cells = partition.insert(&points, &hull, index);
+        let cells = partition.insert(&normalized_points, &hull, index);
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
         let vertices = match &mut self.coordinates {
@@ -226,11 +317,13 @@ impl Deformer {
             }
             MeshCoordinates::Smooth(smooth) => {
                 let vertices = Arc::clone(smooth.vertices());
-                *smooth = SmoothMesh::compute(vertices, &points, &hull, smooth.locality())?;
+                let locality = smooth.locality();
+                *smooth = SmoothMesh::compute(vertices, &normalized_points, &hull, locality)?;
                 ChangedVertices::All
             }
         };
-        (self.points, self.hull, self.partition) = (points, hull, partition);
+        (self.points, self.normalized_points) = (points, normalized_points);
+        (self.hull, self.partition) = (hull, partition);
         Ok(self.finish_partition_edit(connectivity_ms, start, cells, vertices))
     }
 
@@ -244,6 +337,7 @@ impl Deformer {
         vertices: ChangedVertices,
     ) -> Change {
         self.refresh_interior_hull_weights();
+        self.debug_validate();
         self.timings = Timings {
             connectivity_ms,
             gbc_ms: elapsed_ms(gbc_start),
@@ -273,13 +367,16 @@ impl Deformer {
         let start = Instant::now();
         let removed = index as u32;
         let renumber = |v: u32| if v > removed { v - 1 } else { v };
+        // An interior point is inside the points' bounding box: the frame stays.
+        let mut normalized_points = self.normalized_points.clone();
+        normalized_points.remove(index);
         let mut hull = self.hull.clone();
         hull.is_vertex.remove(index);
         for t in &mut hull.triangles {
             *t = t.map(renumber);
         }
-        let hull_mvc = HullMvc::new(&hull, &points);
-        let partition = Partition::build(&points, &hull, &hull.interior_points());
+        let hull_mvc = HullMvc::new(&hull, &normalized_points);
+        let partition = Partition::build(&normalized_points, &hull, &hull.interior_points());
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
         match &mut self.coordinates {
@@ -289,15 +386,16 @@ impl Deformer {
             }
             MeshCoordinates::Smooth(smooth) => {
                 let vertices = Arc::clone(smooth.vertices());
-                *smooth = SmoothMesh::compute(vertices, &points, &hull, smooth.locality())?;
+                let locality = smooth.locality();
+                *smooth = SmoothMesh::compute(vertices, &normalized_points, &hull, locality)?;
             }
         }
         let cells = CellChange {
             removed: self.partition.cell_ids(),
             added: partition.cell_ids(),
         };
-        (self.points, self.hull, self.hull_mvc) = (points, hull, hull_mvc);
-        self.partition = partition;
+        (self.points, self.normalized_points) = (points, normalized_points);
+        (self.hull, self.hull_mvc, self.partition) = (hull, hull_mvc, partition);
         Ok(self.finish_partition_edit(connectivity_ms, start, cells, ChangedVertices::All))
     }
 
@@ -306,7 +404,7 @@ impl Deformer {
     }
 
     pub fn rest_vertices(&self) -> &[DVec3] {
-        self.coordinates.vertices()
+        &self.rest_vertices
     }
 
     pub fn point_kind(&self, index: usize) -> PointKind {
@@ -330,8 +428,22 @@ impl Deformer {
         &self.hull.triangles
     }
 
+    /// Partition 1, whose cells are in the hull's frame: locate points of
+    /// [`Deformer::normalized_points`].
     pub fn partition(&self) -> &Partition {
         &self.partition
+    }
+
+    /// The control points in the hull's frame, the one every geometric computation runs in.
+    pub fn normalized_points(&self) -> &[DVec3] {
+        &self.normalized_points
+    }
+
+    /// The lowest shape quality of partition 1's cells ([`crate::tetrahedron::quality`]: 1 for
+    /// a regular tetrahedron, 0 for a flat one), `None` while partition 1 is the hull. Below
+    /// [`crate::partition::POOR_QUALITY`] a coordinate ramps steeply across that cell.
+    pub fn worst_cell_quality(&self) -> Option<f64> {
+        self.partition.worst_quality(&self.normalized_points)
     }
 
     /// Edges of partition 1's cells (the hull's edges when it has none), for drawing.
@@ -365,12 +477,13 @@ impl Deformer {
     /// The coordinates of an arbitrary point `x` (one per control point), as a mesh vertex at
     /// `x` would get them.
     pub fn coordinates_at(&self, x: DVec3) -> Vec<f64> {
+        let x = self.hull.frame().normalized_from_user(x);
         let mut row = vec![0.0; self.points.len()];
         match &self.coordinates {
             MeshCoordinates::Paper(_) => {
                 let single = Coordinates::compute(
                     Arc::new([x]),
-                    &self.points,
+                    &self.normalized_points,
                     &self.hull_mvc,
                     &self.partition,
                 );
@@ -436,10 +549,14 @@ impl Deformer {
         Ok(())
     }
 
-    /// Eq. 2, allocating the result.
+    /// Eq. 2, allocating the result; refused where a position overflows `f64` (targets near
+    /// the limits of `f64`, extrapolated outside the hull).
     pub fn deform(&self, targets: &[DVec3], mode: HandleMode) -> Result<Vec<DVec3>, CageError> {
         let mut out = vec![DVec3::ZERO; self.coordinates.vertex_count()];
         self.deform_into(targets, mode, &mut out)?;
-        Ok(out)
+        match out.par_iter().position_first(|p| !p.is_finite()) {
+            Some(vertex) => Err(CageError::PoseOverflow { vertex }),
+            None => Ok(out),
+        }
     }
 }

@@ -25,6 +25,7 @@ pub mod mesh;
 pub mod mesh_coordinates;
 pub mod mvc;
 pub mod mvc_batch;
+pub mod normalized_frame;
 pub mod normals;
 pub mod packed_normal;
 pub mod partition;
@@ -34,6 +35,7 @@ pub mod predicates;
 pub mod ray;
 pub mod smooth;
 pub mod tetrahedron;
+pub mod validation_error;
 pub mod vertex_order;
 
 pub use coordinate_mode::CoordinateMode;
