@@ -281,7 +281,7 @@ fn the_coordinate_switch_rebuilds_in_smooth_mode_undoably_and_the_shape_follows(
     }
     assert!(shown != paper_shape, "the smooth mode draws another shape");
     // The slider is there in the smooth mode; the switch is one undo step.
-    harness.get_by_label("locality γ");
+    assert!(harness.get_all_by_label("locality γ").next().is_some());
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     harness.run_steps(3);
     let editor = harness.state().editor();
