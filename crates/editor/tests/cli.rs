@@ -116,13 +116,8 @@ const SMOOTH: &str = r#""coordinates": "smooth", "locality": 3,"#;
 /// `cagefree coords` of `scene` into `dir`, as a dense row-major matrix of 10 columns.
 fn coords_of(dir: &Path, scene: &Path) -> Vec<f64> {
     let out = dir.join("alpha.npy");
-    run_ok(&[
-        "coords",
-        "--scene",
-        scene.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let text = |path: &Path| path.to_str().expect("temporary paths are UTF-8").to_owned();
+    run_ok(&["coords", "--scene", &text(scene), "--out", &text(&out)]);
     let bytes = std::fs::read(&out).expect("coords wrote its output");
     let npy = npyz::NpyFile::new(&bytes[..]).expect("coords writes .npy");
     assert_eq!(npy.shape(), &[529, 10]);
@@ -179,7 +174,7 @@ fn info_coords_deform_and_render_honour_the_smooth_mode() {
     );
     let paper_scene = write_scene(dir.path(), "paper");
     let paper = coords_of(dir.path(), &paper_scene);
-    assert!(paper.iter().any(|&w| w == 0.0));
+    assert!(paper.contains(&0.0));
     let paper_mesh = deformed(&paper_scene, "paper.obj");
     let moved = paper_mesh
         .iter()
