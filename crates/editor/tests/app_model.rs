@@ -374,7 +374,7 @@ fn a_drag_follows_eq2_and_its_last_frame_is_redrawn_with_the_full_sum() {
     let mut editor = Editor::with_default_scene(None, true).unwrap();
     let start = editor.document().points[0].deformed;
     // The button goes down on the point: the drag is readied, nothing is redrawn yet.
-    editor.prepare_drag(0);
+    editor.prepare_drag(&[0]);
     editor.poll();
     assert_eq!(editor.solver().shape().positions(), full_sum(&editor));
     let mut summed_otherwise = false;

@@ -17,6 +17,9 @@ use glam::DVec3;
 use super::background::{Poll, Task, Waker};
 use super::document::{Document, MeshOrigin};
 use super::history::{History, StateId};
+use super::mirror::Partner;
+use super::pose_tools::PoseTools;
+use super::selection::Selection;
 use super::solver::{Solver, SyncStatus, build_engine};
 
 /// A document read and solved off the UI thread.
@@ -54,7 +57,8 @@ pub struct Editor {
     document: Document,
     history: History,
     solver: Solver,
-    selection: Option<usize>,
+    selection: Selection,
+    tools: PoseTools,
     gesture: Option<Gesture>,
     loading: Option<Loading>,
     load_generation: u64,
@@ -93,7 +97,8 @@ impl Editor {
             document,
             history: History::default(),
             solver,
-            selection: None,
+            selection: Selection::default(),
+            tools: PoseTools::default(),
             gesture: None,
             loading: None,
             load_generation: 0,
@@ -118,17 +123,38 @@ impl Editor {
         &self.solver
     }
 
+    /// The active point (the last clicked), which the heatmap and the numeric fields show.
     pub fn selection(&self) -> Option<usize> {
-        self.selection
+        self.selection.active()
     }
 
-    /// The pointer went down on point `index`, which may be dragged next: readies the drag.
-    pub fn prepare_drag(&mut self, index: usize) {
-        self.solver.prepare_drag(&self.document, index);
+    /// Every selected point, which the posing tools act on.
+    pub fn selected(&self) -> &Selection {
+        &self.selection
     }
 
+    pub fn tools(&self) -> &PoseTools {
+        &self.tools
+    }
+
+    pub fn tools_mut(&mut self) -> &mut PoseTools {
+        &mut self.tools
+    }
+
+    /// Points `points` may move next (the button went down on one, a transform starts):
+    /// readies the engine's drag of them.
+    pub fn prepare_drag(&mut self, points: &[usize]) {
+        self.solver.prepare_drag(&self.document, points);
+    }
+
+    /// Selects just `selection` (or nothing).
     pub fn select(&mut self, selection: Option<usize>) {
-        self.selection = selection.filter(|&i| i < self.document.points.len());
+        self.set_selection(selection.map_or_else(Selection::default, Selection::only));
+    }
+
+    pub fn set_selection(&mut self, mut selection: Selection) {
+        selection.clamp(self.document.points.len());
+        self.selection = selection;
     }
 
     pub fn history(&self) -> &History {
@@ -179,6 +205,7 @@ impl Editor {
     /// Once per frame: applies finished background work and brings the shape up to date.
     pub fn poll(&mut self) {
         self.poll_loading();
+        self.tools.mirror.update(&self.document.mesh);
         self.solver.set_in_gesture(self.is_in_gesture());
         if let SyncStatus::Failed(message) =
             self.solver.sync(&self.document, &self.waker, self.blocking)
@@ -246,7 +273,7 @@ impl Editor {
                 self.solver.install(loaded.engine);
                 self.scene_path = loaded.scene_path;
                 self.saved_state = self.history.current_id();
-                self.selection = None;
+                self.selection = Selection::default();
                 self.opened = Some(Opened { name, started });
             }
             Err(error) => self.fail(format!("{label} failed: {error:#}")),
@@ -283,6 +310,23 @@ impl Editor {
         self.poll();
     }
 
+    /// Commits `next` (an edit built outside, e.g. of the keys) as one undo step.
+    pub fn edit(&mut self, label: impl Into<String>, next: Document) {
+        self.commit(label.into(), next);
+    }
+
+    /// Shows the points at `targets` (a time of the animation): like a frame change in
+    /// Blender, not an edit, so no undo step. Ignored unless there is one target per point.
+    pub fn show_pose(&mut self, targets: &[DVec3]) {
+        if targets.len() != self.document.points.len() || self.gesture.is_some() {
+            return;
+        }
+        for (point, &target) in self.document.points.iter_mut().zip(targets) {
+            point.deformed = target;
+        }
+        self.poll();
+    }
+
     /// The document with its current pose made the rest pose, ready for a structural edit.
     fn baked(&mut self) -> Option<Document> {
         self.end_gesture();
@@ -290,7 +334,7 @@ impl Editor {
         if document.is_deformed() {
             if document.animation.is_some() {
                 self.fail(
-                    "this scene has an animation: adding or removing points while it is posed would change the shape of every key, so put all points back at rest first (Shift+R)",
+                    "this scene has an animation: adding or removing points while it is posed would change the shape of every key, so put all points back at rest first (A, then Alt+G)",
                 );
                 return None;
             }
@@ -317,18 +361,32 @@ impl Editor {
 
     /// Appends a control point at `position` (on the current shape); it becomes the last in
     /// the partition order. If the mesh is deformed, the current shape becomes the rest shape.
+    /// With the mirror on, its mirror image follows it (unless it lies on the plane), in the
+    /// same undo step.
     pub fn insert_point(&mut self, position: DVec3) {
         let Some(mut next) = self.baked() else {
             return;
         };
-        if let Err(error) = next.push_point(position) {
-            self.fail(error.to_string());
-            return;
+        let mut positions = vec![position];
+        if let Some(reflection) = self.tools.mirror.reflection()
+            && !reflection.on_plane(position)
+        {
+            positions.push(reflection.reflect(position));
+        }
+        for &position in &positions {
+            if let Err(error) = next.push_point(position) {
+                self.fail(error.to_string());
+                return;
+            }
         }
         if self.check_points(&next) {
-            let index = next.points.len() - 1;
-            self.commit(format!("Insert point {index}"), next);
-            self.selection = Some(index);
+            let first = next.points.len() - positions.len();
+            let label = match positions.len() {
+                1 => format!("Insert point {first}"),
+                _ => format!("Insert points {first} and its mirror {}", first + 1),
+            };
+            self.commit(label, next);
+            self.selection = Selection::only(first);
         }
     }
 
@@ -346,7 +404,34 @@ impl Editor {
         }
         if self.check_points(&next) {
             self.commit(format!("Delete point {index}"), next);
-            self.selection = None;
+            self.selection = Selection::default();
+        }
+    }
+
+    /// Deletes every selected point in one undo step.
+    pub fn delete_selected(&mut self) {
+        let mut points = self.selection.points();
+        if points.is_empty() {
+            return;
+        }
+        let Some(mut next) = self.baked() else {
+            return;
+        };
+        // From the last, so the indices still to delete stay put.
+        points.reverse();
+        for &index in &points {
+            if let Err(error) = next.remove_point(index) {
+                self.fail(error.to_string());
+                return;
+            }
+        }
+        if self.check_points(&next) {
+            let label = format!(
+                "Delete {}",
+                super::transform_modal::describe_points(&points)
+            );
+            self.commit(label, next);
+            self.selection = Selection::default();
         }
     }
 
@@ -365,22 +450,60 @@ impl Editor {
             return;
         }
         self.commit(format!("Move point {from} to place {to}"), next);
-        self.selection = Some(to);
+        self.selection = Selection::only(to);
     }
 
-    /// Drags point `index` to `deformed`. Successive calls form one undo step, closed by
-    /// [`Self::end_gesture`]; the shape follows at the next [`Self::poll`].
+    /// Drags point `index` to `deformed` (with the mirror on, its partner by the mirrored
+    /// move). Successive calls form one undo step, closed by [`Self::end_gesture`]; the shape
+    /// follows at the next [`Self::poll`].
     pub fn set_deformed(&mut self, index: usize, deformed: DVec3) {
-        if index >= self.document.points.len() || !deformed.is_finite() {
+        let Some(current) = self.document.points.get(index).map(|p| p.deformed) else {
+            return;
+        };
+        if self.gesture.is_none() {
+            self.begin_gesture(format!("Move point {index}"));
+        }
+        let mut targets = vec![(index, deformed)];
+        if let Some(reflection) = self.tools.mirror.reflection()
+            && let Partner::Point(partner) =
+                reflection.partners(&self.document.rest_points())[index]
+        {
+            let moved = reflection.reflect(deformed) - reflection.reflect(current);
+            targets.push((partner, self.document.points[partner].deformed + moved));
+        }
+        self.set_targets(&targets);
+    }
+
+    /// Starts an edit spread over frames (a transform), one undo step until
+    /// [`Self::end_gesture`], or undone without a trace by [`Self::cancel_gesture`].
+    pub fn begin_gesture(&mut self, label: impl Into<String>) {
+        self.end_gesture();
+        self.gesture = Some(Gesture {
+            label: label.into(),
+            before: self.document.clone(),
+        });
+    }
+
+    /// Moves points of the gesture under way to new targets (non-finite ones are skipped).
+    pub fn set_targets(&mut self, targets: &[(usize, DVec3)]) {
+        if self.gesture.is_none() {
             return;
         }
-        if self.gesture.is_none() {
-            self.gesture = Some(Gesture {
-                label: format!("Move point {index}"),
-                before: self.document.clone(),
-            });
+        for &(index, deformed) in targets {
+            if let Some(point) = self.document.points.get_mut(index)
+                && deformed.is_finite()
+            {
+                point.deformed = deformed;
+            }
         }
-        self.document.points[index].deformed = deformed;
+    }
+
+    /// Drops the gesture under way: the document is exactly what it was before it.
+    pub fn cancel_gesture(&mut self) {
+        if let Some(gesture) = self.gesture.take() {
+            self.document = gesture.before;
+            self.poll();
+        }
     }
 
     /// Closes a drag or numeric edit as one undo step (nothing if nothing changed).
@@ -403,6 +526,19 @@ impl Editor {
             point.deformed = point.rest;
             self.commit(format!("Reset point {index}"), next);
         }
+    }
+
+    /// Puts the selected points back at rest (Alt+G, as Blender clears a location).
+    pub fn reset_selected(&mut self) {
+        let points = self.selection.points();
+        let mut next = self.document.clone();
+        for &index in &points {
+            if let Some(point) = next.points.get_mut(index) {
+                point.deformed = point.rest;
+            }
+        }
+        let label = format!("Reset {}", super::transform_modal::describe_points(&points));
+        self.commit(label, next);
     }
 
     /// Puts every point back at its rest position: the rest mesh again.
@@ -470,7 +606,7 @@ impl Editor {
     }
 
     fn clamp_selection(&mut self) {
-        self.selection = self.selection.filter(|&i| i < self.document.points.len());
+        self.selection.clamp(self.document.points.len());
     }
 
     /// Every hit of `ray` with the shape on screen, nearest first.

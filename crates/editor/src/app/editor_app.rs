@@ -11,9 +11,13 @@ use egui::{Id, Modal, ViewportCommand};
 use super::editor::Editor;
 use super::file_dialogs::{FileAction, FileDialogs};
 use super::help_ui::help_ui;
+use super::point_transform::TransformKind;
 use super::recent_files::RecentFiles;
+use super::selection::Selection;
 use super::shortcuts::{Command, pressed_commands, shortcut_text};
 use super::side_panel_ui::{FrameTimes, SidePanel, side_panel_ui};
+use super::timeline_ui::{Timeline, timeline_ui};
+use super::transform_modal::start_transform;
 use super::view_settings::ViewSettings;
 use super::viewport_ui::{Viewport, viewport_ui};
 use crate::render::ViewportRenderer;
@@ -63,6 +67,7 @@ pub struct EditorApp {
     viewport: Viewport,
     settings: ViewSettings,
     side_panel: SidePanel,
+    timeline: Timeline,
     show_help: bool,
     discarding: Option<Discarding>,
     dialogs: FileDialogs,
@@ -101,6 +106,7 @@ impl EditorApp {
             viewport: Viewport::default(),
             settings: ViewSettings::default(),
             side_panel: SidePanel::default(),
+            timeline: Timeline::default(),
             show_help: false,
             discarding: None,
             dialogs: FileDialogs::default(),
@@ -122,6 +128,15 @@ impl EditorApp {
 
     pub fn viewport(&self) -> &Viewport {
         &self.viewport
+    }
+
+    pub fn timeline(&self) -> &Timeline {
+        &self.timeline
+    }
+
+    /// Goes to `time_s` on the timeline, showing the animation's pose there.
+    pub fn go_to_time(&mut self, time_s: f64) {
+        self.timeline.go_to(&mut self.editor, time_s);
     }
 
     pub fn settings_mut(&mut self) -> &mut ViewSettings {
@@ -180,18 +195,33 @@ impl EditorApp {
                 }
             }
             Command::Screenshot => self.ask_for_file(ctx, FileAction::Screenshot),
-            Command::DeleteSelected => {
-                if let Some(index) = self.editor.selection() {
-                    self.editor.delete_point(index);
-                }
+            Command::DeleteSelected => self.editor.delete_selected(),
+            Command::SelectAll => {
+                let mut selection = self.editor.selected().clone();
+                selection.all(self.editor.document().points.len());
+                self.editor.set_selection(selection);
             }
-            Command::Deselect => self.editor.select(None),
-            Command::ResetSelected => {
-                if let Some(index) = self.editor.selection() {
-                    self.editor.reset_point(index);
-                }
+            Command::Deselect => self.editor.set_selection(Selection::default()),
+            Command::InvertSelection => {
+                let mut selection = self.editor.selected().clone();
+                selection.invert(self.editor.document().points.len());
+                self.editor.set_selection(selection);
             }
+            Command::BoxSelect => self.viewport.box_select.armed = true,
+            Command::Grab | Command::Rotate | Command::Scale => {
+                let kind = match command {
+                    Command::Grab => TransformKind::Grab,
+                    Command::Rotate => TransformKind::Rotate,
+                    _ => TransformKind::Scale,
+                };
+                let pointer = ctx.input(|i| i.pointer.latest_pos());
+                start_transform(&mut self.editor, &mut self.viewport, kind, pointer);
+            }
+            Command::ResetSelected => self.editor.reset_selected(),
             Command::ResetAll => self.editor.reset_all(),
+            Command::SetKey => self.timeline.set_key(&mut self.editor),
+            Command::PlayPause => self.timeline.toggle_playing(),
+            Command::ExportAnimation => self.ask_for_file(ctx, FileAction::ExportAnimation),
             Command::FrameAll => self.viewport.frame_requested = true,
             Command::View(view) => {
                 view.apply(&mut self.viewport.camera);
@@ -236,6 +266,7 @@ impl EditorApp {
             }
             FileAction::ExportDeformedMesh => self.export_deformed(&path),
             FileAction::ExportHeatmap => self.export_heatmap(&path),
+            FileAction::ExportAnimation => self.export_animation(&path),
             FileAction::Screenshot => {
                 let sender = self.screenshot_results.0.clone();
                 let waker = ctx.clone();
@@ -260,6 +291,27 @@ impl EditorApp {
             .deformed_mesh()
             .ok_or_else(|| anyhow::anyhow!("the coordinates are still being computed"))?;
         cagefree_core::io::write_mesh(path, &mesh, None)?;
+        Ok(())
+    }
+
+    /// The keys as a glTF binary, one morph target per key, as `cagefree animate` writes it.
+    fn export_animation(&self, path: &Path) -> anyhow::Result<()> {
+        anyhow::ensure!(
+            path.extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("glb")),
+            "an animation is written as a glTF binary: give the file the extension .glb"
+        );
+        let document = self.editor.document();
+        let animation = document.animation.as_ref().ok_or_else(|| {
+            anyhow::anyhow!("the scene has no keys yet: pose it and press I to set one")
+        })?;
+        let engine = self
+            .editor
+            .solver()
+            .engine(document)
+            .ok_or_else(|| anyhow::anyhow!("the coordinates are still being computed"))?;
+        let keys = animation.shapes(engine, document.mode)?;
+        cagefree_core::io::write_shape_animation(path, engine.mesh(), &keys)?;
         Ok(())
     }
 
@@ -328,6 +380,7 @@ impl EditorApp {
                 item(ui, Command::SaveSceneAs, &mut run);
                 item(ui, Command::ExportDeformedMesh, &mut run);
                 item(ui, Command::ExportHeatmap, &mut run);
+                item(ui, Command::ExportAnimation, &mut run);
                 item(ui, Command::Screenshot, &mut run);
                 ui.separator();
                 if ui.button("Quit").clicked() {
@@ -363,6 +416,16 @@ impl EditorApp {
                 }
                 ui.separator();
                 item(ui, Command::DeleteSelected, &mut run);
+                ui.separator();
+                item(ui, Command::SelectAll, &mut run);
+                item(ui, Command::Deselect, &mut run);
+                item(ui, Command::InvertSelection, &mut run);
+                item(ui, Command::BoxSelect, &mut run);
+                ui.separator();
+                item(ui, Command::Grab, &mut run);
+                item(ui, Command::Rotate, &mut run);
+                item(ui, Command::Scale, &mut run);
+                ui.separator();
                 item(ui, Command::ResetSelected, &mut run);
                 item(ui, Command::ResetAll, &mut run);
                 if ui.button("Add 8 surrounding points").clicked() {
@@ -482,8 +545,11 @@ impl eframe::App for EditorApp {
         let ctx = ui.ctx().clone();
         self.editor.poll();
         self.handle_dropped_files(&ctx);
-        for command in pressed_commands(&ctx) {
-            self.run_command(&ctx, command);
+        // A transform under way takes every key itself (X is an axis then, not Delete).
+        if self.viewport.transform.is_none() {
+            for command in pressed_commands(&ctx) {
+                self.run_command(&ctx, command);
+            }
         }
         if let Some((action, path)) = self
             .dialogs
@@ -511,6 +577,10 @@ impl eframe::App for EditorApp {
 
         egui::Panel::top("menu bar").show(ui, |ui| self.menu_bar_ui(ui));
         egui::Panel::bottom("status bar").show(ui, |ui| self.status_bar_ui(ui));
+        self.timeline.tick(&ctx, &mut self.editor);
+        egui::Panel::bottom("timeline").show(ui, |ui| {
+            timeline_ui(ui, &mut self.editor, &mut self.timeline);
+        });
         egui::Panel::right("side panel")
             .default_size(380.0)
             .show(ui, |ui| {
@@ -533,6 +603,7 @@ impl eframe::App for EditorApp {
 
         // A drag or a typed number is one undo step, closed when the pointer and keyboard let go.
         if self.editor.is_in_gesture()
+            && self.viewport.transform.is_none()
             && !ctx.input(|i| i.pointer.any_down())
             && !ctx.egui_wants_keyboard_input()
         {

@@ -13,6 +13,7 @@ pub enum FileAction {
     SaveSceneAs,
     ExportDeformedMesh,
     ExportHeatmap,
+    ExportAnimation,
     Screenshot,
 }
 
@@ -25,6 +26,7 @@ impl FileAction {
             Self::SaveSceneAs => "Save the scene",
             Self::ExportDeformedMesh => "Export the deformed mesh",
             Self::ExportHeatmap => "Export the heatmap as vertex colours",
+            Self::ExportAnimation => "Export the animation",
             Self::Screenshot => "Save a screenshot",
         }
     }
@@ -35,6 +37,7 @@ impl FileAction {
             Self::SaveSceneAs => Some("scene.json"),
             Self::ExportDeformedMesh => Some("deformed.ply"),
             Self::ExportHeatmap => Some("heatmap.ply"),
+            Self::ExportAnimation => Some("animation.glb"),
             Self::Screenshot => Some("cagefree.png"),
         }
     }
@@ -55,6 +58,7 @@ impl FileAction {
             Self::SaveSceneAs => dialog.add_filter("Scene", &["json"]),
             Self::ExportDeformedMesh => dialog.add_filter("Meshes", &["ply", "obj", "glb", "stl"]),
             Self::ExportHeatmap => dialog.add_filter("Coloured meshes", &["ply", "glb"]),
+            Self::ExportAnimation => dialog.add_filter("glTF binary", &["glb"]),
             Self::Screenshot => dialog.add_filter("PNG image", &["png"]),
         }
     }

@@ -5,18 +5,30 @@
 //! the rest shape ("bake"), so the shape never jumps; the help window says so.
 
 mod background;
+mod box_select;
 mod camera_control;
 mod document;
 mod editor;
 mod editor_app;
 mod file_dialogs;
+mod gizmo;
 mod help_ui;
 mod history;
+mod keyframes;
+mod mirror;
 mod picking;
+mod point_transform;
+mod pose_library;
+mod pose_tools;
+mod posing_panel_ui;
+mod posing_ui;
 mod recent_files;
+mod selection;
 mod shortcuts;
 mod side_panel_ui;
 mod solver;
+mod timeline_ui;
+mod transform_modal;
 mod view_settings;
 mod viewport_ui;
 
@@ -27,7 +39,10 @@ pub use document::{Document, MeshOrigin};
 pub use editor::Editor;
 pub use editor_app::{AppOptions, EditorApp};
 pub use history::History;
+pub use mirror::{Mirror, MirrorPlane, Partner};
 pub use picking::{insertion_point, ray_through};
+pub use pose_tools::{Pivot, PoseTools};
+pub use selection::Selection;
 pub use solver::{Shape, Solver};
 pub use view_settings::ViewSettings;
 pub use viewport_ui::Viewport;

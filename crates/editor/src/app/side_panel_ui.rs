@@ -6,6 +6,7 @@ use egui::{DragValue, RichText};
 use glam::DVec3;
 
 use super::editor::Editor;
+use super::posing_panel_ui::posing_panel_ui;
 
 /// Timings of the last frame, shown so a user can see what dragging costs.
 #[derive(Clone, Copy, Debug, Default)]
@@ -35,6 +36,8 @@ pub fn side_panel_ui(
         document_ui(ui, editor);
         ui.separator();
         statistics_ui(ui, editor, times);
+        ui.separator();
+        posing_panel_ui(ui, editor);
         ui.separator();
         points_ui(ui, editor);
         ui.separator();
@@ -139,7 +142,8 @@ fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {
 /// change the list.
 #[derive(Clone, Copy, Debug)]
 enum RowAction {
-    Select(Option<usize>),
+    Select(usize),
+    Toggle(usize),
     Reorder { from: usize, to: usize },
     Reset(usize),
     Delete(usize),
@@ -176,7 +180,7 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
                 "{index:>2}  {kind_name:<8} {}",
                 if moved { '*' } else { ' ' }
             );
-            let selected = editor.selection() == Some(index);
+            let selected = editor.selected().contains(index);
             let label = ui
                 .selectable_label(selected, RichText::new(text).monospace())
                 .on_hover_text(if moved {
@@ -185,7 +189,11 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
                     "at its rest position"
                 });
             if label.clicked() {
-                action = Some(RowAction::Select((!selected).then_some(index)));
+                action = Some(if ui.input(|i| i.modifiers.shift) {
+                    RowAction::Toggle(index)
+                } else {
+                    RowAction::Select(index)
+                });
             }
             if ui
                 .add_enabled(index > 0, egui::Button::new("Up").small())
@@ -222,7 +230,12 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
         }
     }
     match action {
-        Some(RowAction::Select(selection)) => editor.select(selection),
+        Some(RowAction::Select(index)) => editor.select(Some(index)),
+        Some(RowAction::Toggle(index)) => {
+            let mut selection = editor.selected().clone();
+            selection.toggle(index);
+            editor.set_selection(selection);
+        }
         Some(RowAction::Reorder { from, to }) => editor.reorder_point(from, to),
         Some(RowAction::Reset(index)) => editor.reset_point(index),
         Some(RowAction::Delete(index)) => editor.delete_point(index),

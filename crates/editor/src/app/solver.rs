@@ -77,6 +77,11 @@ impl Shape {
         self.frame.normals()
     }
 
+    /// Whether the engine's drag of the moving points drew the last frame (not the full sum).
+    pub fn drawn_by_drag(&self) -> bool {
+        self.frame.drawn_by_drag()
+    }
+
     /// Changes whenever positions change: upload the vertices.
     pub fn vertices_revision(&self) -> u64 {
         self.frame.serial()
@@ -298,15 +303,15 @@ impl Solver {
         }
     }
 
-    /// Readies the drag of `point` before it moves (the button went down on it), so that the
+    /// Readies the drag of `points` before they move (the button went down on it), so that the
     /// first moving frame too adds only the moving columns and makes its normals without
     /// visiting the triangles. Does nothing unless the shape shows the document's engine.
-    pub fn prepare_drag(&mut self, document: &Document, point: usize) {
+    pub fn prepare_drag(&mut self, document: &Document, points: &[usize]) {
         let Some(engine) = self.engine.as_mut().filter(|e| is_for(e, document)) else {
             return;
         };
         let start = std::time::Instant::now();
-        if engine.prepare_drag(&[point], document.mode, &self.shape.frame) {
+        if engine.prepare_drag(points, document.mode, &self.shape.frame) {
             // The work of this frame for the shape, though nothing moved yet.
             self.last_pose_ms = start.elapsed().as_secs_f64() * 1e3;
         }

@@ -5,9 +5,13 @@ use cagefree_core::PointKind;
 use egui::{PointerButton, Rect, Sense};
 use glam::{DVec3, Vec2, Vec3};
 
+use super::box_select::BoxSelect;
 use super::camera_control::{orbit, pan, scroll_zoom_factor, world_per_pt, zoom};
 use super::editor::Editor;
+use super::mirror::Partner;
 use super::picking::{insertion_point, marker_under, ray_through};
+use super::posing_ui::{paint_posing, posing_input};
+use super::transform_modal::TransformModal;
 use super::view_settings::ViewSettings;
 use crate::render::{
     BoundingSphere, Heatmap, Marker, MarkerKind, OrbitCamera, RenderOptions, SceneGeometry,
@@ -56,6 +60,9 @@ pub struct Viewport {
     drag: Option<PointDrag>,
     /// The point the open context menu is about (`None`: the menu is about the view).
     context_point: Option<usize>,
+    /// G, R or S under way.
+    pub transform: Option<TransformModal>,
+    pub box_select: BoxSelect,
     uploaded: Uploaded,
     heatmap: Option<HeatmapValues>,
     framed_topology: Option<u64>,
@@ -75,6 +82,8 @@ impl Default for Viewport {
             hovered: None,
             drag: None,
             context_point: None,
+            transform: None,
+            box_select: BoxSelect::default(),
             uploaded: Uploaded::default(),
             heatmap: None,
             framed_topology: None,
@@ -159,12 +168,18 @@ impl Viewport {
     }
 }
 
-/// Markers for the document's points: kind from the deformer, selection and hover on top.
+/// Markers for the document's points: kind from the deformer (or unpaired, with the mirror
+/// on), selection and hover on top.
 fn markers(editor: &Editor, hovered: Option<usize>) -> Vec<Marker> {
     let deformer = editor
         .solver()
         .engine(editor.document())
         .map(|engine| engine.deformer());
+    let partners = editor
+        .tools()
+        .mirror
+        .reflection()
+        .map(|reflection| reflection.partners(&editor.document().rest_points()));
     editor
         .document()
         .points
@@ -172,10 +187,12 @@ fn markers(editor: &Editor, hovered: Option<usize>) -> Vec<Marker> {
         .enumerate()
         .map(|(index, point)| Marker {
             position: point.deformed.as_vec3(),
-            kind: if editor.selection() == Some(index) {
+            kind: if editor.selected().contains(index) {
                 MarkerKind::Selected
             } else if hovered == Some(index) {
                 MarkerKind::Hovered
+            } else if partners.as_ref().map(|p| p[index]) == Some(Partner::Unpaired) {
+                MarkerKind::Unpaired
             } else {
                 match deformer.map(|d| d.point_kind(index)) {
                     Some(PointKind::Interior) => MarkerKind::Interior,
@@ -288,6 +305,10 @@ pub fn viewport_ui(
         }
     }
     crate::render::overlay::paint_overlay(&painter, rect, &geometry, &options);
+    let hover = response
+        .hover_pos()
+        .map(|p| Vec2::new(p.x - rect.min.x, p.y - rect.min.y));
+    paint_posing(&painter, editor, viewport, hover);
     if let Some(message) = render_error {
         editor.fail(message);
     }
@@ -370,6 +391,9 @@ fn handle_input(
         }
     }
 
+    if posing_input(ui, response, editor, viewport) {
+        return;
+    }
     let delta = Vec2::new(pointer_delta.x, pointer_delta.y);
     // What is under the cursor where the button went down: a slow frame may see the press and
     // the first moves together, when the cursor has already left the marker.
@@ -387,7 +411,7 @@ fn handle_input(
         && ui.input(|i| i.pointer.primary_pressed())
         && let Some(index) = press_origin.and_then(|origin| marker_at(editor, origin))
     {
-        editor.prepare_drag(index);
+        editor.prepare_drag(&[index]);
     }
     let grabbed = if response.drag_started_by(PointerButton::Primary) {
         press_origin.and_then(|origin| Some((origin, marker_at(editor, origin)?)))
@@ -428,6 +452,7 @@ fn handle_input(
     {
         let on_marker = marker_at(editor, at);
         click(editor, viewport, at, on_marker, modifiers.shift);
+        viewport.box_select.armed = false;
     }
     if response.secondary_clicked() {
         viewport.context_point = viewport.hovered.or(editor.selection());
@@ -435,19 +460,27 @@ fn handle_input(
     response.context_menu(|ui| context_menu_ui(ui, editor, viewport));
 }
 
-/// A click selects the point under the cursor, or inserts one on the surface (with Shift, in
-/// the middle of the model's thickness), or clears the selection on empty space.
+/// A click selects the point under the cursor (with Shift, adds it to the selection or takes
+/// it away), or inserts one on the surface (with Shift, in the middle of the model's
+/// thickness), or clears the selection on empty space.
 fn click(
     editor: &mut Editor,
     viewport: &Viewport,
     pointer: Vec2,
     on_marker: Option<usize>,
-    through_thickness: bool,
+    shift: bool,
 ) {
     if let Some(index) = on_marker {
-        editor.select(Some(index));
+        if shift {
+            let mut selection = editor.selected().clone();
+            selection.toggle(index);
+            editor.set_selection(selection);
+        } else {
+            editor.select(Some(index));
+        }
         return;
     }
+    let through_thickness = shift;
     let ray = ray_through(&viewport.camera, viewport.size_pt, pointer);
     let hits = editor.hits(&ray);
     let tolerance = editor

@@ -12,13 +12,14 @@ pub fn marker_fill(kind: MarkerKind) -> Color32 {
         MarkerKind::Interior => Color32::from_rgb(40, 200, 235),
         MarkerKind::Selected => Color32::from_rgb(255, 232, 60),
         MarkerKind::Hovered => Color32::from_rgb(250, 250, 250),
+        MarkerKind::Unpaired => Color32::from_rgb(230, 40, 200),
     }
 }
 
 /// Marker radius in points; the selected and hovered points stand out by size as well as colour.
 pub fn marker_radius_pt(kind: MarkerKind) -> f32 {
     match kind {
-        MarkerKind::Hull | MarkerKind::Interior => 5.0,
+        MarkerKind::Hull | MarkerKind::Interior | MarkerKind::Unpaired => 5.0,
         MarkerKind::Selected | MarkerKind::Hovered => 7.0,
     }
 }

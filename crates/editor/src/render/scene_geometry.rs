@@ -16,6 +16,8 @@ pub enum MarkerKind {
     Interior,
     Selected,
     Hovered,
+    /// With the mirror on: nothing lies at its mirror image.
+    Unpaired,
 }
 
 /// One control point.

@@ -1,0 +1,167 @@
+//! The posing tools in the 3D view: what they do with the pointer (a transform under way, a
+//! box being drawn, a gizmo handle pressed, the 3D cursor placed) and what they draw over it.
+
+use egui::{Color32, FontId, Painter, Stroke, StrokeKind};
+use glam::{DVec3, Vec2};
+
+use super::box_select::box_select_ui;
+use super::editor::Editor;
+use super::gizmo::{AXIS_COLORS, gizmo_press, handle_under, paint_gizmo};
+use super::picking::{marker_under, ray_through};
+use super::point_transform::{Constraint, View};
+use super::transform_modal::{transform_modal_ui, transform_pivot};
+use super::viewport_ui::Viewport;
+
+/// Gives the posing tools the pointer first; returns whether one took it this frame (the view
+/// then neither orbits nor inserts nor drags a point).
+pub fn posing_input(
+    ui: &egui::Ui,
+    response: &egui::Response,
+    editor: &mut Editor,
+    viewport: &mut Viewport,
+) -> bool {
+    if viewport.transform.is_some() {
+        transform_modal_ui(ui, response, editor, viewport);
+        return true;
+    }
+    if box_select_ui(ui, response, editor, viewport) {
+        return true;
+    }
+    let rect = viewport.rect();
+    let to_view = |p: egui::Pos2| Vec2::new(p.x - rect.min.x, p.y - rect.min.y);
+    let (shift, pressed, origin) = ui.input(|i| {
+        (
+            i.modifiers.shift,
+            i.pointer.primary_pressed(),
+            i.pointer.press_origin().map(to_view),
+        )
+    });
+    // A point's marker wins over a handle across it.
+    if response.is_pointer_button_down_on()
+        && pressed
+        && let (Some(pivot), Some(press)) = (transform_pivot(editor), origin)
+        && marker_under(
+            &viewport.camera,
+            viewport.size_pt,
+            press,
+            editor
+                .document()
+                .points
+                .iter()
+                .map(|p| p.deformed.as_vec3()),
+        )
+        .is_none()
+        && gizmo_press(editor, viewport, pivot, press)
+    {
+        return true;
+    }
+    if response.secondary_clicked()
+        && shift
+        && let Some(at) = response.interact_pointer_pos().map(to_view)
+    {
+        place_cursor(editor, viewport, at);
+        return true;
+    }
+    false
+}
+
+/// Shift + right click: the 3D cursor goes onto the surface under the pointer, or, off the
+/// mesh, to the same depth as before under the pointer (as in Blender).
+fn place_cursor(editor: &mut Editor, viewport: &Viewport, at: Vec2) {
+    let ray = ray_through(&viewport.camera, viewport.size_pt, at);
+    let cursor = match editor.hits(&ray).first() {
+        Some(hit) => ray.at(hit.t),
+        None => {
+            let normal = (viewport.camera.rotation() * glam::Vec3::Z).as_dvec3();
+            let current = editor.tools().cursor;
+            let denominator = ray.direction.dot(normal);
+            if denominator.abs() < 1e-12 {
+                return;
+            }
+            ray.at((current - ray.origin).dot(normal) / denominator)
+        }
+    };
+    if cursor.is_finite() {
+        editor.tools_mut().cursor = cursor;
+    }
+}
+
+/// Draws the 3D cursor, the box being drawn, the gizmo or the transform's axis and header.
+pub fn paint_posing(painter: &Painter, editor: &Editor, viewport: &Viewport, hover: Option<Vec2>) {
+    let rect = viewport.rect();
+    let view = View {
+        camera: viewport.camera,
+        size_pt: viewport.size_pt,
+    };
+    let on_screen = |p: DVec3| {
+        viewport
+            .camera
+            .pixel_from_world(p.as_vec3(), viewport.size_pt)
+            .map(|at| rect.min + egui::vec2(at.x, at.y))
+    };
+    if let Some(at) = on_screen(editor.tools().cursor) {
+        painter.circle_stroke(at, 9.0, Stroke::new(2.0, Color32::from_rgb(230, 40, 40)));
+        painter.circle_stroke(at, 9.0, Stroke::new(1.0, Color32::WHITE));
+        for (a, b) in [(-14.0, -5.0), (5.0, 14.0)] {
+            painter.line_segment(
+                [at + egui::vec2(a, 0.0), at + egui::vec2(b, 0.0)],
+                Stroke::new(1.0, Color32::BLACK),
+            );
+            painter.line_segment(
+                [at + egui::vec2(0.0, a), at + egui::vec2(0.0, b)],
+                Stroke::new(1.0, Color32::BLACK),
+            );
+        }
+    }
+    if let Some(area) = viewport.box_select.rect() {
+        let area = area.translate(rect.min.to_vec2());
+        painter.rect_filled(area, 0.0, Color32::from_white_alpha(20));
+        painter.rect_stroke(
+            area,
+            0.0,
+            Stroke::new(1.0, Color32::WHITE),
+            StrokeKind::Inside,
+        );
+    }
+    if viewport.box_select.armed {
+        header(
+            painter,
+            rect,
+            "Box select: drag a box (Shift+drag removes from the selection)",
+        );
+    }
+    match &viewport.transform {
+        Some(modal) => {
+            let axis = match modal.constraint {
+                Constraint::Axis(axis) => Some(axis),
+                Constraint::Plane(_) | Constraint::Free => None,
+            };
+            if let Some(axis) = axis {
+                let reach = f64::from(viewport.camera.distance) * 10.0;
+                let ends = [
+                    modal.pivot - DVec3::AXES[axis] * reach,
+                    modal.pivot + DVec3::AXES[axis] * reach,
+                ];
+                if let (Some(a), Some(b)) = (on_screen(ends[0]), on_screen(ends[1])) {
+                    painter.line_segment([a, b], Stroke::new(1.5, AXIS_COLORS[axis]));
+                }
+            }
+            header(painter, rect, &modal.header());
+        }
+        None => {
+            if let Some(pivot) = transform_pivot(editor) {
+                let hovered = hover.and_then(|at| handle_under(&view, pivot, at));
+                paint_gizmo(painter, rect.min, &view, pivot, hovered);
+            }
+        }
+    }
+}
+
+fn header(painter: &Painter, rect: egui::Rect, text: &str) {
+    let at = rect.left_top() + egui::vec2(10.0, 10.0);
+    let galley =
+        painter.layout_no_wrap(text.to_owned(), FontId::proportional(13.0), Color32::WHITE);
+    let background = egui::Rect::from_min_size(at, galley.size()).expand(5.0);
+    painter.rect_filled(background, 4.0, Color32::from_black_alpha(170));
+    painter.galley(at, galley, Color32::WHITE);
+}

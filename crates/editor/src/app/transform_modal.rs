@@ -1,0 +1,297 @@
+//! G, R and S as in Blender: a modal transform of the selection. The mouse drives it; X/Y/Z
+//! hold it to an axis and Shift+X/Y/Z to a plane (the same key again frees it); typed numbers
+//! set the amount (`R Z 90 Enter`); G/R/S switch the kind; Enter or a left click confirm, Esc
+//! or a right click put everything back exactly. Every frame goes through the engine's drag of
+//! the moving points, and the whole transform is one undo step.
+
+use egui::{Event, Key, Modifiers};
+use glam::{DVec3, Vec2};
+
+use super::editor::Editor;
+use super::mirror::{Partner, Reflection};
+use super::point_transform::{
+    Constraint, PointTransform, TransformKind, View, mouse_transform, typed_transform,
+};
+use super::pose_tools::Pivot;
+use super::viewport_ui::Viewport;
+
+/// How a modal transform ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum End {
+    Confirm,
+    Cancel,
+}
+
+#[derive(Clone, Debug)]
+pub struct TransformModal {
+    pub kind: TransformKind,
+    pub constraint: Constraint,
+    /// The number typed so far; empty: the mouse sets the amount.
+    typed: String,
+    /// The selected points, moved by the transform.
+    moved: Vec<usize>,
+    /// Mirror partners of moved points outside the selection, moved by its mirror image.
+    mirrored: Vec<usize>,
+    reflection: Option<Reflection>,
+    /// Every point's deformed position when the transform started.
+    start_positions: Vec<DVec3>,
+    pub pivot: DVec3,
+    /// The pointer when it started, in view points.
+    start_pointer: Vec2,
+    /// A gizmo drag: ends when the button is let go instead of on a click.
+    pub ends_on_release: bool,
+}
+
+impl TransformModal {
+    /// A transform of the editor's selection about its pivot, the mouse starting at
+    /// `pointer` (view points). `None` with nothing selected.
+    pub fn start(editor: &mut Editor, kind: TransformKind, pointer: Vec2) -> Option<Self> {
+        let moved = editor.selected().points();
+        if moved.is_empty() {
+            editor.notify("Select control points first: click one, Shift+click more, B or A");
+            return None;
+        }
+        let start_positions = editor.document().deformed_points();
+        let pivot = transform_pivot(editor)?;
+        let reflection = editor.tools().mirror.reflection();
+        let mirrored = reflection.map_or_else(Vec::new, |reflection| {
+            let partners = reflection.partners(&editor.document().rest_points());
+            let mut mirrored: Vec<usize> = moved
+                .iter()
+                .filter_map(|&i| match partners[i] {
+                    Partner::Point(j) if !moved.contains(&j) => Some(j),
+                    _ => None,
+                })
+                .collect();
+            mirrored.sort_unstable();
+            mirrored.dedup();
+            mirrored
+        });
+        let mut moving: Vec<usize> = moved.iter().chain(&mirrored).copied().collect();
+        moving.sort_unstable();
+        editor.begin_gesture(format!("{} {}", kind.name(), describe_points(&moved)));
+        editor.prepare_drag(&moving);
+        Some(Self {
+            kind,
+            constraint: Constraint::Free,
+            typed: String::new(),
+            moved,
+            mirrored,
+            reflection,
+            start_positions,
+            pivot,
+            start_pointer: pointer,
+            ends_on_release: false,
+        })
+    }
+
+    /// A key pressed during the transform.
+    fn key(&mut self, key: Key, modifiers: Modifiers) -> Option<End> {
+        match key {
+            Key::Enter => return Some(End::Confirm),
+            Key::Escape => return Some(End::Cancel),
+            Key::X | Key::Y | Key::Z => {
+                let axis = match key {
+                    Key::X => 0,
+                    Key::Y => 1,
+                    _ => 2,
+                };
+                self.constraint = self.constraint.toggled(axis, modifiers.shift);
+            }
+            Key::G => self.switch(TransformKind::Grab),
+            Key::R => self.switch(TransformKind::Rotate),
+            Key::S => self.switch(TransformKind::Scale),
+            Key::Minus => {
+                if let Some(rest) = self.typed.strip_prefix('-') {
+                    self.typed = rest.to_owned();
+                } else {
+                    self.typed.insert(0, '-');
+                }
+            }
+            Key::Period | Key::Comma => {
+                if !self.typed.contains('.') {
+                    self.typed.push('.');
+                }
+            }
+            Key::Backspace => {
+                self.typed.pop();
+            }
+            _ => {
+                if let Some(value) = digit_of(key) {
+                    self.typed.push(value);
+                }
+            }
+        }
+        None
+    }
+
+    fn switch(&mut self, kind: TransformKind) {
+        self.kind = kind;
+        self.typed.clear();
+    }
+
+    fn typed_amount(&self) -> Option<f64> {
+        self.typed.parse::<f64>().ok().filter(|v| v.is_finite())
+    }
+
+    /// The transform for the pointer at `pointer` (or the typed number, which wins).
+    pub fn transform(&self, view: &View, pointer: Vec2) -> PointTransform {
+        match self.typed_amount() {
+            Some(amount) => {
+                typed_transform(self.kind, self.constraint, amount, view.toward_viewer())
+            }
+            None => mouse_transform(
+                self.kind,
+                self.constraint,
+                self.pivot,
+                view,
+                self.start_pointer,
+                pointer,
+            ),
+        }
+    }
+
+    /// The new position of every point the transform moves: the selection by `transform`, the
+    /// mirror partners by its mirror image.
+    pub fn targets(&self, transform: &PointTransform) -> Vec<(usize, DVec3)> {
+        let moved = self
+            .moved
+            .iter()
+            .map(|&i| (i, transform.apply(self.pivot, self.start_positions[i])));
+        let mirrored = self.reflection.iter().flat_map(|reflection| {
+            self.mirrored.iter().map(|&j| {
+                let image = reflection.reflect(self.start_positions[j]);
+                let pivot = self.pivot;
+                (j, reflection.reflect(transform.apply(pivot, image)))
+            })
+        });
+        moved.chain(mirrored).collect()
+    }
+
+    /// What the header over the view says, e.g. "Rotate along Z: 90".
+    pub fn header(&self) -> String {
+        let amount = if self.typed.is_empty() {
+            "move the mouse or type a number".to_owned()
+        } else {
+            self.typed.clone()
+        };
+        format!(
+            "{}{}: {amount}   (X/Y/Z axis, Shift+X/Y/Z plane, Enter/click confirm, Esc/right click cancel)",
+            self.kind.name(),
+            self.constraint.describe()
+        )
+    }
+}
+
+/// What the selection turns and scales about now (`None` with nothing selected).
+pub fn transform_pivot(editor: &Editor) -> Option<DVec3> {
+    let selected = editor.selected();
+    if selected.is_empty() {
+        return None;
+    }
+    match editor.tools().pivot {
+        Pivot::MedianPoint => selected.median(&editor.document().deformed_points()),
+        Pivot::Cursor => Some(editor.tools().cursor),
+    }
+}
+
+fn digit_of(key: Key) -> Option<char> {
+    const DIGITS: [Key; 10] = [
+        Key::Num0,
+        Key::Num1,
+        Key::Num2,
+        Key::Num3,
+        Key::Num4,
+        Key::Num5,
+        Key::Num6,
+        Key::Num7,
+        Key::Num8,
+        Key::Num9,
+    ];
+    let digit = DIGITS.iter().position(|&d| d == key)?;
+    char::from_digit(digit as u32, 10)
+}
+
+/// "point 3" or "4 points", for undo labels.
+pub fn describe_points(points: &[usize]) -> String {
+    match points {
+        [one] => format!("point {one}"),
+        many => format!("{} points", many.len()),
+    }
+}
+
+/// Starts a transform of the selection, the mouse at `pointer_screen` (screen points; the
+/// view's centre when the pointer is elsewhere).
+pub fn start_transform(
+    editor: &mut Editor,
+    viewport: &mut Viewport,
+    kind: TransformKind,
+    pointer_screen: Option<egui::Pos2>,
+) {
+    let rect = viewport.rect();
+    let pointer = pointer_screen
+        .filter(|p| rect.contains(*p))
+        .unwrap_or(rect.center());
+    let at = Vec2::new(pointer.x - rect.min.x, pointer.y - rect.min.y);
+    viewport.transform = TransformModal::start(editor, kind, at);
+}
+
+/// One frame of the transform under way: its keys (taken from every other widget), the
+/// mouse, confirm or cancel.
+pub fn transform_modal_ui(
+    ui: &egui::Ui,
+    response: &egui::Response,
+    editor: &mut Editor,
+    viewport: &mut Viewport,
+) {
+    let rect = viewport.rect();
+    let view = View {
+        camera: viewport.camera,
+        size_pt: viewport.size_pt,
+    };
+    let Some(modal) = viewport.transform.as_mut() else {
+        return;
+    };
+    let mut end = None;
+    ui.input_mut(|input| {
+        input.events.retain(|event| match event {
+            Event::Key {
+                key,
+                pressed,
+                modifiers,
+                ..
+            } => {
+                if *pressed && let Some(ended) = modal.key(*key, *modifiers) {
+                    end = end.or(Some(ended));
+                }
+                false
+            }
+            Event::Text(_) => false,
+            _ => true,
+        });
+    });
+    if response.clicked() {
+        end = end.or(Some(End::Confirm));
+    }
+    if response.secondary_clicked() {
+        end = end.or(Some(End::Cancel));
+    }
+    if modal.ends_on_release && !ui.input(|i| i.pointer.primary_down()) {
+        end = end.or(Some(End::Confirm));
+    }
+    if end == Some(End::Cancel) {
+        viewport.transform = None;
+        editor.cancel_gesture();
+        return;
+    }
+    let pointer = ui
+        .input(|i| i.pointer.latest_pos())
+        .map(|p| Vec2::new(p.x - rect.min.x, p.y - rect.min.y))
+        .unwrap_or(modal.start_pointer);
+    let transform = modal.transform(&view, pointer);
+    editor.set_targets(&modal.targets(&transform));
+    if end == Some(End::Confirm) {
+        viewport.transform = None;
+        editor.end_gesture();
+    }
+}
