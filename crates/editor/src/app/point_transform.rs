@@ -46,11 +46,15 @@ impl Constraint {
         if pressed == self { Self::Free } else { pressed }
     }
 
-    pub fn describe(self) -> String {
-        match self {
-            Self::Free => String::new(),
-            Self::Axis(axis) => format!(" along {}", AXIS_NAMES[axis]),
-            Self::Plane(axis) => {
+    /// " along X", " in the YZ plane", or for a rotation " about X".
+    pub fn describe(self, kind: TransformKind) -> String {
+        match (self, kind) {
+            (Self::Free, _) => String::new(),
+            (Self::Axis(axis) | Self::Plane(axis), TransformKind::Rotate) => {
+                format!(" about {}", AXIS_NAMES[axis])
+            }
+            (Self::Axis(axis), _) => format!(" along {}", AXIS_NAMES[axis]),
+            (Self::Plane(axis), _) => {
                 let others: Vec<&str> = (0..3)
                     .filter(|&a| a != axis)
                     .map(|a| AXIS_NAMES[a])

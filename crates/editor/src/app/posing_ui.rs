@@ -136,14 +136,20 @@ pub fn paint_posing(painter: &Painter, editor: &Editor, viewport: &Viewport, hov
                 Constraint::Axis(axis) => Some(axis),
                 Constraint::Plane(_) | Constraint::Free => None,
             };
+            // The axis through the pivot, across the whole view (its far ends may lie behind
+            // the eye, so it is drawn along its direction on screen at the pivot).
             if let Some(axis) = axis {
-                let reach = f64::from(viewport.camera.distance) * 10.0;
-                let ends = [
-                    modal.pivot - DVec3::AXES[axis] * reach,
-                    modal.pivot + DVec3::AXES[axis] * reach,
-                ];
-                if let (Some(a), Some(b)) = (on_screen(ends[0]), on_screen(ends[1])) {
-                    painter.line_segment([a, b], Stroke::new(1.5, AXIS_COLORS[axis]));
+                let step = 0.01 * f64::from(viewport.camera.distance);
+                if let (Some(at), Some(next)) = (
+                    on_screen(modal.pivot),
+                    on_screen(modal.pivot + DVec3::AXES[axis] * step),
+                ) && (next - at).length() > 1e-3
+                {
+                    let direction = (next - at).normalized() * (rect.width() + rect.height());
+                    painter.line_segment(
+                        [at - direction, at + direction],
+                        Stroke::new(1.5, AXIS_COLORS[axis]),
+                    );
                 }
             }
             header(painter, rect, &modal.header());

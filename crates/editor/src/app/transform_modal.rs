@@ -176,9 +176,9 @@ impl TransformModal {
             self.typed.clone()
         };
         format!(
-            "{}{}: {amount}   (X/Y/Z axis, Shift+X/Y/Z plane, Enter/click confirm, Esc/right click cancel)",
+            "{}{}: {amount}\nX/Y/Z: axis, Shift+X/Y/Z: plane, Enter or click: confirm, Esc or right click: cancel",
             self.kind.name(),
-            self.constraint.describe()
+            self.constraint.describe(self.kind)
         )
     }
 }
