@@ -286,6 +286,7 @@ impl EditorApp {
     }
 
     fn export_deformed(&self, path: &Path) -> anyhow::Result<()> {
+        self.editor.refuse_rest_mesh(path)?;
         let mesh = self
             .editor
             .deformed_mesh()
@@ -301,6 +302,7 @@ impl EditorApp {
                 .is_some_and(|e| e.eq_ignore_ascii_case("glb")),
             "an animation is written as a glTF binary: give the file the extension .glb"
         );
+        self.editor.refuse_rest_mesh(path)?;
         let document = self.editor.document();
         let animation = document.animation.as_ref().ok_or_else(|| {
             anyhow::anyhow!("the scene has no keys yet: pose it and press I to set one")
@@ -317,6 +319,7 @@ impl EditorApp {
 
     /// The deformed mesh coloured by the selected point's coordinate, as the heatmap shows it.
     fn export_heatmap(&self, path: &Path) -> anyhow::Result<()> {
+        self.editor.refuse_rest_mesh(path)?;
         let point = self
             .editor
             .selection()
