@@ -677,3 +677,81 @@ fn keys_are_set_scrubbed_moved_and_deleted_on_the_timeline() {
     harness.run_steps(2);
     assert_eq!(key_times(&harness), [0.0, times[1]]);
 }
+
+#[test]
+fn file_export_animation_writes_one_morph_target_per_key_at_the_key_times() {
+    let mut harness = harness();
+    keys(&mut harness, &[Key::I]);
+    harness.state_mut().go_to_time(1.0);
+    select(&mut harness, &[8]);
+    keys(
+        &mut harness,
+        &[
+            Key::G,
+            Key::Y,
+            Key::Num0,
+            Key::Period,
+            Key::Num2,
+            Key::Enter,
+        ],
+    );
+    keys(&mut harness, &[Key::I]);
+    assert_eq!(key_times(&harness), [0.0, 1.0]);
+    let key_1 = harness.state().editor().document().clone();
+
+    let folder = std::env::temp_dir().join(format!("cagefree-app-posing-{}", std::process::id()));
+    std::fs::create_dir_all(&folder).unwrap();
+    let path = folder.join("walk.glb");
+    harness.get_by_label("File").click();
+    harness.run_steps(2);
+    harness
+        .get_by_label("Export the animation (glTF morph targets)")
+        .click();
+    harness.run_steps(2);
+    // No desktop portal here: the path is typed into the focused field.
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    harness.step();
+    harness.event(Event::Text(path.display().to_string()));
+    harness.step();
+    harness.get_by_label("OK").click();
+    harness.run_steps(2);
+    assert_eq!(harness.state().editor().error(), None);
+
+    let gltf = gltf::Gltf::open(&path).unwrap();
+    let blob = gltf.blob.clone().unwrap();
+    let document = gltf.document;
+    let primitive = document
+        .meshes()
+        .next()
+        .unwrap()
+        .primitives()
+        .next()
+        .unwrap();
+    let reader = primitive.reader(|_| Some(&blob[..]));
+    let rest: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
+    let targets: Vec<Vec<[f32; 3]>> = reader
+        .read_morph_targets()
+        .map(|(positions, _, _)| positions.unwrap().collect())
+        .collect();
+    assert_eq!(targets.len(), 2, "one morph target per key");
+    let times: Vec<f32> = document
+        .animations()
+        .next()
+        .unwrap()
+        .channels()
+        .next()
+        .unwrap()
+        .reader(|_| Some(&blob[..]))
+        .read_inputs()
+        .unwrap()
+        .collect();
+    assert_eq!(times, [0.0, 1.0]);
+    // Key 1's shape (rest + its target) is eq. 2 of the pose keyed at 1 s.
+    let expected = eq2(&key_1);
+    let (lo, hi) = key_1.mesh.bounds().unwrap();
+    for ((rest, offset), expected) in rest.iter().zip(&targets[1]).zip(&expected) {
+        let shape = glam::Vec3::from(*rest) + glam::Vec3::from(*offset);
+        assert!(shape.as_dvec3().distance(*expected) < 1e-5 * lo.distance(hi));
+    }
+    std::fs::remove_dir_all(&folder).unwrap();
+}

@@ -359,8 +359,12 @@ impl EditorApp {
         let ctx = ui.ctx().clone();
         let mut run = None;
         let item = |ui: &mut egui::Ui, command: Command, run: &mut Option<Command>| {
-            let button = egui::Button::new(command.description())
-                .shortcut_text(shortcut_text(ui.ctx(), command));
+            let shortcut = shortcut_text(ui.ctx(), command);
+            let mut button = egui::Button::new(command.description());
+            // A command without a key (Export animation) gets no empty shortcut column.
+            if !shortcut.is_empty() {
+                button = button.shortcut_text(shortcut);
+            }
             if ui.add(button).clicked() {
                 *run = Some(command);
             }
