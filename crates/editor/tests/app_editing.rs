@@ -219,8 +219,14 @@ fn side_panel_buttons_delete_reorder_and_refuse_a_flat_hull() {
     let mut harness = harness();
     harness.run_steps(3);
     let start = harness.state().editor().document().clone();
-    // Moving point 8 up the partition order keeps the set of points.
-    harness.get_all_by_label("Up").last().unwrap().click();
+    // Moving point 8 up the partition order keeps the set of points. Its row is below the
+    // panel's fold (the panel scrolls), where a pointer click cannot reach: clicked through
+    // accessibility, as a screen reader would.
+    harness
+        .get_all_by_label("Up")
+        .last()
+        .unwrap()
+        .click_accesskit();
     harness.run_steps(2);
     let reordered = harness.state().editor().document().clone();
     assert_eq!(reordered.points[7], start.points[8]);
