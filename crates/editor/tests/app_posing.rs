@@ -219,8 +219,12 @@ fn click_shift_click_box_all_none_invert_and_the_side_panel_follow() {
         "a box select does not orbit"
     );
 
-    // The side panel's rows select too: a click one point, Shift+click adds.
-    harness.get_by_label(&row(interior, "interior")).click();
+    // The side panel's rows select too: a click one point, Shift+click adds. The interior
+    // point's row is below the panel's fold (the panel scrolls), where a pointer click cannot
+    // reach: clicked through accessibility.
+    harness
+        .get_by_label(&row(interior, "interior"))
+        .click_accesskit();
     harness.run_steps(2);
     assert_eq!(selected(&harness), [interior]);
     harness
