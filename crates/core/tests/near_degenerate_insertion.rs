@@ -90,7 +90,8 @@ fn assert_continuous_around(deformer: &Deformer, point: u32, context: &str) {
 /// worst quality of the cells it made.
 fn insert_and_check(deformer: &Deformer, p: DVec3, context: &str) -> f64 {
     let mut edited = deformer.clone();
-    let before = edited.coordinates().cells().to_vec();
+    let paper = edited.coordinates().paper();
+    let before = paper.expect("the paper's mode").cells().to_vec();
     let change = edited
         .insert_point(p)
         .unwrap_or_else(|e| panic!("{context}: {e}"));

@@ -219,8 +219,14 @@ fn side_panel_buttons_delete_reorder_and_refuse_a_flat_hull() {
     let mut harness = harness();
     harness.run_steps(3);
     let start = harness.state().editor().document().clone();
-    // Moving point 8 up the partition order keeps the set of points.
-    harness.get_all_by_label("Up").last().unwrap().click();
+    // Moving point 8 up the partition order keeps the set of points. Its row is below the
+    // panel's fold (the panel scrolls), where a pointer click cannot reach: clicked through
+    // accessibility, as a screen reader would.
+    harness
+        .get_all_by_label("Up")
+        .last()
+        .unwrap()
+        .click_accesskit();
     harness.run_steps(2);
     let reordered = harness.state().editor().document().clone();
     assert_eq!(reordered.points[7], start.points[8]);
@@ -237,4 +243,57 @@ fn side_panel_buttons_delete_reorder_and_refuse_a_flat_hull() {
     let error = harness.state().editor().error().unwrap().to_owned();
     assert!(error.contains("at least 4 points"), "{error}");
     harness.get_by_label(&format!("Error: {error}"));
+}
+
+#[test]
+fn the_coordinate_switch_rebuilds_in_smooth_mode_undoably_and_the_shape_follows() {
+    use cagefree_core::CoordinateMode;
+    let mut harness = harness();
+    harness.run_steps(3);
+    // A pose, so that the two modes draw different shapes.
+    let point = harness.state().editor().document().points.len() - 1;
+    let lifted = harness.state().editor().document().points[point].rest + DVec3::new(0.0, 4.0, 0.0);
+    harness.state_mut().editor_mut().set_deformed(point, lifted);
+    harness.state_mut().editor_mut().end_gesture();
+    harness.run_steps(2);
+    let paper_shape = harness
+        .state()
+        .editor()
+        .solver()
+        .shape()
+        .positions_in_file_order();
+    harness.get_by_label("smooth").click();
+    harness.run_steps(3);
+    let editor = harness.state().editor();
+    assert_eq!(editor.document().coordinates, CoordinateMode::SMOOTH);
+    let engine = editor.solver().engine(editor.document()).unwrap();
+    assert_eq!(engine.deformer().mode(), CoordinateMode::SMOOTH);
+    // The shape on screen is eq. 2 of the smooth coordinates, not the paper's.
+    let document = editor.document();
+    let expected = Deformer::with_mode(
+        &document.mesh.positions,
+        &document.rest_points(),
+        CoordinateMode::SMOOTH,
+    )
+    .unwrap()
+    .deform(&document.deformed_points(), document.mode)
+    .unwrap();
+    let shown = editor.solver().shape().positions_in_file_order();
+    for (shown, expected) in shown.iter().zip(&expected) {
+        assert!(
+            shown.as_dvec3().distance(*expected) < 1e-5,
+            "{shown} vs {expected}"
+        );
+    }
+    assert!(shown != paper_shape, "the smooth mode draws another shape");
+    // The slider is there in the smooth mode; the switch is one undo step.
+    assert!(harness.get_all_by_label("locality γ").next().is_some());
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    harness.run_steps(3);
+    let editor = harness.state().editor();
+    assert_eq!(editor.document().coordinates, CoordinateMode::Paper);
+    assert_eq!(
+        editor.solver().shape().positions_in_file_order(),
+        paper_shape
+    );
 }

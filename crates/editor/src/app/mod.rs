@@ -7,6 +7,7 @@
 mod background;
 mod box_select;
 mod camera_control;
+mod coordinates_ui;
 mod document;
 mod editor;
 mod editor_app;

@@ -31,6 +31,11 @@ pub struct SceneInfo {
     pub worst_cell_quality: Option<f64>,
     pub coordinates_bytes: usize,
     pub handles: &'static str,
+    /// `"paper"` or `"smooth"`, as the scene's `"coordinates"`.
+    pub coordinates: &'static str,
+    /// The smooth mode's γ (absent in the paper's mode).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub locality: Option<f64>,
 }
 
 impl SceneInfo {
@@ -54,6 +59,8 @@ impl SceneInfo {
             worst_cell_quality: deformer.worst_cell_quality(),
             coordinates_bytes: deformer.coordinates().memory_bytes(),
             handles: loaded.scene.handles.name(),
+            coordinates: deformer.mode().name(),
+            locality: deformer.mode().locality().map(|locality| locality.get()),
         }
     }
 
@@ -69,7 +76,7 @@ impl SceneInfo {
             |q| format!("{q:.3}"),
         );
         let mut text = format!(
-            "mesh: {} ({} vertices)\ncontrol points: {}\nhull points ({}): {}\ninterior points ({}): {}\nconvexes: partition 0: {}, partition 1: {} (total {})\nworst cell quality: {}\nvertices outside the hull: {}\ncoordinates: {:.1} MiB\nhandles: {}",
+            "mesh: {} ({} vertices)\ncontrol points: {}\nhull points ({}): {}\ninterior points ({}): {}\nconvexes: partition 0: {}, partition 1: {} (total {})\nworst cell quality: {}\nvertices outside the hull: {}\ncoordinates: {}{} ({:.1} MiB)\nhandles: {}",
             self.mesh,
             self.mesh_vertices,
             self.control_points,
@@ -82,14 +89,21 @@ impl SceneInfo {
             self.convexes_per_partition.iter().sum::<usize>(),
             quality,
             self.vertices_outside_hull,
+            self.coordinates,
+            self.locality
+                .map_or_else(String::new, |locality| format!(", locality {locality}")),
             self.coordinates_bytes as f64 / (1024.0 * 1024.0),
             self.handles,
         );
-        if self.worst_cell_quality.is_some_and(|q| q < POOR_QUALITY) {
+        // The smooth coordinates do not read the cells.
+        if self.locality.is_none() && self.worst_cell_quality.is_some_and(|q| q < POOR_QUALITY) {
             text.push_str(&format!("\nwarning: a cell of partition 1 is poorly shaped (quality below {POOR_QUALITY}): coordinates ramp steeply across it; move interior points away from the hull's faces and from each other"));
         }
         if self.vertices_outside_hull > 0 {
-            text.push_str("\nwarning: vertices outside the hull follow the hull's mean value coordinates alone; add control points around them");
+            text.push_str(match self.coordinates {
+                "paper" => "\nwarning: vertices outside the hull follow the hull's mean value coordinates alone; add control points around them",
+                _ => "\nwarning: vertices outside the hull follow an extension of the coordinates (their weights can be negative); add control points around them",
+            });
         }
         text
     }
