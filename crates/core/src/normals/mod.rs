@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use std::sync::mpsc::{self, Receiver};
 
 mod drag;
-pub(crate) use drag::DragNormals;
+pub(crate) use drag::{DragNormals, MAX_MOVING};
 
 /// Vertices owned by each patch: with its halo, a patch's buffers stay in L2, and the halo (which
 /// costs extra copies and triangles) is under a tenth of the vertices on bunny-sub2.

@@ -23,9 +23,12 @@ use rayon::prelude::*;
 /// point's column is added to them.
 const CHUNK: usize = 4096;
 
-/// The most moving points a drag takes. Each adds 4 bytes per vertex to a frame; at 16 a frame
-/// reads as much as a full eq. 2 of the bench's 14 points, whose hull rows are dense too.
-pub const MAX_DRAG_POINTS: usize = 16;
+/// The most moving points a drag takes: as many as the normals' drag sums take. Beyond, the
+/// normals take the patches' pass as a full frame does, and the full eq. 2, which reads the
+/// weights in their SIMD block layout, is faster than four or more separate columns (measured
+/// by `cagefree bench` on bunny-sub2, the transform of 10 points: 5.0-5.7 ms for eq. 2 by the
+/// columns, 1.7-2.5 ms by the full sum).
+pub const MAX_DRAG_POINTS: usize = crate::normals::MAX_MOVING;
 
 /// One drag: the frame it started from, the moving points' columns and the normals' sums. Its
 /// buffers are reused by the next drag, so a new drag does not fault in fresh memory.

@@ -106,7 +106,7 @@ fn drags_of_one_and_of_several_points_draw_eq2() {
                 .filter(|&i| engine.deformer().point_kind(i) == PointKind::Interior)
                 .collect();
             // One hull point, one interior point, a mirror-like pair, three points (the largest
-            // set whose normals are summed), and five (normals from the patches).
+            // set a drag takes), and five (drawn by the full sum).
             let selections: [Vec<usize>; 5] = [
                 vec![0],
                 vec![interior[0]],
@@ -120,8 +120,9 @@ fn drags_of_one_and_of_several_points_draw_eq2() {
                 .pose(&targets, handles, Summation::Full, &mut frame)
                 .unwrap();
             for selection in &selections {
-                assert!(engine.prepare_drag(selection, handles, &frame));
                 let moving = engine.moving_effective_points(selection, handles);
+                let drags = moving.len() <= MAX_DRAG_POINTS;
+                assert_eq!(engine.prepare_drag(selection, handles, &frame), drags);
                 for frame_step in 1..4 {
                     for &point in selection {
                         targets[point] = points[point] + step(point, frame_step);
@@ -129,23 +130,31 @@ fn drags_of_one_and_of_several_points_draw_eq2() {
                     let posed = engine
                         .pose(&targets, handles, Summation::Incremental, &mut frame)
                         .unwrap();
-                    assert_eq!(
-                        posed.drawn,
+                    let expected = if drags {
                         Drawn::Drag {
                             moving: moving.len(),
-                            started: false
-                        },
-                        "{handles:?} {selection:?}"
-                    );
-                    assert!(frame.drawn_by_drag());
+                            started: false,
+                        }
+                    } else {
+                        Drawn::FullSum
+                    };
+                    assert_eq!(posed.drawn, expected, "{handles:?} {selection:?}");
+                    assert_eq!(frame.drawn_by_drag(), drags);
                     assert_frame_is_eq2(&engine, &frame, &targets, handles);
                 }
             }
-            // The pose redrawn with the full sum is the one summed from scratch, bit for bit.
+            // The pose redrawn with the full sum is the one summed from scratch, bit for bit
+            // (a frame the full sum drew already stays).
+            let by_drag = frame.drawn_by_drag();
             let posed = engine
                 .pose(&targets, handles, Summation::Full, &mut frame)
                 .unwrap();
-            assert_eq!(posed.drawn, Drawn::FullSum);
+            let redrawn = if by_drag {
+                Drawn::FullSum
+            } else {
+                Drawn::Unchanged
+            };
+            assert_eq!(posed.drawn, redrawn);
             assert_eq!(frame.positions(), full_sum(&engine, &targets, handles));
             let again = engine
                 .pose(&targets, handles, Summation::Full, &mut frame)

@@ -14,7 +14,9 @@ use cagefree_core::animation::{Animation, PoseKey};
 use cagefree_core::io::{read_mesh, write_shape_animation};
 use cagefree_core::layout::benchmark_points;
 use cagefree_core::mvc_batch::single_precision_kernel;
-use cagefree_core::posing::{BuildParams, Drawn, Edit, Frame, Posed, PosedMesh, Summation};
+use cagefree_core::posing::{
+    BuildParams, Drawn, Edit, Frame, MAX_DRAG_POINTS, Posed, PosedMesh, Summation,
+};
 use cagefree_core::{CoordinateMode, HandleMode, Mesh, Timings};
 use glam::{DQuat, DVec3};
 use serde::Serialize;
@@ -78,7 +80,8 @@ pub struct BenchRow {
     /// The whole CPU work of a frame of a drag: eq. 2, normals and upload.
     pub drag_frame_ms: Option<f64>,
     /// Starting a transform of a selection of 10 points (4 hull, 6 interior), from the frame
-    /// drawn before it.
+    /// drawn before it (nothing to ready: more points than a drag takes are drawn by the full
+    /// sum, which is faster for them).
     pub transform_start_ms: f64,
     /// Eq. 2 in a frame of that transform (a rotation about the selection's median point).
     pub transform_deform_ms: f64,
@@ -338,7 +341,8 @@ fn one_point_drag(
 
 /// A gesture moving `selection` from `targets` as the editor runs one: readied before the first
 /// move (timed `runs` times, each from another pose of the points outside the selection), then
-/// `3 runs` frames, each moved on by `move_on` and drawn incrementally, then uploaded by
+/// `3 runs` frames, each moved on by `move_on` and drawn incrementally (by the drag, or by the
+/// full sum beyond [`MAX_DRAG_POINTS`] moving points), then uploaded by
 /// `upload` (which returns its milliseconds where there is a GPU).
 fn gesture_figures(
     engine: &mut PosedMesh,
@@ -354,6 +358,8 @@ fn gesture_figures(
         .ok_or_else(|| anyhow::anyhow!("the selection is every point"))?;
     let mut pose = targets.to_vec();
     let mut start = Vec::new();
+    // More points than a drag takes are drawn by the full sum, as in the editor.
+    let drags = selection.len() <= MAX_DRAG_POINTS;
     // Successive drags reuse the buffers of the first, as in the editor.
     for run in 0..runs {
         pose[outside] = targets[outside] + DVec3::splat(1e-4 * f64::from(run));
@@ -362,19 +368,27 @@ fn gesture_figures(
         start.push(time_ms(|| {
             ready = engine.prepare_drag(selection, HandleMode::Paper, frame);
         }));
-        anyhow::ensure!(ready, "the drag of {selection:?} was not readied");
+        anyhow::ensure!(
+            ready == drags,
+            "the drag of {selection:?} was readied: {ready}, expected {drags}"
+        );
     }
+    let drawn = if drags {
+        Drawn::Drag {
+            moving: selection.len(),
+            started: false,
+        }
+    } else {
+        Drawn::FullSum
+    };
     let (mut deform, mut normals, mut whole) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..runs * 3 {
         move_on(&mut pose, selection);
         let posed: Posed = engine.pose(&pose, HandleMode::Paper, Summation::Incremental, frame)?;
         anyhow::ensure!(
+            posed.drawn == drawn,
+            "the gesture of {selection:?} drew {:?}, not {drawn:?}",
             posed.drawn
-                == Drawn::Drag {
-                    moving: selection.len(),
-                    started: false
-                },
-            "the drag of {selection:?} did not draw a frame in which only its points moved"
         );
         deform.push(posed.positions_ms);
         normals.push(posed.normals_ms);
