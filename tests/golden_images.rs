@@ -10,10 +10,12 @@
 
 use std::path::{Path, PathBuf};
 
-use cagefree_core::io::{MeshFormat, read_mesh, read_mesh_bytes};
+use cagefree_core::io::read_mesh;
+use cagefree_core::layout::surrounding_points;
 use cagefree_core::normals::vertex_normals;
 use cagefree_core::posing::{BuildParams, PosedMesh};
 use cagefree_core::{HandleMode, Mesh};
+use cagefree_editor::default_model::teapot;
 use cagefree_editor::posed_scene::PosedScene;
 use cagefree_editor::render::{
     AdapterChoice, Antialiasing, HeadlessRenderer, OrbitCamera, RenderOptions,
@@ -52,30 +54,11 @@ fn renderer() -> HeadlessRenderer {
     })
 }
 
-fn teapot() -> Mesh {
-    read_mesh_bytes(
-        include_bytes!("../assets/teapot.obj"),
-        MeshFormat::Obj,
-        "teapot.obj",
-    )
-    .unwrap()
-}
-
-/// Control points around `mesh`: the corners of its bounding box grown by 5% (the hull), then
+/// Control points around `mesh`: the 8 points a new mesh gets in the editor (the hull), then
 /// the given mesh vertices (interior points, in that order).
 fn cage_points(mesh: &Mesh, interior_vertices: &[usize]) -> Vec<DVec3> {
     let (low, high) = mesh.bounds().unwrap();
-    let margin = 0.05 * (high - low);
-    let (low, high) = (low - margin, high + margin);
-    let mut points: Vec<DVec3> = (0..8)
-        .map(|corner| {
-            DVec3::new(
-                if corner & 1 == 0 { low.x } else { high.x },
-                if corner & 2 == 0 { low.y } else { high.y },
-                if corner & 4 == 0 { low.z } else { high.z },
-            )
-        })
-        .collect();
+    let mut points = surrounding_points(low, high);
     points.extend(interior_vertices.iter().map(|&v| mesh.positions[v]));
     points
 }

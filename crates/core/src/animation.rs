@@ -6,7 +6,7 @@
 //! under either handle mode, so the mesh moves linearly between the keyed shapes too: a morph
 //! target per key with linearly interpolated weights reproduces every frame exactly.
 
-use crate::error::CageError;
+use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::point_insertion::PointInsertion;
 use crate::posing::PosedMesh;
@@ -184,7 +184,7 @@ impl Animation {
     /// Appends the point `insertion` describes to every key, where the rule of
     /// [`PointInsertion`] puts it in that key's pose. Fails, changing nothing, when the keys
     /// are not for the points the insertion was planned on.
-    pub fn insert_point(&mut self, insertion: &PointInsertion) -> Result<(), CageError> {
+    pub fn insert_point(&mut self, insertion: &PointInsertion) -> Result<(), ContractError> {
         let added: Vec<DVec3> = self
             .keys
             .iter()
@@ -197,7 +197,7 @@ impl Animation {
     }
 
     /// Drops control point `index` from every key; later points move down by one.
-    pub fn remove_point(&mut self, index: usize) -> Result<(), CageError> {
+    pub fn remove_point(&mut self, index: usize) -> Result<(), ContractError> {
         self.check_point(index)?;
         for key in &mut self.keys {
             key.targets.remove(index);
@@ -207,7 +207,7 @@ impl Animation {
 
     /// Moves control point `from` to place `to` of the insertion order in every key, as a
     /// reordering of the scene's points does.
-    pub fn move_point(&mut self, from: usize, to: usize) -> Result<(), CageError> {
+    pub fn move_point(&mut self, from: usize, to: usize) -> Result<(), ContractError> {
         self.check_point(from)?;
         self.check_point(to)?;
         for key in &mut self.keys {
@@ -217,12 +217,8 @@ impl Animation {
         Ok(())
     }
 
-    fn check_point(&self, index: usize) -> Result<(), CageError> {
-        let count = self.point_count();
-        if index >= count {
-            return Err(CageError::NoSuchPoint { index, count });
-        }
-        Ok(())
+    fn check_point(&self, index: usize) -> Result<(), ContractError> {
+        ContractError::check_point(index, self.point_count())
     }
 }
 
@@ -347,7 +343,7 @@ mod tests {
         );
         assert_eq!(
             animation.remove_point(1),
-            Err(CageError::NoSuchPoint { index: 1, count: 1 })
+            Err(ContractError::NoSuchPoint { index: 1, count: 1 })
         );
         assert!(animation.check_point_count(1).is_ok());
         assert!(matches!(

@@ -15,6 +15,7 @@
 //! demand by the `f64` kernels: storing them tripled the memory written by a build, which on big
 //! meshes cost more time than computing them.
 
+use crate::error::ContractError;
 use crate::huge_pages::{Spare, filled_chunks, filled_vec_from};
 use crate::mvc::HullMvc;
 use crate::mvc_batch::{BLOCK, BatchScratch, BlockPoints, BlockRow, lanes, used_lanes};
@@ -381,9 +382,25 @@ impl Coordinates {
             });
     }
 
-    /// Eq. 2: `p' = Σ q'_i α_i(p)` for every vertex, in parallel.
-    pub fn deform_into<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]) {
+    /// Eq. 2: `p' = Σ q'_i α_i(p)` for every vertex, in parallel. Checks both lengths before
+    /// writing anything, so a refused call leaves `out` as it was.
+    pub fn deform_into<P: FromDVec3>(
+        &self,
+        deformed_points: &[DVec3],
+        out: &mut [P],
+    ) -> Result<(), ContractError> {
+        ContractError::check_length(
+            "deformed control points (one per control point)",
+            self.point_count,
+            deformed_points.len(),
+        )?;
+        ContractError::check_length(
+            "deformed positions (one per mesh vertex)",
+            self.vertex_count(),
+            out.len(),
+        )?;
         P::deform(self, deformed_points, out);
+        Ok(())
     }
 
     /// Eq. 2 in `f64`, rounded to `P` at the end.
@@ -791,8 +808,8 @@ mod tests {
     fn assert_f32_path_matches(coordinates: &Coordinates, targets: &[DVec3]) {
         let mut exact = vec![DVec3::ZERO; coordinates.vertex_count()];
         let mut fast = vec![Vec3::ZERO; coordinates.vertex_count()];
-        coordinates.deform_into(targets, &mut exact);
-        coordinates.deform_into(targets, &mut fast);
+        coordinates.deform_into(targets, &mut exact).unwrap();
+        coordinates.deform_into(targets, &mut fast).unwrap();
         for (v, (e, f)) in exact.iter().zip(&fast).enumerate() {
             assert!(
                 e.distance(f.as_dvec3()) < 1e-5 * e.length().max(1.0),

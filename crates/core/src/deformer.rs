@@ -2,12 +2,12 @@
 //! edits: hull (partition 0), partition 1, coordinates, and eq. 2.
 
 use crate::coordinates::{Coordinates, FromDVec3, NO_CELL};
-use crate::error::CageError;
+use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::hull::{ConvexHull, validate_points};
 use crate::mvc::{HullMvc, MvcScratch};
 use crate::normalized_frame::bounds;
-use crate::partition::{CellChange, Partition};
+use crate::partition::{CellChange, Partition, unique_edges};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -233,10 +233,7 @@ impl Deformer {
 
     /// Moves control point `index` to a new rest position (a numeric edit): rebuilds all.
     pub fn move_point(&mut self, index: usize, rest: DVec3) -> Result<Change, CageError> {
-        let count = self.points.len();
-        if index >= count {
-            return Err(CageError::NoSuchPoint { index, count });
-        }
+        ContractError::check_point(index, self.points.len())?;
         let mut points = self.points.clone();
         points[index] = rest;
         self.rebuild(points)
@@ -247,10 +244,12 @@ impl Deformer {
     pub fn insert_point(&mut self, p: DVec3) -> Result<Change, CageError> {
         let mut points = self.points.clone();
         points.push(p);
-        validate_points(&points)?;
+        // A rebuild validates the points as it builds the hull; a point that is not finite is
+        // never strictly inside.
         if !self.hull.strictly_contains(&self.points, p) {
             return self.rebuild(points);
         }
+        validate_points(&points)?;
         let start = Instant::now();
         let index = self.points.len() as u32;
         self.points = points;
@@ -315,10 +314,7 @@ impl Deformer {
     /// point rebuilds partition 1 (later insertions depended on it) but keeps the hull weights;
     /// deleting a hull point rebuilds everything.
     pub fn remove_point(&mut self, index: usize) -> Result<Change, CageError> {
-        let count = self.points.len();
-        if index >= count {
-            return Err(CageError::NoSuchPoint { index, count });
-        }
+        ContractError::check_point(index, self.points.len())?;
         let mut points = self.points.clone();
         points.remove(index);
         if self.point_kind(index) == PointKind::Hull {
@@ -403,17 +399,12 @@ impl Deformer {
     /// Edges of partition 1's cells (the hull's edges when it has none), for drawing.
     pub fn partition_edges(&self) -> Vec<[u32; 2]> {
         if self.partition.is_hull() {
-            let mut edges: Vec<[u32; 2]> = self
-                .hull
-                .triangles
-                .iter()
-                .flat_map(|t| {
-                    (0..3).map(move |e| [t[e].min(t[(e + 1) % 3]), t[e].max(t[(e + 1) % 3])])
-                })
-                .collect();
-            edges.sort_unstable();
-            edges.dedup();
-            edges
+            unique_edges(
+                self.hull
+                    .triangles
+                    .iter()
+                    .flat_map(|&[a, b, c]| [[a, b], [b, c], [c, a]]),
+            )
         } else {
             self.partition.edges()
         }
@@ -456,13 +447,12 @@ impl Deformer {
         &self,
         targets: &[DVec3],
         mode: HandleMode,
-    ) -> Result<Vec<DVec3>, CageError> {
-        if targets.len() != self.points.len() {
-            return Err(CageError::WrongPointCount {
-                expected: self.points.len(),
-                actual: targets.len(),
-            });
-        }
+    ) -> Result<Vec<DVec3>, ContractError> {
+        ContractError::check_length(
+            "deformed control points (one per control point, in insertion order)",
+            self.points.len(),
+            targets.len(),
+        )?;
         let mut effective = targets.to_vec();
         if mode == HandleMode::Interpolating {
             let columns = self.hull_mvc.columns();
@@ -484,10 +474,9 @@ impl Deformer {
         targets: &[DVec3],
         mode: HandleMode,
         out: &mut [P],
-    ) -> Result<(), CageError> {
+    ) -> Result<(), ContractError> {
         let effective = self.effective_points(targets, mode)?;
-        self.coordinates.deform_into(&effective, out);
-        Ok(())
+        self.coordinates.deform_into(&effective, out)
     }
 
     /// Eq. 2, allocating the result; refused where a position overflows `f64` (targets near

@@ -2,8 +2,9 @@
 
 use thiserror::Error;
 
-/// An edit or a point set the partitions cannot be built from. Every variant names the points
-/// involved and says what the user can do; the state before the failed edit is always kept.
+/// An edit or a point set the partitions cannot be built from. Every variant but
+/// [`CageError::Contract`] names the points involved and says what the user can do; the state
+/// before the failed edit is always kept.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum CageError {
     #[error(
@@ -48,16 +49,49 @@ pub enum CageError {
     )]
     PoseOverflow { vertex: usize },
 
-    #[error("there is no control point #{index} (there are {count}): pick an index below {count}")]
+    /// A broken call contract: a bug in the program that called this library, not something
+    /// the user can fix. Shown as such, so that it is reported rather than worked around.
+    #[error("internal error, a bug (please report it): {0}")]
+    Contract(#[from] ContractError),
+}
+
+/// A call that broke its contract (an index past the end, buffers of the wrong length). These
+/// are bugs of the caller, kept apart from [`CageError`]'s user errors so that an interface never
+/// asks a user to fix them; the message is for the developer who reads the bug report.
+#[derive(Clone, Debug, Error, PartialEq, Eq)]
+pub enum ContractError {
+    #[error("control point #{index} was asked for, but there are {count}")]
     NoSuchPoint { index: usize, count: usize },
 
-    #[error(
-        "expected {expected} deformed control points (one per control point), got {actual}: pass one position per point, in insertion order"
-    )]
-    WrongPointCount { expected: usize, actual: usize },
+    #[error("{what}: expected {expected}, got {actual}")]
+    WrongLength {
+        /// What was counted, for example "deformed control points".
+        what: &'static str,
+        expected: usize,
+        actual: usize,
+    },
+}
 
-    #[error(
-        "expected {expected} drawn positions (one per mesh vertex), got {actual}: pass the positions eq. 2 gave for these coordinates"
-    )]
-    WrongVertexCount { expected: usize, actual: usize },
+impl ContractError {
+    /// `Ok` when `actual == expected`, otherwise [`ContractError::WrongLength`] for `what`.
+    pub fn check_length(what: &'static str, expected: usize, actual: usize) -> Result<(), Self> {
+        if actual == expected {
+            Ok(())
+        } else {
+            Err(Self::WrongLength {
+                what,
+                expected,
+                actual,
+            })
+        }
+    }
+
+    /// `Ok` when `index < count`, otherwise [`ContractError::NoSuchPoint`].
+    pub fn check_point(index: usize, count: usize) -> Result<(), Self> {
+        if index < count {
+            Ok(())
+        } else {
+            Err(Self::NoSuchPoint { index, count })
+        }
+    }
 }

@@ -611,22 +611,42 @@ impl<V: Lanes> Lanes for Pair<V> {
 }
 
 /// Runs the generic check `$check::<V>()` for each register type `V` this CPU has (every CI
-/// machine has AVX2; some have AVX-512).
+/// machine has AVX2; some have AVX-512), and prints which ran and which were skipped, so that
+/// a run on a CPU without AVX-512 says it did not test it (`cargo test -- --nocapture`).
 #[cfg(test)]
 macro_rules! check_each_register_type {
-    ($check:ident) => {
-        if $crate::lanes::Avx2::is_available() {
-            $check::<$crate::lanes::Avx2>();
-            $check::<$crate::lanes::Avx2Single>();
+    ($check:ident) => {{
+        use $crate::lanes::{Avx2, Avx2Single, Avx512, Avx512Single};
+        let checks: [(&str, fn() -> bool, fn()); 4] = [
+            ("AVX2+FMA f64", Avx2::is_available, $check::<Avx2>),
+            ("AVX2+FMA f32", Avx2::is_available, $check::<Avx2Single>),
+            ("AVX-512 f64", Avx512::is_available, $check::<Avx512>),
+            ("AVX-512 f32", Avx512::is_available, $check::<Avx512Single>),
+        ];
+        for (name, available, check) in checks {
+            $crate::lanes::run_where_available(stringify!($check), name, available(), check);
         }
-        if $crate::lanes::Avx512::is_available() {
-            $check::<$crate::lanes::Avx512>();
-            $check::<$crate::lanes::Avx512Single>();
-        }
-    };
+    }};
 }
 #[cfg(test)]
 pub(crate) use check_each_register_type;
+
+/// Runs `check` on the register type `registers` if this CPU has it (`available`); either way
+/// prints what happened, so a skipped type is visible in the test output.
+#[cfg(test)]
+pub(crate) fn run_where_available(
+    test: &str,
+    registers: &str,
+    available: bool,
+    check: impl FnOnce(),
+) {
+    if available {
+        check();
+        println!("{test}: ran on {registers}");
+    } else {
+        println!("{test}: SKIPPED {registers}: this CPU lacks it, so it is not tested here");
+    }
+}
 
 #[cfg(test)]
 mod tests {

@@ -39,6 +39,6 @@ pub mod vertex_order;
 pub use coordinate_mode::CoordinateMode;
 pub use coordinates::Coordinates;
 pub use deformer::{Change, ChangedVertices, Deformer, PointKind, Timings};
-pub use error::CageError;
+pub use error::{CageError, ContractError};
 pub use handles::HandleMode;
 pub use mesh::Mesh;

@@ -18,12 +18,11 @@ use std::collections::HashMap;
 /// triangle is on that triangle.
 pub const FACE_TOLERANCE_RELATIVE: f64 = 1e-9;
 
-/// Where a point lies relative to the hull, as seen while computing its weights.
+/// Where a point lies relative to the hull, as seen while computing its weights. A point on a
+/// hull triangle (within the face tolerance) is inside: its weights are that triangle's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum HullSide {
     Inside,
-    /// On a hull triangle (within the face tolerance).
-    OnBoundary,
     Outside,
 }
 
@@ -141,7 +140,7 @@ impl HullMvc {
                 for (&corner, w) in self.triangles[f].iter().zip(bary) {
                     weights[corner] = w;
                 }
-                return HullSide::OnBoundary;
+                return HullSide::Inside;
             }
             outside |= distance > self.tolerance();
         }

@@ -108,25 +108,30 @@ struct Register<T>([T; BLOCK]);
 type Kernel<T> =
     unsafe fn(&HullMvc, &BlockPoints, &mut RegisterFile<T>, f64, &mut [BlockRow<T>]) -> (u32, u32);
 
-/// The `f64` kernels this CPU runs, fastest first.
+/// A kernel: the name of its registers, whether this CPU has them, the kernel.
+type NamedKernel<T> = (&'static str, fn() -> bool, Kernel<T>);
+
+/// Every `f64` kernel the program has, fastest first.
 #[cfg(target_arch = "x86_64")]
-fn kernels() -> impl Iterator<Item = Kernel<f64>> {
-    let avx512 = Avx512::is_available().then_some(weights_block_avx512 as Kernel<f64>);
-    let avx2 = Avx2::is_available().then_some(weights_block_avx2 as Kernel<f64>);
-    avx512.into_iter().chain(avx2)
-}
+const KERNELS: [NamedKernel<f64>; 2] = [
+    ("AVX-512 f64", Avx512::is_available, weights_block_avx512),
+    ("AVX2+FMA f64", Avx2::is_available, weights_block_avx2),
+];
 
 #[cfg(not(target_arch = "x86_64"))]
-fn kernels() -> impl Iterator<Item = Kernel<f64>> {
-    std::iter::empty()
-}
+const KERNELS: [NamedKernel<f64>; 0] = [];
 
-/// An `f32` kernel: the name of its registers, whether this CPU has them, the kernel.
-type NamedKernel = (&'static str, fn() -> bool, Kernel<f32>);
+/// The `f64` kernels this CPU runs, fastest first.
+fn kernels() -> impl Iterator<Item = Kernel<f64>> {
+    KERNELS
+        .into_iter()
+        .filter(|(_, available, _)| available())
+        .map(|(_, _, kernel)| kernel)
+}
 
 /// Every `f32` kernel the program has, fastest first.
 #[cfg(target_arch = "x86_64")]
-const SINGLE_KERNELS: [NamedKernel; 2] = [
+const SINGLE_KERNELS: [NamedKernel<f32>; 2] = [
     (
         "AVX-512 f32",
         Avx512::is_available,
@@ -140,7 +145,7 @@ const SINGLE_KERNELS: [NamedKernel; 2] = [
 ];
 
 #[cfg(not(target_arch = "x86_64"))]
-const SINGLE_KERNELS: [NamedKernel; 0] = [];
+const SINGLE_KERNELS: [NamedKernel<f32>; 0] = [];
 
 /// The `f32` kernels this CPU runs, fastest first, each with the name of its registers.
 fn single_kernels() -> impl Iterator<Item = (&'static str, Kernel<f32>)> {
@@ -496,6 +501,18 @@ mod tests {
     use super::*;
     use crate::hull::ConvexHull;
 
+    /// Prints which of `kernels` this CPU runs for `test` and which it skips, so that a run on
+    /// a CPU without AVX-512 says it did not test it (`cargo test -- --nocapture`).
+    fn report_kernels<T>(test: &str, kernels: &[NamedKernel<T>]) {
+        for &(name, available, _) in kernels {
+            if available() {
+                println!("{test}: runs {name}");
+            } else {
+                println!("{test}: SKIPPED {name}: this CPU lacks it, so it is not tested here");
+            }
+        }
+    }
+
     #[test]
     fn every_kernel_equals_scalar_inside_outside_and_next_to_faces() {
         let mut rng = fastrand::Rng::with_seed(21);
@@ -515,6 +532,7 @@ mod tests {
         let mut scalar_scratch = MvcScratch::default();
         let mut row = vec![0.0; h];
         let (mut inside, mut outside) = (0, 0);
+        report_kernels("every_kernel_equals_scalar", &KERNELS);
         let every_path = kernels().map(Some).chain([None]);
         for (kernel, block) in every_path.flat_map(|k| xs.chunks(BLOCK).map(move |b| (k, b))) {
             let mut points = [BlockRow::splat(0.0); 3];
@@ -625,11 +643,7 @@ mod tests {
                 DVec3::new(r * azimuth.cos(), r * azimuth.sin(), z)
             })
             .collect();
-        for (name, available, _) in SINGLE_KERNELS {
-            if !available() {
-                println!("{name}: this CPU lacks its registers, not checked here");
-            }
-        }
+        report_kernels("single_precision_within_bound", &SINGLE_KERNELS);
         for points in [small, sphere] {
             let (mvc, xs) = points_around(&points, &mut rng);
             let h = mvc.columns().len();

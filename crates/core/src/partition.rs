@@ -172,16 +172,9 @@ impl Partition {
 
     /// Unique edges of the cells, for drawing the partition.
     pub fn edges(&self) -> Vec<[u32; 2]> {
-        let mut edges: Vec<[u32; 2]> = self
-            .cells()
-            .flat_map(|(_, c)| {
-                [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
-                    .map(|(i, j)| [c[i].min(c[j]), c[i].max(c[j])])
-            })
-            .collect();
-        edges.sort_unstable();
-        edges.dedup();
-        edges
+        unique_edges(self.cells().flat_map(|(_, c)| {
+            [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)].map(|(i, j)| [c[i], c[j]])
+        }))
     }
 
     /// Inserts interior point `index`: the cells that contain it are replaced by the cone from
@@ -613,6 +606,17 @@ impl Partition {
             })
             .sum()
     }
+}
+
+/// The distinct edges among `edges`, each with its smaller end first, in ascending order.
+pub(crate) fn unique_edges(edges: impl IntoIterator<Item = [u32; 2]>) -> Vec<[u32; 2]> {
+    let mut edges: Vec<[u32; 2]> = edges
+        .into_iter()
+        .map(|[a, b]| [a.min(b), a.max(b)])
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    edges
 }
 
 #[cfg(test)]

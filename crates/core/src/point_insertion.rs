@@ -26,7 +26,7 @@
 //! each pose's shape moves a little there, and [`PointInsertion::keeps_shapes`] says so.
 
 use crate::deformer::Deformer;
-use crate::error::CageError;
+use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::hull::validate_points;
 use crate::mvc::{HullMvc, MvcScratch};
@@ -97,7 +97,7 @@ impl PointInsertion {
     }
 
     /// The new point's target in the pose where the points before it have `targets`.
-    pub fn target_in(&self, targets: &[DVec3]) -> Result<DVec3, CageError> {
+    pub fn target_in(&self, targets: &[DVec3]) -> Result<DVec3, ContractError> {
         let effective = self.before.effective_points(targets, self.handles)?;
         // Hull points are their own targets under both handle modes.
         let hull_image: DVec3 = self

@@ -3,7 +3,7 @@
 
 mod common;
 
-use cagefree_core::{CageError, ChangedVertices, Deformer};
+use cagefree_core::{CageError, ChangedVertices, ContractError, Deformer};
 use common::{
     assert_conforming, assert_neighbors_match_shared_faces, jitter, max_abs_difference,
     random_points, random_vertices,
@@ -134,10 +134,10 @@ fn failed_edits_keep_the_state_and_say_why() {
     ));
     assert_eq!(
         deformer.remove_point(99),
-        Err(CageError::NoSuchPoint {
+        Err(CageError::Contract(ContractError::NoSuchPoint {
             index: 99,
             count: 11
-        })
+        }))
     );
     assert_eq!(deformer.points(), &points[..]);
     assert_eq!(deformer.coordinates().to_dense(), before);

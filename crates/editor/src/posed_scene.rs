@@ -7,7 +7,8 @@ use cagefree_core::posing::{Frame, PosedMesh, Summation};
 use cagefree_core::{CageError, HandleMode, PointKind};
 use glam::{DVec3, Vec3};
 
-use crate::render::{Heatmap, Marker, MarkerKind, RenderError, SceneGeometry};
+use crate::render::colormap::zero_to_max;
+use crate::render::{GeometryError, Heatmap, Marker, MarkerKind, RenderError, SceneGeometry};
 
 /// Per-vertex values shown through the colormap, owned.
 #[derive(Clone, Debug, PartialEq)]
@@ -15,6 +16,35 @@ pub struct HeatmapValues {
     pub values: Vec<f32>,
     pub value_range: [f32; 2],
     pub label: String,
+}
+
+impl HeatmapValues {
+    /// The coordinate of control point `point` at every vertex (its influence, eq. 6), in the
+    /// engine's vertex order, scaled from 0 to its largest value; `None` past the last point.
+    pub fn of_coordinate(engine: &PosedMesh, point: usize) -> Option<Self> {
+        if point >= engine.points().len() {
+            return None;
+        }
+        let mut values = Vec::new();
+        engine
+            .deformer()
+            .coordinates()
+            .column_f32_into(point, &mut values);
+        Some(Self {
+            value_range: zero_to_max(values.iter().copied()),
+            values,
+            label: format!("coordinate of point {point}"),
+        })
+    }
+
+    /// Lent to the renderer.
+    pub fn as_heatmap(&self) -> Heatmap<'_> {
+        Heatmap {
+            values: &self.values,
+            value_range: self.value_range,
+            label: &self.label,
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -72,24 +102,14 @@ impl PosedScene {
         point: usize,
     ) -> Result<Self, RenderError> {
         let count = self.markers.len();
-        let Some(marker) = self.markers.get_mut(point) else {
-            return Err(RenderError::InvalidGeometry(format!(
-                "there is no control point {point}: the scene has {count}, numbered from 0"
-            )));
+        let (Some(marker), Some(heatmap)) = (
+            self.markers.get_mut(point),
+            HeatmapValues::of_coordinate(engine, point),
+        ) else {
+            return Err(GeometryError::NoSuchPoint { point, count }.into());
         };
         marker.kind = MarkerKind::Selected;
-        // In the engine's vertex order, which is the positions'.
-        let mut values = Vec::new();
-        engine
-            .deformer()
-            .coordinates()
-            .column_f32_into(point, &mut values);
-        let max = values.iter().copied().fold(0.0_f32, f32::max);
-        self.heatmap = Some(HeatmapValues {
-            values,
-            value_range: [0.0, if max > 0.0 { max } else { 1.0 }],
-            label: format!("coordinate of point {point}"),
-        });
+        self.heatmap = Some(heatmap);
         Ok(self)
     }
 
@@ -101,11 +121,7 @@ impl PosedScene {
             control_points: &self.markers,
             hull_triangles: &self.hull_triangles,
             partition_edges: &self.partition_edges,
-            heatmap: self.heatmap.as_ref().map(|h| Heatmap {
-                values: &h.values,
-                value_range: h.value_range,
-                label: &h.label,
-            }),
+            heatmap: self.heatmap.as_ref().map(HeatmapValues::as_heatmap),
         }
     }
 }

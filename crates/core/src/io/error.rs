@@ -196,6 +196,22 @@ pub enum MeshIoError {
     },
 }
 
+impl MeshIoError {
+    /// [`MeshIoError::Malformed`] at line `line` of a text file.
+    pub(super) fn malformed_line(
+        file: &std::path::Path,
+        format: MeshFormat,
+        line: usize,
+        detail: &str,
+    ) -> Self {
+        Self::Malformed {
+            file: file.to_owned(),
+            format,
+            detail: format!("{}: {detail}", Place::Line(line)),
+        }
+    }
+}
+
 /// Where in a mesh file a face is, in the file's own terms.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Place {

@@ -69,7 +69,7 @@ pub(super) fn read(
     let mut pending: Vec<_> = scene.nodes().map(|node| (node, DMat4::IDENTITY)).collect();
     pending.reverse();
     // Depth first, children in order; iterative so a deep hierarchy cannot overflow the stack.
-    while let Some((node, parent_from_root)) = pending.pop() {
+    while let Some((node, world_from_parent)) = pending.pop() {
         if std::mem::replace(&mut visited[node.index()], true) {
             return Err(malformed(format!(
                 "node {} is reached twice; the node hierarchy must be a tree",
@@ -77,7 +77,7 @@ pub(super) fn read(
             )));
         }
         let local = Mat4::from_cols_array_2d(&node.transform().matrix()).as_dmat4();
-        let world_from_node = parent_from_root * local;
+        let world_from_node = world_from_parent * local;
         if let Some(node_mesh) = node.mesh() {
             for primitive in node_mesh.primitives() {
                 append_primitive(&mut mesh, &primitive, world_from_node, &buffers)

@@ -211,7 +211,9 @@ impl UnitNormals {
     }
 
     fn of(&mut self, positions: &[Vec3]) -> Vec<Vec3> {
-        self.normals.compute(positions, &mut self.packed);
+        self.normals
+            .compute(positions, &mut self.packed)
+            .expect("one position and one normal per vertex of the mesh the normals are for");
         self.packed.par_iter().map(|&n| unpack_normal(n)).collect()
     }
 }

@@ -80,6 +80,23 @@ impl<R: BufRead> Lines<R> {
     }
 }
 
+/// `line` up to its `#` comment (OBJ and OFF comments run to the end of the line).
+pub(super) fn without_comment(line: &[u8]) -> &[u8] {
+    line.split(|&byte| byte == b'#').next().unwrap_or_default()
+}
+
+/// The whitespace-separated tokens of `statement`.
+pub(super) fn tokens(statement: &[u8]) -> impl Iterator<Item = &[u8]> {
+    statement
+        .split(u8::is_ascii_whitespace)
+        .filter(|token| !token.is_empty())
+}
+
+/// `token` as a number or an index; `None` when it is not one (or not UTF-8).
+pub(super) fn parse_token<T: std::str::FromStr>(token: &[u8]) -> Option<T> {
+    std::str::from_utf8(token).ok()?.parse().ok()
+}
+
 impl LineError {
     pub(super) fn into_mesh_io_error(
         self,

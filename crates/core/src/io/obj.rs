@@ -9,16 +9,14 @@ use std::path::Path;
 
 use glam::DVec3;
 
-use super::lines::Lines;
+use super::lines::{Lines, parse_token, tokens, without_comment};
 use super::{MeshFormat, MeshIoError, Place, write_failed};
 use crate::Mesh;
 
 /// Parses `v x y z [w | r g b]` and `f a b c ...` lines; polygons become triangle fans.
 pub(super) fn read(input: &mut dyn BufRead, file: &Path) -> Result<Mesh, MeshIoError> {
-    let malformed = |line_number: usize, detail: String| MeshIoError::Malformed {
-        file: file.to_owned(),
-        format: MeshFormat::Obj,
-        detail: format!("line {line_number}: {detail}"),
+    let malformed = |line_number: usize, detail: String| {
+        MeshIoError::malformed_line(file, MeshFormat::Obj, line_number, &detail)
     };
     let mut mesh = Mesh::default();
     let mut corners = Vec::new();
@@ -31,10 +29,7 @@ pub(super) fn read(input: &mut dyn BufRead, file: &Path) -> Result<Mesh, MeshIoE
         .next_line()
         .map_err(|error| error.into_mesh_io_error(file, MeshFormat::Obj))?
     {
-        let statement = line.split(|&byte| byte == b'#').next().unwrap_or_default();
-        let mut tokens = statement
-            .split(|byte| byte.is_ascii_whitespace())
-            .filter(|token| !token.is_empty());
+        let mut tokens = tokens(without_comment(line));
         match tokens.next() {
             Some(b"v") => {
                 let mut coordinate = || -> Result<f64, MeshIoError> {
@@ -114,10 +109,6 @@ fn resolve_corner(token: &[u8], vertices_so_far: usize) -> Result<u32, String> {
     u32::try_from(zero_based).map_err(|_| {
         format!("face corner {text:?} lies outside the {vertices_so_far} vertices read so far")
     })
-}
-
-fn parse_token<T: std::str::FromStr>(token: &[u8]) -> Option<T> {
-    std::str::from_utf8(token).ok()?.parse().ok()
 }
 
 /// Writes `v` lines at full `f64` precision (Rust prints the shortest text that reads back to

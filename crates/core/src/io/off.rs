@@ -10,7 +10,7 @@ use std::path::Path;
 
 use glam::DVec3;
 
-use super::lines::Lines;
+use super::lines::{Lines, parse_token, tokens, without_comment};
 use super::{MeshFormat, MeshIoError, Place, write_failed};
 use crate::Mesh;
 
@@ -24,10 +24,8 @@ pub(super) fn read(
     input_bytes: u64,
     file: &Path,
 ) -> Result<Mesh, MeshIoError> {
-    let malformed = |line_number: usize, detail: String| MeshIoError::Malformed {
-        file: file.to_owned(),
-        format: MeshFormat::Off,
-        detail: format!("line {line_number}: {detail}"),
+    let malformed = |line_number: usize, detail: String| {
+        MeshIoError::malformed_line(file, MeshFormat::Off, line_number, &detail)
     };
     let truncated = |detail: String| MeshIoError::Truncated {
         file: file.to_owned(),
@@ -41,7 +39,7 @@ pub(super) fn read(
             .next_line()
             .map_err(|error| error.into_mesh_io_error(file, MeshFormat::Off))?
         {
-            let tokens = tokens(line);
+            let tokens = owned_tokens(line);
             if !tokens.is_empty() {
                 return Ok(Some((number, tokens)));
             }
@@ -72,7 +70,7 @@ pub(super) fn read(
         })?
     };
     let [vertex_count, face_count] =
-        [0, 1].map(|i| counts.get(i).and_then(|token| parse::<usize>(token)));
+        [0, 1].map(|i| counts.get(i).and_then(|token| parse_token::<usize>(token)));
     let (Some(vertex_count), Some(face_count)) = (vertex_count, face_count) else {
         return Err(malformed(
             counts_line,
@@ -94,7 +92,7 @@ pub(super) fn read(
             ))
         })?;
         let coordinates = values.get(..3).and_then(|xyz| {
-            let [x, y, z] = [0, 1, 2].map(|i| parse::<f64>(&xyz[i]));
+            let [x, y, z] = [0, 1, 2].map(|i| parse_token::<f64>(&xyz[i]));
             Some(DVec3::new(x?, y?, z?))
         });
         mesh.positions.push(coordinates.ok_or_else(|| {
@@ -182,7 +180,7 @@ fn check_keyword(
 
 /// The 0-based corners of a face line `n i_1 ... i_n [colour]`, at least three.
 fn parse_face(values: &[Vec<u8>]) -> Result<Vec<u32>, String> {
-    let corner_count = parse::<usize>(&values[0])
+    let corner_count = parse_token::<usize>(&values[0])
         .ok_or_else(|| "a face line must start with its corner count".to_owned())?;
     if corner_count < 3 {
         return Err(format!(
@@ -198,7 +196,7 @@ fn parse_face(values: &[Vec<u8>]) -> Result<Vec<u32>, String> {
     indices
         .iter()
         .map(|token| {
-            parse::<u32>(token).ok_or_else(|| {
+            parse_token::<u32>(token).ok_or_else(|| {
                 format!(
                     "face index {:?} is not a vertex number (0 to 4294967295)",
                     String::from_utf8_lossy(token)
@@ -209,16 +207,6 @@ fn parse_face(values: &[Vec<u8>]) -> Result<Vec<u32>, String> {
 }
 
 /// The whitespace-separated tokens of a line, without its `#` comment.
-fn tokens(line: &[u8]) -> Vec<Vec<u8>> {
-    line.split(|&byte| byte == b'#')
-        .next()
-        .unwrap_or_default()
-        .split(|byte| byte.is_ascii_whitespace())
-        .filter(|token| !token.is_empty())
-        .map(<[u8]>::to_vec)
-        .collect()
-}
-
-fn parse<T: std::str::FromStr>(token: &[u8]) -> Option<T> {
-    std::str::from_utf8(token).ok()?.parse().ok()
+fn owned_tokens(line: &[u8]) -> Vec<Vec<u8>> {
+    tokens(without_comment(line)).map(<[u8]>::to_vec).collect()
 }

@@ -4,9 +4,10 @@
 //! equal positions and numbers vertices in order of first occurrence: the one format whose
 //! vertex rows are not the file's.
 //!
-//! Read by hand, written with stl_io. stl_io decides "ascii" by a leading `solid `, but many
-//! binary exporters start their free-text 80-byte header with `solid` too; here a file whose
-//! size matches the binary layout is binary, whatever its header says. The ascii reader takes
+//! Read and written by hand: the binary layout is a fixed 50-byte record, and readers that
+//! decide "ascii" by a leading `solid ` (stl_io does) misread the many binary exporters that
+//! start their free-text 80-byte header with `solid` too; here a file whose size matches the
+//! binary layout is binary, whatever its header says. The ascii reader takes
 //! `solid` without a name, several solids and any line ends (LF, CRLF, CR). Data after a binary
 //! STL's declared triangles is ignored.
 
@@ -14,9 +15,9 @@ use std::collections::HashMap;
 use std::io::{self, BufRead, Read, Write};
 use std::path::Path;
 
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 
-use super::lines::{LineError, Lines};
+use super::lines::{LineError, Lines, parse_token, tokens};
 use super::{MeshFormat, MeshIoError, write_failed};
 use crate::Mesh;
 
@@ -143,36 +144,32 @@ enum AsciiError {
 /// is a keyword, so solid names never are.
 fn read_ascii_corners(input: &mut dyn BufRead, file: &Path) -> Result<Vec<Vec3>, AsciiError> {
     let malformed = |line_number: usize, detail: String| {
-        AsciiError::Mesh(MeshIoError::Malformed {
-            file: file.to_owned(),
-            format: MeshFormat::Stl,
-            detail: format!("line {line_number}: {detail}"),
-        })
+        AsciiError::Mesh(MeshIoError::malformed_line(
+            file,
+            MeshFormat::Stl,
+            line_number,
+            &detail,
+        ))
     };
     let mut corners = Vec::new();
     let mut loop_corners = 0;
     let mut ended = false;
     let mut lines = Lines::new(input, 1);
     while let Some((line_number, line)) = lines.next_line().map_err(AsciiError::Line)? {
-        let mut tokens = line
-            .split(|byte| byte.is_ascii_whitespace())
-            .filter(|token| !token.is_empty());
+        let mut tokens = tokens(line);
         match tokens.next() {
             Some(b"vertex") => {
                 let mut coordinate = || {
                     let token = tokens.next().unwrap_or_default();
-                    std::str::from_utf8(token)
-                        .ok()
-                        .and_then(|text| text.parse::<f32>().ok())
-                        .ok_or_else(|| {
-                            malformed(
-                                line_number,
-                                format!(
-                                    "`vertex` needs three numbers, found {:?}",
-                                    String::from_utf8_lossy(token)
-                                ),
-                            )
-                        })
+                    parse_token::<f32>(token).ok_or_else(|| {
+                        malformed(
+                            line_number,
+                            format!(
+                                "`vertex` needs three numbers, found {:?}",
+                                String::from_utf8_lossy(token)
+                            ),
+                        )
+                    })
                 };
                 corners.push(Vec3::new(coordinate()?, coordinate()?, coordinate()?));
                 loop_corners += 1;
@@ -226,8 +223,8 @@ fn weld(corners: &[Vec3]) -> Mesh {
 }
 
 /// Writes binary STL with facet normals from the corners' cross product (`f32`, as STL stores).
-pub(super) fn write(mut out: &mut dyn Write, mesh: &Mesh, file: &Path) -> Result<(), MeshIoError> {
-    if u32::try_from(mesh.triangles.len()).is_err() {
+pub(super) fn write(out: &mut dyn Write, mesh: &Mesh, file: &Path) -> Result<(), MeshIoError> {
+    let Ok(count) = u32::try_from(mesh.triangles.len()) else {
         return Err(MeshIoError::TooLargeToWrite {
             file: file.to_owned(),
             format: MeshFormat::Stl,
@@ -237,18 +234,22 @@ pub(super) fn write(mut out: &mut dyn Write, mesh: &Mesh, file: &Path) -> Result
                 u32::MAX
             ),
         });
+    };
+    let mut prefix = [0; BINARY_PREFIX_BYTES];
+    prefix[BINARY_HEADER_BYTES..].copy_from_slice(&count.to_le_bytes());
+    out.write_all(&prefix).map_err(write_failed(file))?;
+    for corners in &mesh.triangles {
+        let [a, b, c] = corners.map(|i| mesh.positions[i as usize]);
+        let normal = (b - a).cross(c - a).normalize_or_zero();
+        // The attribute word stays 0, as the format asks where it means nothing.
+        let mut record = [0; BINARY_TRIANGLE_BYTES];
+        let floats = [normal, a, b, c]
+            .into_iter()
+            .flat_map(|v| v.as_vec3().to_array());
+        for (bytes, x) in record.chunks_exact_mut(4).zip(floats) {
+            bytes.copy_from_slice(&x.to_le_bytes());
+        }
+        out.write_all(&record).map_err(write_failed(file))?;
     }
-    let triangles: Vec<stl_io::Triangle> = mesh
-        .triangles
-        .iter()
-        .map(|corners| {
-            let [a, b, c] = corners.map(|i| mesh.positions[i as usize]);
-            let normal = (b - a).cross(c - a).normalize_or_zero().as_vec3();
-            stl_io::Triangle {
-                normal: stl_io::Normal::new(normal.to_array()),
-                vertices: [a, b, c].map(|p: DVec3| stl_io::Vertex::new(p.as_vec3().to_array())),
-            }
-        })
-        .collect();
-    stl_io::write_stl(&mut out, triangles.iter()).map_err(write_failed(file))
+    Ok(())
 }

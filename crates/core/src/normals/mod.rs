@@ -14,6 +14,7 @@
 //! ([`drag`]): the same patches sum the coefficients once, and a frame only evaluates them per
 //! vertex.
 
+use crate::error::ContractError;
 use crate::incidence::Incidence;
 use crate::packed_normal::{PACKED_Z, PackedNormal, pack_normals};
 use glam::{Vec3, Vec3A};
@@ -94,9 +95,22 @@ impl VertexNormals {
     }
 
     /// Unit normals of `positions`, packed, into `normals` (one per vertex); a vertex on no (or
-    /// only degenerate) triangles gets +Z.
-    pub fn compute(&mut self, positions: &[Vec3], normals: &mut [PackedNormal]) {
-        assert_eq!(normals.len(), self.vertex_count, "one normal per vertex");
+    /// only degenerate) triangles gets +Z. Checks both lengths before writing anything.
+    pub fn compute(
+        &mut self,
+        positions: &[Vec3],
+        normals: &mut [PackedNormal],
+    ) -> Result<(), ContractError> {
+        ContractError::check_length(
+            "positions (one per mesh vertex)",
+            self.vertex_count,
+            positions.len(),
+        )?;
+        ContractError::check_length(
+            "normals (one per mesh vertex)",
+            self.vertex_count,
+            normals.len(),
+        )?;
         let patches = (&self.patch_vertices[..], &self.patch_vertex_starts[..]);
         let starts = &self.patch_triangle_starts[..];
         let triangles = &self.patch_triangles;
@@ -113,6 +127,7 @@ impl VertexNormals {
                 }
             },
         );
+        Ok(())
     }
 
     /// Normals in patch order: `PATCH_SIZE` slots per patch, or the vertices themselves where
@@ -253,7 +268,9 @@ fn patch_normals<I: LocalIndex>(
 /// One-off normals, for callers that deform once (exports, headless renders).
 pub fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<PackedNormal> {
     let mut normals = vec![PACKED_Z; positions.len()];
-    VertexNormals::new(triangles, positions.len()).compute(positions, &mut normals);
+    VertexNormals::new(triangles, positions.len())
+        .compute(positions, &mut normals)
+        .expect("one normal per position, by construction");
     normals
 }
 
@@ -316,7 +333,7 @@ mod tests {
         ];
         let mut normals = VertexNormals::new(&[[0, 1, 2], [0, 2, 3]], positions.len());
         let mut out = vec![[1, 1]; positions.len()];
-        normals.compute(&positions, &mut out);
+        normals.compute(&positions, &mut out).unwrap();
         assert_eq!(out, vec![PACKED_Z; positions.len()]);
     }
 
@@ -381,7 +398,7 @@ mod tests {
         let mut normals = VertexNormals::new(&local_triangles, positions.len());
         assert!(normals.slot_of_vertex.is_empty(), "each patch is a run");
         let mut out = vec![PACKED_Z; positions.len()];
-        normals.compute(&local_positions, &mut out);
+        normals.compute(&local_positions, &mut out).unwrap();
         assert_normals_match(&out, &scatter_normals(&local_positions, &local_triangles));
     }
 
@@ -398,7 +415,7 @@ mod tests {
         let mut normals = VertexNormals::new(&triangles, positions.len());
         assert!(matches!(normals.patch_triangles, PatchTriangles::Long(_)));
         let mut out = vec![PACKED_Z; positions.len()];
-        normals.compute(&positions, &mut out);
+        normals.compute(&positions, &mut out).unwrap();
         assert_normals_match(&out, &scatter_normals(&positions, &triangles));
     }
 
@@ -419,13 +436,13 @@ mod tests {
                 .iter()
                 .map(|p| Vec3::new(p.x, p.y + twist * p.x * p.z, p.z * (1.0 + twist)))
                 .collect();
-            normals.compute(&positions, &mut out);
+            normals.compute(&positions, &mut out).unwrap();
             assert_normals_match(&out, &scatter_normals(&positions, &triangles));
             for &v in &isolated {
                 assert_eq!(out[v as usize], PACKED_Z);
             }
         }
-        normals.compute(&rest, &mut out);
+        normals.compute(&rest, &mut out).unwrap();
         assert_eq!(vertex_normals(&rest, &triangles), out);
     }
 }

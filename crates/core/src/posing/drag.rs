@@ -13,6 +13,7 @@
 //! for up to three points, and take the patches' pass over the triangles beyond.
 
 use crate::coordinates::Coordinates;
+use crate::error::ContractError;
 use crate::huge_pages::filled_vec;
 use crate::normals::{DragNormals, VertexNormals};
 use crate::packed_normal::PackedNormal;
@@ -131,7 +132,7 @@ impl Drag {
         effective: &[DVec3],
         patches: &mut VertexNormals,
         (positions, normals): (&mut [Vec3], &mut [PackedNormal]),
-    ) -> (f64, f64) {
+    ) -> Result<(f64, f64), ContractError> {
         let timer = std::time::Instant::now();
         let d: Vec<Vec3> = self
             .points
@@ -166,8 +167,8 @@ impl Drag {
         let positions_ms = timer.elapsed().as_secs_f64() * 1e3;
         let timer = std::time::Instant::now();
         if !patches.compute_drag(&self.normals, &d, normals) {
-            patches.compute(positions, normals);
+            patches.compute(positions, normals)?;
         }
-        (positions_ms, timer.elapsed().as_secs_f64() * 1e3)
+        Ok((positions_ms, timer.elapsed().as_secs_f64() * 1e3))
     }
 }

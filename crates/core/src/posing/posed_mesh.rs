@@ -6,7 +6,7 @@ use super::frame::{Frame, Shown, next_serial};
 use super::picking::Picking;
 use crate::coordinate_mode::CoordinateMode;
 use crate::deformer::{Change, ChangedVertices, Deformer, PointKind};
-use crate::error::CageError;
+use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::mesh::Mesh;
 use crate::normals::VertexNormals;
@@ -302,7 +302,7 @@ impl PosedMesh {
                 &effective,
                 &mut self.patches,
                 (&mut frame.positions, &mut frame.normals),
-            );
+            )?;
             Posed {
                 drawn: Drawn::Drag {
                     moving: self.drag.moving(),
@@ -315,10 +315,10 @@ impl PosedMesh {
             let timer = Instant::now();
             self.deformer
                 .coordinates()
-                .deform_into(&effective, &mut frame.positions);
+                .deform_into(&effective, &mut frame.positions)?;
             let positions_ms = elapsed_ms(timer);
             let timer = Instant::now();
-            self.patches.compute(&frame.positions, &mut frame.normals);
+            self.patches.compute(&frame.positions, &mut frame.normals)?;
             Posed {
                 drawn: Drawn::FullSum,
                 positions_ms,
@@ -354,14 +354,8 @@ impl PosedMesh {
     }
 
     /// Each vertex's coordinate for control point `point`, in file order (for exports).
-    pub fn column_in_file_order(&self, point: usize) -> Result<Vec<f64>, CageError> {
-        let count = self.points().len();
-        if point >= count {
-            return Err(CageError::NoSuchPoint {
-                index: point,
-                count,
-            });
-        }
+    pub fn column_in_file_order(&self, point: usize) -> Result<Vec<f64>, ContractError> {
+        ContractError::check_point(point, self.points().len())?;
         Ok(self
             .order
             .restore(&self.deformer.coordinates().column(point)))

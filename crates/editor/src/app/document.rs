@@ -9,7 +9,7 @@ use cagefree_core::animation::Animation;
 use cagefree_core::io::scene::ControlPoint;
 use cagefree_core::layout::surrounding_points;
 use cagefree_core::point_insertion::PointInsertion;
-use cagefree_core::{CageError, HandleMode, Mesh};
+use cagefree_core::{CageError, ContractError, HandleMode, Mesh};
 use glam::DVec3;
 
 /// Where the rest mesh came from, which decides how a saved scene refers to it.
@@ -122,7 +122,7 @@ impl Document {
     }
 
     /// Deletes point `index` from the points and from every key; later points move down by one.
-    pub fn remove_point(&mut self, index: usize) -> Result<(), CageError> {
+    pub fn remove_point(&mut self, index: usize) -> Result<(), ContractError> {
         self.check_point(index)?;
         if let Some(animation) = &mut self.animation {
             animation.remove_point(index)?;
@@ -132,7 +132,7 @@ impl Document {
     }
 
     /// Moves point `from` to place `to` of the insertion order, in the points and every key.
-    pub fn move_point(&mut self, from: usize, to: usize) -> Result<(), CageError> {
+    pub fn move_point(&mut self, from: usize, to: usize) -> Result<(), ContractError> {
         self.check_point(from)?;
         self.check_point(to)?;
         if let Some(animation) = &mut self.animation {
@@ -143,12 +143,8 @@ impl Document {
         Ok(())
     }
 
-    fn check_point(&self, index: usize) -> Result<(), CageError> {
-        let count = self.points.len();
-        if index >= count {
-            return Err(CageError::NoSuchPoint { index, count });
-        }
-        Ok(())
+    fn check_point(&self, index: usize) -> Result<(), ContractError> {
+        ContractError::check_point(index, self.points.len())
     }
 
     /// The 8 points around the rest mesh's bounding box, which bring every vertex inside the hull.

@@ -11,7 +11,7 @@ use cagefree_core::hull::ConvexHull;
 use cagefree_core::io::read_mesh;
 use cagefree_core::io::scene::{ControlPoint, Scene};
 use cagefree_core::posing::PosedMesh;
-use cagefree_core::{HandleMode, Mesh};
+use cagefree_core::{CageError, HandleMode, Mesh};
 use glam::DVec3;
 
 use super::background::{Poll, Task, Waker};
@@ -180,9 +180,10 @@ impl Editor {
     pub fn poll(&mut self) {
         self.poll_loading();
         self.solver.set_in_gesture(self.is_in_gesture());
-        if let SyncStatus::Failed(message) =
+        if let SyncStatus::Failed(error) =
             self.solver.sync(&self.document, &self.waker, self.blocking)
         {
+            let message = error.to_string();
             // The document's rest state cannot carry a deformation: drop the edit that made it.
             let label = self.history.revert(&mut self.document);
             self.clamp_selection();
@@ -267,10 +268,6 @@ impl Editor {
         self.poll();
     }
 
-    pub fn is_loading(&self) -> bool {
-        self.loading.is_some()
-    }
-
     /// Commits `next` as one undoable edit.
     fn commit(&mut self, label: String, next: Document) {
         self.end_gesture();
@@ -341,7 +338,7 @@ impl Editor {
             return;
         };
         if let Err(error) = next.remove_point(index) {
-            self.fail(error.to_string());
+            self.fail(CageError::from(error).to_string());
             return;
         }
         if self.check_points(&next) {
@@ -361,7 +358,7 @@ impl Editor {
             return;
         };
         if let Err(error) = next.move_point(from, to) {
-            self.fail(error.to_string());
+            self.fail(CageError::from(error).to_string());
             return;
         }
         self.commit(format!("Move point {from} to place {to}"), next);

@@ -16,7 +16,7 @@ use super::shortcuts::{Command, pressed_commands, shortcut_text};
 use super::side_panel_ui::{FrameTimes, SidePanel, side_panel_ui};
 use super::view_settings::ViewSettings;
 use super::viewport_ui::{Viewport, viewport_ui};
-use crate::render::ViewportRenderer;
+use crate::render::{ViewportRenderer, colormap};
 
 /// How the application is set up: a user's window, or a test harness.
 #[derive(Clone, Debug)]
@@ -48,7 +48,23 @@ impl AppOptions {
 }
 
 /// Where a screenshot was written, or why it was not.
-type ScreenshotResult = Result<PathBuf, String>;
+type ScreenshotResult = Result<PathBuf, ScreenshotError>;
+
+/// Why a screenshot was not written.
+#[derive(Debug, thiserror::Error)]
+enum ScreenshotError {
+    #[error("the captured image is {width}x{height} px but holds {pixels} pixels (a bug)")]
+    WrongSize {
+        width: usize,
+        height: usize,
+        pixels: usize,
+    },
+    #[error("could not write {}: {source}", .path.display())]
+    Write {
+        path: PathBuf,
+        source: image::ImageError,
+    },
+}
 
 /// An action that would drop unsaved work, waiting for the user's answer.
 #[derive(Clone, Debug)]
@@ -91,8 +107,8 @@ impl EditorApp {
         let mut editor = Editor::with_default_scene(Some(cc.egui_ctx.clone()), options.blocking)?;
         let mut recent = RecentFiles::load(options.recent_files_store);
         if let Some(path) = initial {
-            if let Err(message) = recent.add(&path) {
-                editor.fail(message);
+            if let Err(error) = recent.add(&path) {
+                editor.fail(error.to_string());
             }
             editor.open(path);
         }
@@ -124,10 +140,6 @@ impl EditorApp {
         &self.viewport
     }
 
-    pub fn settings_mut(&mut self) -> &mut ViewSettings {
-        &mut self.settings
-    }
-
     /// Opens `source`, first asking about unsaved work.
     fn request_open(&mut self, path: PathBuf) {
         if self.editor.has_unsaved_changes() {
@@ -138,8 +150,8 @@ impl EditorApp {
     }
 
     fn open(&mut self, path: PathBuf) {
-        if let Err(message) = self.recent.add(&path) {
-            self.editor.fail(message);
+        if let Err(error) = self.recent.add(&path) {
+            self.editor.fail(error.to_string());
         }
         self.editor.open(path);
     }
@@ -216,8 +228,8 @@ impl EditorApp {
         match self.editor.save_scene(path) {
             Ok(()) => {
                 self.editor.notify(format!("Saved {}", path.display()));
-                if let Err(message) = self.recent.add(path) {
-                    self.editor.fail(message);
+                if let Err(error) = self.recent.add(path) {
+                    self.editor.fail(error.to_string());
                 }
             }
             Err(error) => self.editor.fail(format!("Saving failed: {error:#}")),
@@ -274,13 +286,12 @@ impl EditorApp {
             .solver()
             .column_in_file_order(self.editor.document(), point)
             .ok_or_else(|| anyhow::anyhow!("the coordinates are still being computed"))?;
-        let max = column.iter().copied().fold(0.0_f64, f64::max);
-        let scale = if max > 0.0 { 1.0 / max } else { 1.0 };
+        let [low, high] = colormap::zero_to_max(column.iter().map(|&alpha| alpha as f32));
         let colors: Vec<[u8; 3]> = column
             .iter()
             .map(|&alpha| {
                 let [r, g, b, _] =
-                    crate::render::colormap::color_at((alpha * scale) as f32).to_array();
+                    colormap::color_at((alpha as f32 - low) / (high - low)).to_array();
                 [r, g, b]
             })
             .collect();
@@ -466,14 +477,20 @@ impl std::fmt::Debug for EditorApp {
     }
 }
 
-fn save_png(path: &Path, image: &Arc<egui::ColorImage>) -> Result<(), String> {
+fn save_png(path: &Path, image: &Arc<egui::ColorImage>) -> Result<(), ScreenshotError> {
     let [width, height] = image.size;
     let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-    let buffer = image::RgbaImage::from_raw(width as u32, height as u32, bytes)
-        .ok_or_else(|| "the screenshot has the wrong size".to_owned())?;
-    buffer
-        .save(path)
-        .map_err(|e| format!("could not write {}: {e}", path.display()))
+    let buffer = image::RgbaImage::from_raw(width as u32, height as u32, bytes).ok_or(
+        ScreenshotError::WrongSize {
+            width,
+            height,
+            pixels: image.pixels.len(),
+        },
+    )?;
+    buffer.save(path).map_err(|source| ScreenshotError::Write {
+        path: path.to_owned(),
+        source,
+    })
 }
 
 impl eframe::App for EditorApp {
@@ -498,7 +515,7 @@ impl eframe::App for EditorApp {
                     self.editor
                         .notify(format!("Saved screenshot {}", path.display()));
                 }
-                Err(message) => self.editor.fail(format!("Screenshot failed: {message}")),
+                Err(error) => self.editor.fail(format!("Screenshot failed: {error}")),
             }
         }
         if ctx.input(|i| i.viewport().close_requested())

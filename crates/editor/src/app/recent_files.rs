@@ -34,8 +34,8 @@ impl RecentFiles {
         &self.paths
     }
 
-    /// Puts `path` first. Returns an error message if the list could not be written.
-    pub fn add(&mut self, path: &Path) -> Result<(), String> {
+    /// Puts `path` first. Fails if the list could not be written (it is still updated in memory).
+    pub fn add(&mut self, path: &Path) -> Result<(), RecentFilesError> {
         let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned());
         self.paths.retain(|p| *p != path);
         self.paths.insert(0, path);
@@ -50,13 +50,19 @@ impl RecentFiles {
             let json = serde_json::to_string_pretty(&self.paths).map_err(std::io::Error::other)?;
             std::fs::write(store, json)
         };
-        write().map_err(|e| {
-            format!(
-                "could not remember recent files in {}: {e}",
-                store.display()
-            )
+        write().map_err(|source| RecentFilesError {
+            store: store.clone(),
+            source,
         })
     }
+}
+
+/// The recent-files list could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("could not remember recent files in {}: {source}", .store.display())]
+pub struct RecentFilesError {
+    store: PathBuf,
+    source: std::io::Error,
 }
 
 #[cfg(test)]

@@ -112,7 +112,16 @@ pub enum SyncStatus {
     Busy,
     /// The document's rest state cannot be solved; the caller should go back to the last good
     /// state. Says why.
-    Failed(String),
+    Failed(SolveError),
+}
+
+/// Why a document's rest state has no engine.
+#[derive(Debug, thiserror::Error)]
+pub enum SolveError {
+    #[error(transparent)]
+    Cage(#[from] CageError),
+    #[error("the coordinate computation crashed (a bug: please report it with the scene)")]
+    Crashed,
 }
 
 #[derive(Debug, Default)]
@@ -189,7 +198,7 @@ impl Solver {
     }
 
     /// Takes a finished worker's result. Returns its error if it was for the current state.
-    fn collect(&mut self, document: &Document, wait: bool) -> Option<String> {
+    fn collect(&mut self, document: &Document, wait: bool) -> Option<SolveError> {
         let job = self.job.as_ref()?;
         let result = match if wait {
             job.task.wait()
@@ -197,12 +206,8 @@ impl Solver {
             job.task.poll()
         } {
             Poll::Pending => return None,
-            Poll::Done(result) => result.map_err(|(error, base)| (error.to_string(), base)),
-            Poll::Lost => Err((
-                "the coordinate computation crashed (a bug: please report it with the scene)"
-                    .to_owned(),
-                None,
-            )),
+            Poll::Done(result) => result.map_err(|(error, base)| (SolveError::Cage(error), base)),
+            Poll::Lost => Err((SolveError::Crashed, None)),
         };
         let job = self.job.take()?;
         let for_current_state =
@@ -225,7 +230,7 @@ impl Solver {
 
     /// Edits in place when that is quick, otherwise starts a worker. Returns an error only for
     /// an in-place edit.
-    fn start(&mut self, document: &Document, waker: &Waker) -> Option<String> {
+    fn start(&mut self, document: &Document, waker: &Waker) -> Option<SolveError> {
         let rest = document.rest_points();
         if let Some(engine) = &mut self.engine
             && let Some(edit) =
@@ -237,7 +242,7 @@ impl Solver {
                     self.solve_serial += 1;
                     None
                 }
-                Err(error) => Some(error.to_string()),
+                Err(error) => Some(error.into()),
             };
         }
         let base = self.engine.take();

@@ -9,8 +9,9 @@ use super::camera_control::{orbit, pan, scroll_zoom_factor, world_per_pt, zoom};
 use super::editor::Editor;
 use super::picking::{insertion_point, marker_under, ray_through};
 use super::view_settings::ViewSettings;
+use crate::posed_scene::HeatmapValues;
 use crate::render::{
-    BoundingSphere, Heatmap, Marker, MarkerKind, OrbitCamera, RenderOptions, SceneGeometry,
+    BoundingSphere, Marker, MarkerKind, OrbitCamera, RenderOptions, SceneGeometry,
     ViewportCallback, ViewportRenderer,
 };
 
@@ -37,13 +38,11 @@ struct HeatmapKey {
     solve_serial: u64,
 }
 
-/// Per-vertex values of the heatmap on screen.
+/// The heatmap on screen and what it was made from.
 #[derive(Debug)]
-struct HeatmapValues {
+struct ShownHeatmap {
     key: HeatmapKey,
-    values: Vec<f32>,
-    value_range: [f32; 2],
-    label: String,
+    values: HeatmapValues,
 }
 
 /// The view's own state: camera, what is hovered or dragged, what was uploaded.
@@ -57,7 +56,7 @@ pub struct Viewport {
     /// The point the open context menu is about (`None`: the menu is about the view).
     context_point: Option<usize>,
     uploaded: Uploaded,
-    heatmap: Option<HeatmapValues>,
+    heatmap: Option<ShownHeatmap>,
     framed_topology: Option<u64>,
     /// Where the view was on screen at the last frame, in points.
     rect: Rect,
@@ -108,15 +107,10 @@ impl Viewport {
             .iter()
             .map(|p| p.deformed.as_vec3())
             .collect();
-        let sphere = match (
-            BoundingSphere::around(editor.solver().shape().positions()),
-            BoundingSphere::around(&points),
-        ) {
-            (Some(mesh), Some(points)) => mesh.union(points),
-            (mesh, points) => match mesh.or(points) {
-                Some(sphere) => sphere,
-                None => return,
-            },
+        let Some(sphere) =
+            BoundingSphere::around_mesh_and_points(editor.solver().shape().positions(), &points)
+        else {
+            return;
         };
         self.camera
             .frame(sphere, self.size_pt.x / self.size_pt.y.max(1.0));
@@ -132,30 +126,11 @@ impl Viewport {
             return;
         }
         self.heatmap = key.and_then(|key| {
-            let deformer = editor.solver().engine(editor.document())?.deformer();
-            if key.point >= deformer.points().len() {
-                return None;
-            }
             // In the engine's vertex order, which is the shape's.
-            let mut values = Vec::new();
-            deformer
-                .coordinates()
-                .column_f32_into(key.point, &mut values);
-            let max = values.iter().copied().fold(0.0_f32, f32::max);
-            Some(HeatmapValues {
-                label: format!("coordinate of point {}", key.point),
-                key,
-                values,
-                value_range: [0.0, if max > 0.0 { max } else { 1.0 }],
-            })
+            let engine = editor.solver().engine(editor.document())?;
+            let values = HeatmapValues::of_coordinate(engine, key.point)?;
+            Some(ShownHeatmap { key, values })
         });
-    }
-
-    /// The heatmap values of the point shown, for export.
-    pub fn heatmap_values(&self) -> Option<(&[f32], [f32; 2], usize)> {
-        self.heatmap
-            .as_ref()
-            .map(|h| (h.values.as_slice(), h.value_range, h.key.point))
     }
 }
 
@@ -234,11 +209,7 @@ pub fn viewport_ui(
         control_points: &markers,
         hull_triangles: &hull_triangles,
         partition_edges: &partition_edges,
-        heatmap: viewport.heatmap.as_ref().map(|h| Heatmap {
-            values: &h.values,
-            value_range: h.value_range,
-            label: &h.label,
-        }),
+        heatmap: viewport.heatmap.as_ref().map(|h| h.values.as_heatmap()),
     };
     let mut options = RenderOptions::new([1, 1], viewport.camera);
     options.wireframe = settings.wireframe;

@@ -1,5 +1,5 @@
-//! A scene file with its mesh read and its posing engine built: what `coords`, `deform` and
-//! `info` start from (`render` reads the scene the same way).
+//! A scene file with its mesh read and its posing engine built: what `coords`, `deform`,
+//! `info` and `render` start from.
 
 use super::output_file::refuse_input;
 use anyhow::Context as _;
@@ -50,10 +50,7 @@ impl LoadedScene {
 /// Reads the scene and its mesh. With an `output`, refuses it when it is the scene, the mesh or
 /// one of the mesh's files (glTF buffers and images): the scene is checked before it is read,
 /// the mesh files as soon as the mesh names them.
-pub fn read_scene_and_mesh(
-    scene_path: &Path,
-    output: Option<&Path>,
-) -> anyhow::Result<(Scene, Mesh)> {
+fn read_scene_and_mesh(scene_path: &Path, output: Option<&Path>) -> anyhow::Result<(Scene, Mesh)> {
     let refuse = |input: &Path, role: &str| match output {
         Some(output) => refuse_input(output, input, role),
         None => Ok(()),

@@ -1,14 +1,12 @@
 //! `cagefree render`: a scene's deformed pose as a PNG or JPEG, without a window or display.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use anyhow::Context as _;
 use cagefree_core::atomic_file::write_atomically;
-use cagefree_core::posing::{BuildParams, PosedMesh};
 use image::ImageEncoder as _;
 
-use super::loaded_scene::read_scene_and_mesh;
+use super::loaded_scene::LoadedScene;
 use super::output_file::require_extension;
 
 use super::animate::animation_of;
@@ -58,9 +56,7 @@ pub struct CameraPlacement {
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let format = image_format(&args.out)?;
-    let (scene, mesh) = read_scene_and_mesh(&args.scene, Some(&args.out))?;
-    let mut engine = PosedMesh::build(Arc::new(mesh), &scene.rest_points(), BuildParams::default())
-        .context("the scene's control points cannot carry a deformation")?;
+    let LoadedScene { scene, mut engine } = LoadedScene::open_to_write(&args.scene, &args.out)?;
     let targets = match args.time {
         None => scene.deformed_points(),
         Some(time_s) => animation_of(&scene, &args.scene)?.sample(time_s),

@@ -27,6 +27,15 @@ impl BoundingSphere {
         Some(Self { center, radius })
     }
 
+    /// The sphere around a mesh's `positions` and its control `points`, for framing the camera;
+    /// `None` when there are neither.
+    pub fn around_mesh_and_points(positions: &[Vec3], points: &[Vec3]) -> Option<Self> {
+        match (Self::around(positions), Self::around(points)) {
+            (Some(mesh), Some(points)) => Some(mesh.union(points)),
+            (mesh, points) => mesh.or(points),
+        }
+    }
+
     /// The smallest sphere containing both.
     pub fn union(self, other: Self) -> Self {
         let offset = other.center - self.center;
@@ -43,9 +52,10 @@ impl BoundingSphere {
     }
 }
 
-/// A ray in world space; `direction` has unit length.
+/// A ray in world space in the view's `f32`; `direction` has unit length. Picking on the mesh
+/// takes the core's `f64` [`cagefree_core::ray::Ray`] made from it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ray {
+pub struct ViewRay {
     pub origin: Vec3,
     pub direction: Vec3,
 }
@@ -142,7 +152,7 @@ impl OrbitCamera {
 
     /// The ray from the eye through `pixel` of an image of `size_px` (origin top left, y down):
     /// the inverse of [`Self::pixel_from_world`], used for picking.
-    pub fn ray_through_pixel(&self, pixel: Vec2, size_px: Vec2) -> Ray {
+    pub fn ray_through_pixel(&self, pixel: Vec2, size_px: Vec2) -> ViewRay {
         let ndc = Vec2::new(
             2.0 * pixel.x / size_px.x - 1.0,
             1.0 - 2.0 * pixel.y / size_px.y,
@@ -154,7 +164,7 @@ impl OrbitCamera {
             ndc.y * half_height,
             -1.0,
         );
-        Ray {
+        ViewRay {
             origin: self.eye(),
             direction: (self.rotation() * view_direction).normalize(),
         }

@@ -16,6 +16,13 @@ pub fn color_at(t: f32) -> Color32 {
     Color32::from_rgb(color.r, color.g, color.b)
 }
 
+/// The value range of a heatmap of non-negative values (coordinates): from 0 to the largest,
+/// or 0..1 when none is positive, so that 0 is always the first colour.
+pub fn zero_to_max(values: impl IntoIterator<Item = f32>) -> [f32; 2] {
+    let max = values.into_iter().fold(0.0_f32, f32::max);
+    [0.0, if max > 0.0 { max } else { 1.0 }]
+}
+
 /// The lookup table as sRGB RGBA8 texels, `LUT_SIZE` of them.
 pub fn lut_texels() -> Vec<[u8; 4]> {
     (0..LUT_SIZE)

@@ -42,11 +42,48 @@ pub enum RenderError {
     },
 
     #[error("invalid scene geometry: {0}")]
-    InvalidGeometry(String),
+    InvalidGeometry(#[from] GeometryError),
 
     #[error("GPU validation failed, this is a bug in cagefree's renderer: {0}")]
     Validation(String),
 
     #[error("reading the rendered image back from the GPU failed: {0}")]
     Readback(String),
+}
+
+/// Scene geometry the renderer refuses: lengths or indices that do not match.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum GeometryError {
+    #[error("{normals} normals for {positions} positions; give one normal per vertex")]
+    NormalCount { normals: usize, positions: usize },
+
+    #[error(
+        "{positions} positions and {normals} normals for a mesh of {vertices} vertices; use set_mesh for a different mesh"
+    )]
+    VertexCount {
+        positions: usize,
+        normals: usize,
+        vertices: usize,
+    },
+
+    #[error("{triangles} triangles are more than the renderer can draw ({max})")]
+    TooManyTriangles { triangles: usize, max: usize },
+
+    #[error("a {what} refers to vertex {index} but there are only {count}")]
+    DanglingIndex {
+        what: &'static str,
+        index: u32,
+        count: usize,
+    },
+
+    #[error(
+        "the heatmap has {values} values but the mesh has {vertices} vertices; give one value per vertex"
+    )]
+    HeatmapValueCount { values: usize, vertices: usize },
+
+    #[error("the heatmap range {low}..{high} is empty or not finite; give low < high")]
+    HeatmapRange { low: f32, high: f32 },
+
+    #[error("there is no control point {point}: the scene has {count}, numbered from 0")]
+    NoSuchPoint { point: usize, count: usize },
 }

@@ -23,8 +23,8 @@ mod scene_pipelines;
 mod scene_renderer;
 mod viewport;
 
-pub use camera::{BoundingSphere, OrbitCamera, Ray};
-pub use error::{RenderError, SOFTWARE_VULKAN_PACKAGE};
+pub use camera::{BoundingSphere, OrbitCamera, ViewRay};
+pub use error::{GeometryError, RenderError, SOFTWARE_VULKAN_PACKAGE};
 pub use gpu_context::AdapterChoice;
 pub use headless::HeadlessRenderer;
 pub use render_options::{Antialiasing, RenderOptions};

@@ -4,8 +4,8 @@
 use cagefree_core::packed_normal::PackedNormal;
 use glam::Vec3;
 
-use super::RenderError;
 use super::camera::BoundingSphere;
+use super::error::{GeometryError, RenderError};
 
 /// How a control point is drawn; `Selected` and `Hovered` win over the point's partition role.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -57,13 +57,7 @@ impl SceneGeometry<'_> {
     /// The sphere around the mesh and the control points, for framing the camera.
     pub fn bounding_sphere(&self) -> Option<BoundingSphere> {
         let points: Vec<Vec3> = self.control_points.iter().map(|m| m.position).collect();
-        match (
-            BoundingSphere::around(self.positions),
-            BoundingSphere::around(&points),
-        ) {
-            (Some(mesh), Some(points)) => Some(mesh.union(points)),
-            (mesh, points) => mesh.or(points),
-        }
+        BoundingSphere::around_mesh_and_points(self.positions, &points)
     }
 
     /// Checks every index and length, so that bad input gives an error instead of garbage on
@@ -89,19 +83,19 @@ pub(super) fn validate_mesh(
     triangles: &[[u32; 3]],
 ) -> Result<(), RenderError> {
     if normals.len() != positions.len() {
-        return Err(RenderError::InvalidGeometry(format!(
-            "{} normals for {} positions; give one normal per vertex",
-            normals.len(),
-            positions.len()
-        )));
+        return Err(GeometryError::NormalCount {
+            normals: normals.len(),
+            positions: positions.len(),
+        }
+        .into());
     }
     // The wireframe draws six indices per triangle, counted in u32.
     if triangles.len() > (u32::MAX / 6) as usize {
-        return Err(RenderError::InvalidGeometry(format!(
-            "{} triangles are more than the renderer can draw ({})",
-            triangles.len(),
-            u32::MAX / 6
-        )));
+        return Err(GeometryError::TooManyTriangles {
+            triangles: triangles.len(),
+            max: (u32::MAX / 6) as usize,
+        }
+        .into());
     }
     check_indices("triangle", triangles.iter().flatten(), positions.len())
 }
@@ -130,30 +124,26 @@ pub(super) fn validate_heatmap(
     vertex_count: usize,
 ) -> Result<(), RenderError> {
     if heatmap.values.len() != vertex_count {
-        return Err(RenderError::InvalidGeometry(format!(
-            "the heatmap has {} values but the mesh has {vertex_count} vertices; give one value \
-             per vertex",
-            heatmap.values.len()
-        )));
+        return Err(GeometryError::HeatmapValueCount {
+            values: heatmap.values.len(),
+            vertices: vertex_count,
+        }
+        .into());
     }
     let [low, high] = heatmap.value_range;
     if !(low.is_finite() && high.is_finite() && low < high) {
-        return Err(RenderError::InvalidGeometry(format!(
-            "the heatmap range {low}..{high} is empty or not finite; give low < high"
-        )));
+        return Err(GeometryError::HeatmapRange { low, high }.into());
     }
     Ok(())
 }
 
 fn check_indices<'a>(
-    what: &str,
+    what: &'static str,
     indices: impl Iterator<Item = &'a u32>,
     count: usize,
 ) -> Result<(), RenderError> {
     match indices.copied().find(|&i| i as usize >= count) {
-        Some(index) => Err(RenderError::InvalidGeometry(format!(
-            "a {what} refers to vertex {index} but there are only {count}"
-        ))),
+        Some(index) => Err(GeometryError::DanglingIndex { what, index, count }.into()),
         None => Ok(()),
     }
 }

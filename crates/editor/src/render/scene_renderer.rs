@@ -5,8 +5,8 @@
 use cagefree_core::packed_normal::PackedNormal;
 use glam::{Mat4, Vec3};
 
-use super::RenderError;
 use super::colormap;
+use super::error::{GeometryError, RenderError};
 use super::growable_buffer::GrowableBuffer;
 use super::mesh_buffers::MeshBuffers;
 use super::palette;
@@ -219,12 +219,12 @@ impl SceneRenderer {
     ) -> Result<(), RenderError> {
         let expected = self.mesh.vertex_count;
         if positions.len() != expected || normals.len() != expected {
-            return Err(RenderError::InvalidGeometry(format!(
-                "{} positions and {} normals for a mesh of {expected} vertices; \
-                 use set_mesh for a different mesh",
-                positions.len(),
-                normals.len()
-            )));
+            return Err(GeometryError::VertexCount {
+                positions: positions.len(),
+                normals: normals.len(),
+                vertices: expected,
+            }
+            .into());
         }
         self.mesh.set_vertices(device, queue, positions, normals);
         Ok(())
