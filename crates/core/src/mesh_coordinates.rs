@@ -8,6 +8,7 @@
 
 use crate::coordinate_mode::CoordinateMode;
 use crate::coordinates::{Coordinates, FromDVec3};
+use crate::error::ContractError;
 use crate::smooth::SmoothMesh;
 use glam::DVec3;
 use std::sync::Arc;
@@ -106,12 +107,28 @@ impl MeshCoordinates {
     }
 
     /// Eq. 2: `p' = Σ q'_i α_i(p)` for every vertex, in parallel (in `f32` from the stored
-    /// weights for `Vec3`, in `f64` for `DVec3`).
-    pub fn deform_into<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]) {
+    /// weights for `Vec3`, in `f64` for `DVec3`). Checks both lengths before writing anything,
+    /// so a refused call leaves `out` as it was.
+    pub fn deform_into<P: FromDVec3>(
+        &self,
+        deformed_points: &[DVec3],
+        out: &mut [P],
+    ) -> Result<(), ContractError> {
+        ContractError::check_length(
+            "deformed control points (one per control point)",
+            self.point_count(),
+            deformed_points.len(),
+        )?;
+        ContractError::check_length(
+            "deformed positions (one per mesh vertex)",
+            self.vertex_count(),
+            out.len(),
+        )?;
         match self {
             Self::Paper(paper) => P::deform(paper, deformed_points, out),
             Self::Smooth(smooth) => P::deform(smooth, deformed_points, out),
         }
+        Ok(())
     }
 
     /// Heap bytes held (not counting the shared rest positions).

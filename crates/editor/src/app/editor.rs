@@ -11,7 +11,7 @@ use cagefree_core::hull::ConvexHull;
 use cagefree_core::io::read_mesh;
 use cagefree_core::io::scene::{ControlPoint, Scene};
 use cagefree_core::posing::PosedMesh;
-use cagefree_core::{CoordinateMode, HandleMode, Mesh};
+use cagefree_core::{CageError, CoordinateMode, HandleMode, Mesh};
 use glam::DVec3;
 
 use super::background::{Poll, Task, Waker};
@@ -207,9 +207,10 @@ impl Editor {
         self.poll_loading();
         self.tools.mirror.update(&self.document.mesh);
         self.solver.set_in_gesture(self.is_in_gesture());
-        if let SyncStatus::Failed(message) =
+        if let SyncStatus::Failed(error) =
             self.solver.sync(&self.document, &self.waker, self.blocking)
         {
+            let message = error.to_string();
             // The document's rest state cannot carry a deformation: drop the edit that made it.
             let label = self.history.revert(&mut self.document);
             self.clamp_selection();
@@ -292,10 +293,6 @@ impl Editor {
             generation: self.load_generation,
         });
         self.poll();
-    }
-
-    pub fn is_loading(&self) -> bool {
-        self.loading.is_some()
     }
 
     /// Commits `next` as one undoable edit.
@@ -399,7 +396,7 @@ impl Editor {
             return;
         };
         if let Err(error) = next.remove_point(index) {
-            self.fail(error.to_string());
+            self.fail(CageError::from(error).to_string());
             return;
         }
         if self.check_points(&next) {
@@ -446,7 +443,7 @@ impl Editor {
             return;
         };
         if let Err(error) = next.move_point(from, to) {
-            self.fail(error.to_string());
+            self.fail(CageError::from(error).to_string());
             return;
         }
         self.commit(format!("Move point {from} to place {to}"), next);

@@ -20,7 +20,7 @@ use super::timeline_ui::{Timeline, timeline_ui};
 use super::transform_modal::start_transform;
 use super::view_settings::ViewSettings;
 use super::viewport_ui::{Viewport, viewport_ui};
-use crate::render::ViewportRenderer;
+use crate::render::{ViewportRenderer, colormap};
 
 /// How the application is set up: a user's window, or a test harness.
 #[derive(Clone, Debug)]
@@ -52,7 +52,23 @@ impl AppOptions {
 }
 
 /// Where a screenshot was written, or why it was not.
-type ScreenshotResult = Result<PathBuf, String>;
+type ScreenshotResult = Result<PathBuf, ScreenshotError>;
+
+/// Why a screenshot was not written.
+#[derive(Debug, thiserror::Error)]
+enum ScreenshotError {
+    #[error("the captured image is {width}x{height} px but holds {pixels} pixels (a bug)")]
+    WrongSize {
+        width: usize,
+        height: usize,
+        pixels: usize,
+    },
+    #[error("could not write {}: {source}", .path.display())]
+    Write {
+        path: PathBuf,
+        source: image::ImageError,
+    },
+}
 
 /// An action that would drop unsaved work, waiting for the user's answer.
 #[derive(Clone, Debug)]
@@ -96,8 +112,8 @@ impl EditorApp {
         let mut editor = Editor::with_default_scene(Some(cc.egui_ctx.clone()), options.blocking)?;
         let mut recent = RecentFiles::load(options.recent_files_store);
         if let Some(path) = initial {
-            if let Err(message) = recent.add(&path) {
-                editor.fail(message);
+            if let Err(error) = recent.add(&path) {
+                editor.fail(error.to_string());
             }
             editor.open(path);
         }
@@ -139,10 +155,6 @@ impl EditorApp {
         self.timeline.go_to(&mut self.editor, time_s);
     }
 
-    pub fn settings_mut(&mut self) -> &mut ViewSettings {
-        &mut self.settings
-    }
-
     /// Opens `source`, first asking about unsaved work.
     fn request_open(&mut self, path: PathBuf) {
         if self.editor.has_unsaved_changes() {
@@ -153,8 +165,8 @@ impl EditorApp {
     }
 
     fn open(&mut self, path: PathBuf) {
-        if let Err(message) = self.recent.add(&path) {
-            self.editor.fail(message);
+        if let Err(error) = self.recent.add(&path) {
+            self.editor.fail(error.to_string());
         }
         self.editor.open(path);
     }
@@ -246,8 +258,8 @@ impl EditorApp {
         match self.editor.save_scene(path) {
             Ok(()) => {
                 self.editor.notify(format!("Saved {}", path.display()));
-                if let Err(message) = self.recent.add(path) {
-                    self.editor.fail(message);
+                if let Err(error) = self.recent.add(path) {
+                    self.editor.fail(error.to_string());
                 }
             }
             Err(error) => self.editor.fail(format!("Saving failed: {error:#}")),
@@ -329,13 +341,12 @@ impl EditorApp {
             .solver()
             .column_in_file_order(self.editor.document(), point)
             .ok_or_else(|| anyhow::anyhow!("the coordinates are still being computed"))?;
-        let max = column.iter().copied().fold(0.0_f64, f64::max);
-        let scale = if max > 0.0 { 1.0 / max } else { 1.0 };
+        let [low, high] = colormap::zero_to_max(column.iter().map(|&alpha| alpha as f32));
         let colors: Vec<[u8; 3]> = column
             .iter()
             .map(|&alpha| {
                 let [r, g, b, _] =
-                    crate::render::colormap::color_at((alpha * scale) as f32).to_array();
+                    colormap::color_at((alpha as f32 - low) / (high - low)).to_array();
                 [r, g, b]
             })
             .collect();
@@ -538,14 +549,20 @@ impl std::fmt::Debug for EditorApp {
     }
 }
 
-fn save_png(path: &Path, image: &Arc<egui::ColorImage>) -> Result<(), String> {
+fn save_png(path: &Path, image: &Arc<egui::ColorImage>) -> Result<(), ScreenshotError> {
     let [width, height] = image.size;
     let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-    let buffer = image::RgbaImage::from_raw(width as u32, height as u32, bytes)
-        .ok_or_else(|| "the screenshot has the wrong size".to_owned())?;
-    buffer
-        .save(path)
-        .map_err(|e| format!("could not write {}: {e}", path.display()))
+    let buffer = image::RgbaImage::from_raw(width as u32, height as u32, bytes).ok_or(
+        ScreenshotError::WrongSize {
+            width,
+            height,
+            pixels: image.pixels.len(),
+        },
+    )?;
+    buffer.save(path).map_err(|source| ScreenshotError::Write {
+        path: path.to_owned(),
+        source,
+    })
 }
 
 impl eframe::App for EditorApp {
@@ -573,7 +590,7 @@ impl eframe::App for EditorApp {
                     self.editor
                         .notify(format!("Saved screenshot {}", path.display()));
                 }
-                Err(message) => self.editor.fail(format!("Screenshot failed: {message}")),
+                Err(error) => self.editor.fail(format!("Screenshot failed: {error}")),
             }
         }
         if ctx.input(|i| i.viewport().close_requested())
