@@ -7,13 +7,13 @@
 
 use crate::coordinate_mode::CoordinateMode;
 use crate::coordinates::{Coordinates, FromDVec3, NO_CELL};
-use crate::error::CageError;
+use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::hull::{ConvexHull, validate_points};
 use crate::mesh_coordinates::MeshCoordinates;
 use crate::mvc::{HullMvc, MvcScratch};
 use crate::normalized_frame::bounds;
-use crate::partition::{CellChange, Partition};
+use crate::partition::{CellChange, Partition, unique_edges};
 use crate::smooth::{SmoothMesh, SmoothScratch};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -265,10 +265,7 @@ impl Deformer {
 
     /// Moves control point `index` to a new rest position (a numeric edit): rebuilds all.
     pub fn move_point(&mut self, index: usize, rest: DVec3) -> Result<Change, CageError> {
-        let count = self.points.len();
-        if index >= count {
-            return Err(CageError::NoSuchPoint { index, count });
-        }
+        ContractError::check_point(index, self.points.len())?;
         let mut points = self.points.clone();
         points[index] = rest;
         self.rebuild(points)
@@ -281,10 +278,12 @@ impl Deformer {
     pub fn insert_point(&mut self, p: DVec3) -> Result<Change, CageError> {
         let mut points = self.points.clone();
         points.push(p);
-        validate_points(&points)?;
+        // A rebuild validates the points as it builds the hull; a point that is not finite is
+        // never strictly inside.
         if !self.hull.strictly_contains(&self.points, p) {
             return self.rebuild(points);
         }
+        validate_points(&points)?;
         let start = Instant::now();
         let index = self.points.len() as u32;
         // Inside the hull, so inside the points' bounding box: the frame stays.
@@ -354,10 +353,7 @@ impl Deformer {
     /// in the paper's mode (the smooth mode recomputes every vertex); deleting a hull point
     /// rebuilds everything.
     pub fn remove_point(&mut self, index: usize) -> Result<Change, CageError> {
-        let count = self.points.len();
-        if index >= count {
-            return Err(CageError::NoSuchPoint { index, count });
-        }
+        ContractError::check_point(index, self.points.len())?;
         let mut points = self.points.clone();
         points.remove(index);
         if self.point_kind(index) == PointKind::Hull {
@@ -449,17 +445,12 @@ impl Deformer {
     /// Edges of partition 1's cells (the hull's edges when it has none), for drawing.
     pub fn partition_edges(&self) -> Vec<[u32; 2]> {
         if self.partition.is_hull() {
-            let mut edges: Vec<[u32; 2]> = self
-                .hull
-                .triangles
-                .iter()
-                .flat_map(|t| {
-                    (0..3).map(move |e| [t[e].min(t[(e + 1) % 3]), t[e].max(t[(e + 1) % 3])])
-                })
-                .collect();
-            edges.sort_unstable();
-            edges.dedup();
-            edges
+            unique_edges(
+                self.hull
+                    .triangles
+                    .iter()
+                    .flat_map(|&[a, b, c]| [[a, b], [b, c], [c, a]]),
+            )
         } else {
             self.partition.edges()
         }
@@ -511,12 +502,11 @@ impl Deformer {
         targets: &[DVec3],
         mode: HandleMode,
     ) -> Result<Vec<DVec3>, CageError> {
-        if targets.len() != self.points.len() {
-            return Err(CageError::WrongPointCount {
-                expected: self.points.len(),
-                actual: targets.len(),
-            });
-        }
+        ContractError::check_length(
+            "deformed control points (one per control point, in insertion order)",
+            self.points.len(),
+            targets.len(),
+        )?;
         if let (MeshCoordinates::Smooth(smooth), HandleMode::Interpolating) =
             (&self.coordinates, mode)
         {
@@ -545,8 +535,7 @@ impl Deformer {
         out: &mut [P],
     ) -> Result<(), CageError> {
         let effective = self.effective_points(targets, mode)?;
-        self.coordinates.deform_into(&effective, out);
-        Ok(())
+        Ok(self.coordinates.deform_into(&effective, out)?)
     }
 
     /// Eq. 2, allocating the result; refused where a position overflows `f64` (targets near
