@@ -316,7 +316,9 @@ impl Solver {
             shape.order = Some(Arc::clone(engine.order()));
         }
         let start = std::time::Instant::now();
-        // The points match the engine (checked by `engine`), so this cannot fail.
+        // The points match the engine (checked by `engine`), so this fails only for interpolating
+        // handles in smooth mode on a singular system (`SmoothError::SingularHandles`), which
+        // leaves the frame as it was and is not reported yet.
         let posed = engine.pose(
             &document.deformed_points(),
             document.mode,
