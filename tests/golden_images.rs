@@ -10,8 +10,8 @@
 
 use std::path::{Path, PathBuf};
 
+use cagefree_core::control_point_layouts::surrounding_points;
 use cagefree_core::io::read_mesh;
-use cagefree_core::layout::surrounding_points;
 use cagefree_core::normals::vertex_normals;
 use cagefree_core::posing::{BuildParams, PosedMesh};
 use cagefree_core::{HandleMode, Mesh};

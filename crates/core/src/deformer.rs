@@ -1,7 +1,7 @@
 //! The whole pipeline of the paper for one mesh and one set of control points, with incremental
 //! edits: hull (partition 0), partition 1, coordinates, and eq. 2.
 
-use crate::coordinates::{Coordinates, FromDVec3, NO_CELL};
+use crate::coordinates::{CoordinateBuffers, Coordinates, NO_CELL, OutputPrecision};
 use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::hull::{ConvexHull, validate_points};
@@ -138,13 +138,23 @@ impl Deformer {
     /// Builds everything for `rest_vertices` (mesh vertices in file order) and `points`
     /// (control points in insertion order).
     pub fn new(rest_vertices: &[DVec3], points: &[DVec3]) -> Result<Self, CageError> {
+        Self::with_buffers(rest_vertices, points, &Arc::default())
+    }
+
+    /// [`Deformer::new`] computing its coordinates into the memory `buffers` keeps, and giving
+    /// them back there when rebuilt or dropped: for callers that build again and again.
+    pub fn with_buffers(
+        rest_vertices: &[DVec3],
+        points: &[DVec3],
+        buffers: &Arc<CoordinateBuffers>,
+    ) -> Result<Self, CageError> {
         if let Some(index) = rest_vertices.iter().position(|p| !p.is_finite()) {
             return Err(CageError::NonFiniteVertex { index });
         }
         let rest_vertices = rest_vertices.into();
         let start = Instant::now();
         let hull = ConvexHull::new(points)?;
-        Self::assemble(rest_vertices, points.to_vec(), hull, start)
+        Self::assemble(rest_vertices, points.to_vec(), hull, start, buffers)
     }
 
     /// Everything after the hull: fails only for a mesh vertex too far from the points.
@@ -153,6 +163,7 @@ impl Deformer {
         points: Vec<DVec3>,
         hull: ConvexHull,
         start: Instant,
+        buffers: &Arc<CoordinateBuffers>,
     ) -> Result<Self, CageError> {
         let normalized_points = hull.normalized(&points);
         let normalized_vertices =
@@ -166,6 +177,7 @@ impl Deformer {
             &normalized_points,
             &hull_mvc,
             &partition,
+            buffers,
         );
         let gbc_ms = elapsed_ms(start);
         let mut deformer = Self {
@@ -220,7 +232,8 @@ impl Deformer {
         let hull = ConvexHull::new(&points)?;
         let removed = self.partition.cell_ids();
         let rest_vertices = Arc::clone(&self.rest_vertices);
-        *self = Self::assemble(rest_vertices, points, hull, start)?;
+        let buffers = Arc::clone(self.coordinates.buffers());
+        *self = Self::assemble(rest_vertices, points, hull, start, &buffers)?;
         Ok(Change {
             hull_changed: true,
             cells: CellChange {
@@ -428,6 +441,7 @@ impl Deformer {
             &self.normalized_points,
             &self.hull_mvc,
             &self.partition,
+            &Arc::default(),
         );
         let mut row = vec![0.0; self.points.len()];
         single.row(0, &mut row);
@@ -469,7 +483,7 @@ impl Deformer {
     }
 
     /// Eq. 2 for every mesh vertex, with the control points dragged to `targets`.
-    pub fn deform_into<P: FromDVec3>(
+    pub fn deform_into<P: OutputPrecision>(
         &self,
         targets: &[DVec3],
         mode: HandleMode,

@@ -188,8 +188,8 @@ macro_rules! lanes_type {
             }
 
             /// A division. On AVX-512 the estimate refined by Newton steps, as
-            /// [`Lanes::inverse_sqrt`] does, measured no faster, in `f64` and in `f32`: the
-            /// kernel divides seven times per step.
+            /// [`Lanes::inverse_sqrt`] does, measured no faster, in `f64` and in `f32`
+            /// (`hull_weights_*` in benches/kernels.rs): the kernel divides seven times per step.
             #[inline(always)]
             fn reciprocal(self) -> Self {
                 Self(unsafe { $div($set1(1.0), self.0) })

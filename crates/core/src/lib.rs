@@ -8,19 +8,20 @@
 mod angle_over_sine;
 pub mod animation;
 pub mod atomic_file;
+pub mod block;
+mod buffer_pool;
 pub mod bvh;
+pub mod control_point_layouts;
 pub mod coordinate_mode;
 pub mod coordinates;
 pub mod deformer;
 pub mod error;
 pub mod handles;
-mod huge_pages;
 pub mod hull;
 mod incidence;
 pub mod io;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
-pub mod layout;
 pub mod mesh;
 pub mod mvc;
 pub mod mvc_batch;

@@ -17,43 +17,11 @@
 
 #[cfg(target_arch = "x86_64")]
 use crate::angle_over_sine::angle_over_sine;
+use crate::block::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
 #[cfg(target_arch = "x86_64")]
 use crate::lanes::{Avx2, Avx2Single, Avx512, Avx512Single, Lanes, Pair};
 use crate::mvc::{HullMvc, HullSide, MvcScratch};
 use glam::DVec3;
-
-/// Points per block: the unit of the blocked weight layouts of [`crate::Coordinates`], and the
-/// kernel's step on AVX-512 (four registers per value: measured 1.6x faster than one, which left
-/// the kernel waiting on its dependency chains). At most 32, the bits of a lane mask.
-pub const BLOCK: usize = 32;
-
-/// One value per point of a block, aligned so that SIMD loads and stores of it never split a
-/// cache line (which made the kernel a third slower).
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(64))]
-pub struct BlockRow<T>(pub [T; BLOCK]);
-
-impl<T: Copy> BlockRow<T> {
-    pub const fn splat(value: T) -> Self {
-        Self([value; BLOCK])
-    }
-}
-
-impl<T> std::ops::Deref for BlockRow<T> {
-    type Target = [T; BLOCK];
-    fn deref(&self) -> &[T; BLOCK] {
-        &self.0
-    }
-}
-
-impl<T> std::ops::DerefMut for BlockRow<T> {
-    fn deref_mut(&mut self) -> &mut [T; BLOCK] {
-        &mut self.0
-    }
-}
-
-/// One block of points, as x, y and z rows.
-pub type BlockPoints = [BlockRow<f64>; 3];
 
 /// Distance to a hull plane, relative to the hull's diagonal, below which the `f32` kernel
 /// leaves a point inside the hull to the `f64` one. Beyond it the `f32` weights stay within
@@ -162,22 +130,6 @@ pub fn single_precision_kernel() -> &'static str {
     single_kernels()
         .next()
         .map_or("scalar f64", |(name, _)| name)
-}
-
-/// The lanes whose bit is set, ascending.
-pub(crate) fn lanes(mut bits: u32) -> impl Iterator<Item = usize> {
-    std::iter::from_fn(move || {
-        (bits != 0).then(|| {
-            let l = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            l
-        })
-    })
-}
-
-/// A bit per lane of the first `count` points of a block.
-pub(crate) fn used_lanes(count: usize) -> u32 {
-    ((1u64 << count) - 1) as u32
 }
 
 impl HullMvc {
@@ -304,7 +256,8 @@ kernel!(
 kernel!(weights_block_avx2, "avx2,fma", f64, Pair<Avx2>);
 kernel!(
     /// Four registers per value, 32 lanes: one step per block, as on AVX-512. One and two
-    /// registers measured 16% and 10% slower (bunny-sub2, one thread).
+    /// registers measured 16% and 10% slower (bunny-sub2, one thread; `hull_weights_f32` in
+    /// benches/kernels.rs).
     weights_block_avx2_single, "avx2,fma", f32, Pair<Pair<Avx2Single>>
 );
 

@@ -16,8 +16,8 @@
 //! The points given to a partition are in the hull's normalized frame
 //! ([`ConvexHull::normalized`]), as are the points it locates.
 
+use crate::block::{BlockPoints, BlockRow};
 use crate::hull::ConvexHull;
-use crate::mvc_batch::{BlockPoints, BlockRow};
 use crate::predicates::orient3d;
 use crate::tetrahedron::{TetFrame, clamp_to_simplex, quality, volume};
 use crate::validation_error::ValidationError;

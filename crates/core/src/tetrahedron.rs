@@ -1,6 +1,6 @@
 //! Barycentric coordinates in one tetrahedron: the mean value coordinates of a simplex.
 
-use crate::mvc_batch::{BLOCK, BlockPoints, BlockRow};
+use crate::block::{BLOCK, BlockPoints, BlockRow};
 use glam::{DMat3, DVec3};
 use multiversion::multiversion;
 

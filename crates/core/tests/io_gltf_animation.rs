@@ -6,8 +6,8 @@ use std::path::Path;
 use std::sync::Arc;
 
 use cagefree_core::animation::{Animation, KeyShape, PoseKey};
+use cagefree_core::control_point_layouts::surrounding_points;
 use cagefree_core::io::{MeshIoError, read_mesh, write_shape_animation};
-use cagefree_core::layout::surrounding_points;
 use cagefree_core::posing::{BuildParams, PosedMesh};
 use cagefree_core::{HandleMode, Mesh};
 use glam::{DVec3, Vec3};

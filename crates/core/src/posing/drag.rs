@@ -12,9 +12,9 @@
 //! when the gesture ends. The normals follow the same split ([`crate::normals`]'s drag sums)
 //! for up to three points, and take the patches' pass over the triangles beyond.
 
+use crate::buffer_pool::filled_vec;
 use crate::coordinates::Coordinates;
 use crate::error::ContractError;
-use crate::huge_pages::filled_vec;
 use crate::normals::{DragNormals, VertexNormals};
 use crate::packed_normal::PackedNormal;
 use glam::{DVec3, Vec3};

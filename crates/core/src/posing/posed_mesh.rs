@@ -5,6 +5,7 @@ use super::edit::{Edit, Edited};
 use super::frame::{Frame, Shown, next_serial};
 use super::picking::Picking;
 use crate::coordinate_mode::CoordinateMode;
+use crate::coordinates::CoordinateBuffers;
 use crate::deformer::{Change, ChangedVertices, Deformer, PointKind};
 use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
@@ -95,11 +96,22 @@ impl PosedMesh {
         points: &[DVec3],
         params: BuildParams,
     ) -> Result<Self, CageError> {
+        Self::build_with_buffers(mesh, points, params, &Arc::default())
+    }
+
+    /// [`PosedMesh::build`] computing the coordinates into the memory `buffers` keeps (see
+    /// [`CoordinateBuffers`]): for callers that build engines again and again, as the bench.
+    pub fn build_with_buffers(
+        mesh: Arc<Mesh>,
+        points: &[DVec3],
+        params: BuildParams,
+        buffers: &Arc<CoordinateBuffers>,
+    ) -> Result<Self, CageError> {
         let order = VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count());
         let local = order.mesh(&mesh);
         // The deformer runs alone: it uses both cores. The patches grow on one thread, so the
         // hierarchy fills the second core meanwhile.
-        let deformer = new_deformer(params.coordinates, &local.positions, points)?;
+        let deformer = new_deformer(params.coordinates, &local.positions, points, buffers)?;
         let (picking, patches) = rayon::join(
             || {
                 if params.picking_ahead {
@@ -173,6 +185,8 @@ impl PosedMesh {
     /// Applies `edit`; on an error nothing changed.
     pub fn apply(&mut self, edit: Edit) -> Result<Edited, CageError> {
         let (mut rest_mesh, mut triangles) = (false, false);
+        // A rebuilt deformer computes into the memory the current one gives back.
+        let buffers = Arc::clone(self.deformer.coordinates().buffers());
         let coordinates = match edit {
             Edit::Insert(p) => self.deformer.insert_point(p)?,
             Edit::Delete(point) => self.deformer.remove_point(point)?,
@@ -182,6 +196,7 @@ impl PosedMesh {
                     self.params.coordinates,
                     self.deformer.rest_vertices(),
                     &points,
+                    &buffers,
                 )?;
                 self.replace_deformer(deformer)
             }
@@ -191,14 +206,15 @@ impl PosedMesh {
                     && mesh.vertex_count() == self.vertex_count()
                 {
                     let positions = self.order.apply(&mesh.positions);
-                    let deformer = new_deformer(self.params.coordinates, &positions, &points)?;
+                    let deformer =
+                        new_deformer(self.params.coordinates, &positions, &points, &buffers)?;
                     self.mesh = mesh;
                     self.picking.moved();
                     self.replace_deformer(deformer)
                 } else {
                     triangles = true;
                     let removed = self.deformer.partition().cell_ids();
-                    *self = Self::build(mesh, &points, self.params)?;
+                    *self = Self::build_with_buffers(mesh, &points, self.params, &buffers)?;
                     rebuilt(removed, &self.deformer)
                 }
             }
@@ -379,9 +395,10 @@ fn new_deformer(
     mode: CoordinateMode,
     rest_vertices: &[DVec3],
     points: &[DVec3],
+    buffers: &Arc<CoordinateBuffers>,
 ) -> Result<Deformer, CageError> {
     match mode {
-        CoordinateMode::Paper => Deformer::new(rest_vertices, points),
+        CoordinateMode::Paper => Deformer::with_buffers(rest_vertices, points, buffers),
     }
 }
 

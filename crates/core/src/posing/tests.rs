@@ -2,7 +2,7 @@
 //! modes, edits and what they report, readback in file order, picking.
 
 use super::*;
-use crate::layout::benchmark_points;
+use crate::control_point_layouts::benchmark_points;
 use crate::normals::vertex_normals;
 use crate::packed_normal::unpack_normal;
 use crate::ray::Ray;

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use cagefree_core::animation::Animation;
+use cagefree_core::control_point_layouts::surrounding_points;
 use cagefree_core::io::scene::ControlPoint;
-use cagefree_core::layout::surrounding_points;
 use cagefree_core::point_insertion::PointInsertion;
 use cagefree_core::{CageError, ContractError, HandleMode, Mesh};
 use glam::DVec3;

@@ -9,8 +9,8 @@ use crate::default_model::{TEAPOT_NAME, teapot};
 use crate::posed_scene::PosedScene;
 use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, RenderOptions};
 use cagefree_core::animation::{Animation, PoseKey};
+use cagefree_core::control_point_layouts::benchmark_points;
 use cagefree_core::io::{read_mesh, write_shape_animation};
-use cagefree_core::layout::benchmark_points;
 use cagefree_core::mvc_batch::single_precision_kernel;
 use cagefree_core::posing::{BuildParams, Drawn, Edit, Frame, Posed, PosedMesh, Summation};
 use cagefree_core::{HandleMode, Mesh};
@@ -126,11 +126,14 @@ pub fn measure(
     // has replaced it. Holding them all made every run write memory new to the process, which
     // this VM's host backs on first touch (5-30 ms a build, measured here). The first build
     // pays that, as opening a mesh does, and is reported on its own.
+    // The builds share one pool of coordinate buffers, as the editor's rebuilds of one engine
+    // do.
+    let buffers = Arc::default();
     let mut builds = Vec::new();
     let mut engine = None;
     for _ in 0..runs {
         drop(engine.take());
-        let built = PosedMesh::build(Arc::clone(mesh), &points, params)?;
+        let built = PosedMesh::build_with_buffers(Arc::clone(mesh), &points, params, &buffers)?;
         builds.push(built.deformer().timings());
         engine = Some(built);
     }

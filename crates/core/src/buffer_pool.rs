@@ -1,17 +1,20 @@
-//! Large buffers backed by transparent huge pages where the kernel offers them (Linux with
-//! `transparent_hugepage` set to `madvise` or `always`).
+//! Large buffers that are cheap to write the first time: reused from a pool ([`BufferPool`]),
+//! backed by transparent huge pages where the kernel offers them (Linux with
+//! `transparent_hugepage` set to `madvise` or `always`), and first touched by the thread that
+//! then works on them.
 //!
 //! The coordinates of a big mesh are ~100 MB written once, right after allocation: with 4 KiB
 //! pages that is ~25,000 page faults, which cost more than computing the weights (measured on
-//! bunny-sub2: ~50 ms of faults against ~45 ms of kernel). With 2 MiB pages it is ~50, but the
+//! bunny-sub2: ~50 ms of faults against ~45 ms of kernel; `cagefree bench` reports the first
+//! build apart, and `build` in benches/kernels.rs times builds that reuse their memory). With 2 MiB pages it is ~50, but the
 //! kernel still clears each page when it is first touched, so the buffers are filled in parallel,
 //! and the biggest one chunk by chunk by the thread that then computes into it.
 //!
 //! A rebuild skips those faults where it can reuse the buffers of coordinates dropped before
-//! ([`Spare`]). On a VM whose host takes freed memory back, a fault also costs the host's work:
+//! ([`BufferPool`]). On a VM whose host takes freed memory back, a fault also costs the host's work:
 //! building bunny-sub2 again and again as the bench does, the 1st, 2nd, 4th and 8th build of a
 //! process faulted (400-970 faults each, 23-37 ms against 15-24 ms for the others, measured);
-//! with spares only the first one did.
+//! with a pool only the first one did.
 
 use rayon::prelude::*;
 use std::sync::Mutex;
@@ -19,13 +22,16 @@ use std::sync::Mutex;
 /// The largest buffer of one type that its owner has dropped, kept for the next buffer of that
 /// type and about that size: a rebuild of a mesh's coordinates then writes memory the process
 /// has already touched. At most one buffer is kept, until one replaces it or the process ends.
-pub struct Spare<T>(Mutex<Vec<T>>);
+#[derive(Debug)]
+pub struct BufferPool<T>(Mutex<Vec<T>>);
 
-impl<T> Spare<T> {
-    pub const fn new() -> Self {
+impl<T> Default for BufferPool<T> {
+    fn default() -> Self {
         Self(Mutex::new(Vec::new()))
     }
+}
 
+impl<T> BufferPool<T> {
     /// An empty buffer for `len` elements: the kept one if it holds `len` and at most a quarter
     /// more (so a small mesh never holds a big mesh's memory), a new one otherwise.
     fn take(&self, len: usize) -> Vec<T> {
@@ -54,24 +60,28 @@ const HUGE_PAGE_BYTES: usize = 2 << 20;
 
 /// `vec![value; len]`, asking the kernel for huge pages before the first write touches it.
 pub fn filled_vec<T: Clone + Send + Sync>(len: usize, value: T) -> Vec<T> {
-    filled_vec_from(&Spare::new(), len, value)
+    filled_vec_from(&BufferPool::default(), len, value)
 }
 
-/// [`filled_vec`] in the memory `spare` keeps, where it fits.
-pub fn filled_vec_from<T: Clone + Send + Sync>(spare: &Spare<T>, len: usize, value: T) -> Vec<T> {
-    let mut v = spare.take(len);
+/// [`filled_vec`] in the memory `pool` keeps, where it fits.
+pub fn filled_vec_from<T: Clone + Send + Sync>(
+    pool: &BufferPool<T>,
+    len: usize,
+    value: T,
+) -> Vec<T> {
+    let mut v = pool.take(len);
     advise_huge_pages(&v);
     v.par_extend(rayon::iter::repeat_n(value, len));
     v
 }
 
-/// `vec![value; len]`, in the memory `spare` keeps where it fits, whose chunks of `chunk_len` are
+/// `vec![value; len]`, in the memory `pool` keeps where it fits, whose chunks of `chunk_len` are
 /// filled and handed to `work` with one item of `items` each (and per-thread state from `init`),
 /// in parallel. A chunk is written first by the thread that then works on it, right before, so
 /// it is in that core's cache: with a separate fill, building the coordinates of bunny-sub2 took
-/// about a tenth longer (measured).
+/// about a tenth longer (measured: `build` in benches/kernels.rs).
 pub fn filled_chunks<T, I, S>(
-    spare: &Spare<T>,
+    pool: &BufferPool<T>,
     len: usize,
     chunk_len: usize,
     value: T,
@@ -83,7 +93,7 @@ where
     T: Copy + Send + Sync,
     I: IndexedParallelIterator,
 {
-    let mut v = spare.take(len);
+    let mut v = pool.take(len);
     advise_huge_pages(&v);
     let chunks = v.spare_capacity_mut()[..len].par_chunks_mut(chunk_len);
     // A shorter `items` would leave chunks uninitialised.
@@ -137,7 +147,7 @@ mod tests {
             let chunk_len = 1000;
             let items = (0..len.div_ceil(chunk_len)).into_par_iter();
             let v = filled_chunks(
-                &Spare::new(),
+                &BufferPool::default(),
                 len,
                 chunk_len,
                 7u32,
@@ -160,7 +170,7 @@ mod tests {
     #[should_panic(expected = "one item per chunk")]
     fn filled_chunks_need_an_item_per_chunk() {
         filled_chunks(
-            &Spare::new(),
+            &BufferPool::default(),
             10,
             3,
             0u8,
@@ -171,18 +181,18 @@ mod tests {
     }
 
     #[test]
-    fn a_spare_is_reused_refilled_and_never_for_a_much_smaller_buffer() {
-        let spare = Spare::new();
-        spare.keep(vec![9u32; 1000]);
-        let reused = filled_vec_from(&spare, 900, 7u32);
+    fn a_pooled_buffer_is_reused_refilled_and_never_for_a_much_smaller_buffer() {
+        let pool = BufferPool::default();
+        pool.keep(vec![9u32; 1000]);
+        let reused = filled_vec_from(&pool, 900, 7u32);
         assert!(reused.capacity() == 1000 && reused.iter().all(|&x| x == 7));
         let address = reused.as_ptr();
-        spare.keep(reused);
-        spare.keep(vec![5; 10]);
-        let too_small = filled_vec_from(&spare, 500, 7u32);
+        pool.keep(reused);
+        pool.keep(vec![5; 10]);
+        let too_small = filled_vec_from(&pool, 500, 7u32);
         assert_eq!(too_small.capacity(), 500);
         let items = (0..3).into_par_iter();
-        let chunked = filled_chunks(&spare, 950, 400, 3u32, items, || (), |(), _, _| {});
+        let chunked = filled_chunks(&pool, 950, 400, 3u32, items, || (), |(), _, _| {});
         assert_eq!(chunked.as_ptr(), address);
         assert!(chunked.len() == 950 && chunked.iter().all(|&x| x == 3));
     }

@@ -1,0 +1,34 @@
+//! The output precision of eq. 2, a strategy picked by the output's type.
+
+use super::Coordinates;
+use glam::{DVec3, Vec3};
+
+/// The precision eq. 2 is computed in, picked by the type of the output: `f64` for files and
+/// analysis (from the `f64` weights), `f32` for the GPU (from the `f32` weights, which is
+/// faster and what runs every frame).
+pub trait OutputPrecision: Send + Sized {
+    /// `p` rounded to this precision.
+    fn round(p: DVec3) -> Self;
+
+    /// Eq. 2 into `out` (computed in `f64` unless the type has a faster path).
+    fn deform(coordinates: &Coordinates, deformed_points: &[DVec3], out: &mut [Self]) {
+        coordinates.deform_exactly(deformed_points, out);
+    }
+}
+
+impl OutputPrecision for DVec3 {
+    fn round(p: DVec3) -> Self {
+        p
+    }
+}
+
+impl OutputPrecision for Vec3 {
+    fn round(p: DVec3) -> Self {
+        p.as_vec3()
+    }
+
+    /// In `f32` from weights rounded to `f32`: the GPU draws in `f32`, and this runs every frame.
+    fn deform(coordinates: &Coordinates, deformed_points: &[DVec3], out: &mut [Self]) {
+        coordinates.deform_f32(deformed_points, out);
+    }
+}
