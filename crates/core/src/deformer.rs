@@ -6,7 +6,7 @@
 //! insertion order: every edit of the points recomputes them all ([`SmoothMesh`]).
 
 use crate::coordinate_mode::CoordinateMode;
-use crate::coordinates::{Coordinates, FromDVec3, NO_CELL};
+use crate::coordinates::{CoordinateBuffers, Coordinates, NO_CELL, OutputPrecision};
 use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::hull::{ConvexHull, validate_points};
@@ -154,13 +154,25 @@ impl Deformer {
         points: &[DVec3],
         mode: CoordinateMode,
     ) -> Result<Self, CageError> {
+        Self::with_mode_and_buffers(rest_vertices, points, mode, &Arc::default())
+    }
+
+    /// [`Self::with_mode`] computing the paper mode's coordinates into the memory `buffers`
+    /// keeps, and giving them back there when rebuilt or dropped: for callers that build again
+    /// and again.
+    pub fn with_mode_and_buffers(
+        rest_vertices: &[DVec3],
+        points: &[DVec3],
+        mode: CoordinateMode,
+        buffers: &Arc<CoordinateBuffers>,
+    ) -> Result<Self, CageError> {
         if let Some(index) = rest_vertices.iter().position(|p| !p.is_finite()) {
             return Err(CageError::NonFiniteVertex { index });
         }
         let rest_vertices = rest_vertices.into();
         let start = Instant::now();
         let hull = ConvexHull::new(points)?;
-        Self::assemble(rest_vertices, points.to_vec(), hull, start, mode)
+        Self::assemble(rest_vertices, points.to_vec(), hull, start, mode, buffers)
     }
 
     /// Everything after the hull: fails only for a mesh vertex too far from the points.
@@ -170,6 +182,7 @@ impl Deformer {
         hull: ConvexHull,
         start: Instant,
         mode: CoordinateMode,
+        buffers: &Arc<CoordinateBuffers>,
     ) -> Result<Self, CageError> {
         let normalized_points = hull.normalized(&points);
         let normalized_vertices =
@@ -185,6 +198,7 @@ impl Deformer {
                     &normalized_points,
                     &hull_mvc,
                     &partition,
+                    buffers,
                 )),
                 CoordinateMode::Smooth { locality } => MeshCoordinates::Smooth(
                     SmoothMesh::compute(normalized_vertices, &normalized_points, &hull, locality)?,
@@ -252,7 +266,12 @@ impl Deformer {
         let hull = ConvexHull::new(&points)?;
         let removed = self.partition.cell_ids();
         let rest_vertices = Arc::clone(&self.rest_vertices);
-        *self = Self::assemble(rest_vertices, points, hull, start, self.mode())?;
+        let buffers = self
+            .coordinates
+            .paper()
+            .map(|paper| Arc::clone(paper.buffers()))
+            .unwrap_or_default();
+        *self = Self::assemble(rest_vertices, points, hull, start, self.mode(), &buffers)?;
         Ok(Change {
             hull_changed: true,
             cells: CellChange {
@@ -477,6 +496,7 @@ impl Deformer {
                     &self.normalized_points,
                     &self.hull_mvc,
                     &self.partition,
+                    &Arc::default(),
                 );
                 single.row(0, &mut row);
             }
@@ -528,7 +548,7 @@ impl Deformer {
     }
 
     /// Eq. 2 for every mesh vertex, with the control points dragged to `targets`.
-    pub fn deform_into<P: FromDVec3>(
+    pub fn deform_into<P: OutputPrecision>(
         &self,
         targets: &[DVec3],
         mode: HandleMode,

@@ -1,7 +1,7 @@
 //! [`LocalMaxEntropy::weights`] for a block of [`BLOCK`] points: the SIMD kernel
 //! ([`super::kernel`]) this CPU has, and the scalar path for the lanes it leaves.
 
-use crate::mvc_batch::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
+use crate::block::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
 #[cfg(target_arch = "x86_64")]
 use crate::smooth::kernel::kernels;
 use crate::smooth::lme::{LmeScratch, LocalMaxEntropy};

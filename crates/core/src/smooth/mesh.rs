@@ -5,7 +5,7 @@
 //! Every vertex's weights depend on every control point (through `λ*` and through `β`, which
 //! follows the points' mean spacing), so an edit of the points recomputes them all: a build.
 
-use crate::coordinates::{FromDVec3, StoredWeights};
+use crate::coordinates::{OutputPrecision, StoredWeights};
 use crate::hull::ConvexHull;
 use crate::smooth::coordinates::SmoothCoordinates;
 use crate::smooth::error::SmoothError;
@@ -88,7 +88,7 @@ impl SmoothMesh {
 }
 
 impl StoredWeights for SmoothMesh {
-    fn deform_exactly<P: FromDVec3>(&self, deformed_points: &[DVec3], out: &mut [P]) {
+    fn deform_exactly<P: OutputPrecision>(&self, deformed_points: &[DVec3], out: &mut [P]) {
         let vertices = &self.vertices;
         self.coordinates
             .fill_rows(vertices, out, 1, |rows, lane, out| {
@@ -97,7 +97,7 @@ impl StoredWeights for SmoothMesh {
                     .zip(deformed_points)
                     .map(|(row, &q)| q * row[lane])
                     .sum();
-                out[0] = P::from_dvec3(p);
+                out[0] = P::round(p);
             });
     }
 

@@ -2,11 +2,11 @@
 //! interleaved in the list.
 
 use super::*;
-use crate::coordinates::block_points;
+use crate::block::block_points;
 use crate::hull::ConvexHull;
-use crate::layout::surrounding_points;
+use crate::control_point_layouts::surrounding_points;
 use crate::mvc::FACE_TOLERANCE_RELATIVE;
-use crate::mvc_batch::{BLOCK, BlockRow, lanes, used_lanes};
+use crate::block::{BLOCK, BlockRow, lanes, used_lanes};
 use crate::smooth::lme_batch::{LmeBatchScratch, UPDATE_ROUNDING, every_kernel};
 use crate::smooth::newton::{
     CERTIFIED_L1, Problem, RESIDUAL_TOLERANCE_RELATIVE, evaluation_rounding,

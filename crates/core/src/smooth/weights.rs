@@ -8,16 +8,17 @@
 //! that computes them, in huge pages.
 
 use crate::coordinates::deform_dense_block;
-use crate::huge_pages::{Spare, filled_chunks, filled_vec_from};
-use crate::mvc_batch::{BLOCK, BlockRow};
+use crate::block::{BLOCK, BlockRow};
+use crate::buffer_pool::{BufferPool, filled_chunks, filled_vec_from};
 use crate::smooth::coordinates::{CHUNK, SmoothCoordinates, SmoothScratch};
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
 /// The buffers of the last weights dropped, for the next ones computed (as the paper's
-/// coordinates keep theirs: the editor replaces its weights on every edit).
-static SPARE_ROWS: Spare<BlockRow<f32>> = Spare::new();
-static SPARE_OUTSIDE: Spare<bool> = Spare::new();
+/// coordinates keep theirs in a [`crate::coordinates::CoordinateBuffers`]: the editor replaces
+/// its weights on every edit). Still process-wide statics here, not yet a pool the caller owns.
+static SPARE_ROWS: BufferPool<BlockRow<f32>> = BufferPool::new();
+static SPARE_OUTSIDE: BufferPool<bool> = BufferPool::new();
 
 /// The stored smooth coordinates of a mesh.
 #[derive(Clone, Debug, Default)]
