@@ -7,7 +7,7 @@
 //! point `k` copies row `k` of every block in both, so its frames cost the same.
 
 use crate::coordinate_mode::CoordinateMode;
-use crate::coordinates::{Coordinates, FromDVec3};
+use crate::coordinates::{Coordinates, OutputPrecision};
 use crate::error::ContractError;
 use crate::smooth::SmoothMesh;
 use glam::DVec3;
@@ -109,7 +109,7 @@ impl MeshCoordinates {
     /// Eq. 2: `p' = Σ q'_i α_i(p)` for every vertex, in parallel (in `f32` from the stored
     /// weights for `Vec3`, in `f64` for `DVec3`). Checks both lengths before writing anything,
     /// so a refused call leaves `out` as it was.
-    pub fn deform_into<P: FromDVec3>(
+    pub fn deform_into<P: OutputPrecision>(
         &self,
         deformed_points: &[DVec3],
         out: &mut [P],

@@ -12,8 +12,8 @@
 //! when the gesture ends. The normals follow the same split ([`crate::normals`]'s drag sums)
 //! for up to three points, and take the patches' pass over the triangles beyond.
 
+use crate::buffer_pool::filled_vec;
 use crate::error::ContractError;
-use crate::huge_pages::filled_vec;
 use crate::mesh_coordinates::MeshCoordinates;
 use crate::normals::{DragNormals, VertexNormals};
 use crate::packed_normal::PackedNormal;

@@ -10,10 +10,11 @@
 //! the paper's mode.
 
 use crate::bvh::{MORTON_BITS_PER_AXIS, morton_code};
-use crate::coordinates::block_points;
+use crate::block::block_points;
 use crate::hull::ConvexHull;
 use crate::mvc::{HullMvc, MvcScratch};
-use crate::mvc_batch::{BLOCK, BatchScratch, BlockPoints, BlockRow, lanes, used_lanes};
+use crate::block::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
+use crate::mvc_batch::BatchScratch;
 use crate::smooth::error::SmoothError;
 use crate::smooth::handles::SmoothHandles;
 use crate::smooth::lme::{LmeScratch, LocalMaxEntropy};

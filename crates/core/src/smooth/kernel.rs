@@ -22,7 +22,7 @@
 //! lane certified one step ahead ends with an evaluation of its weights alone.
 
 use crate::lanes::{Avx2, Avx512, Lanes, Pair, horner};
-use crate::mvc_batch::{BLOCK, BlockPoints, BlockRow, lanes};
+use crate::block::{BLOCK, BlockPoints, BlockRow, lanes};
 use crate::smooth::exp::{HIGHEST, TAYLOR, exp};
 use crate::smooth::lme::LocalMaxEntropy;
 use crate::smooth::lme_batch::{
