@@ -99,7 +99,13 @@ fn hull_weights_f64(bencher: Bencher) {
 fn cell_location(bencher: Bencher) {
     let deformer = deformer();
     bencher
-        .with_inputs(|| deformer.coordinates().clone())
+        .with_inputs(|| {
+            deformer
+                .coordinates()
+                .paper()
+                .expect("the bench deformer is in the paper mode")
+                .clone()
+        })
         .bench_local_values(|mut coordinates: Coordinates| {
             coordinates.relocate_all(deformer.partition());
             coordinates

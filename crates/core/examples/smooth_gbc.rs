@@ -14,9 +14,9 @@
 #![allow(clippy::print_stdout)]
 
 use cagefree_core::Deformer;
+use cagefree_core::control_point_layouts::benchmark_points;
 use cagefree_core::hull::ConvexHull;
 use cagefree_core::io::read_mesh;
-use cagefree_core::control_point_layouts::benchmark_points;
 use cagefree_core::mvc_batch::single_precision_kernel;
 use cagefree_core::smooth::{
     DEFAULT_LOCALITY, LmeScratch, SmoothCoordinates, SmoothWeights, smooth_kernel,

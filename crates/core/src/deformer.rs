@@ -266,11 +266,7 @@ impl Deformer {
         let hull = ConvexHull::new(&points)?;
         let removed = self.partition.cell_ids();
         let rest_vertices = Arc::clone(&self.rest_vertices);
-        let buffers = self
-            .coordinates
-            .paper()
-            .map(|paper| Arc::clone(paper.buffers()))
-            .unwrap_or_default();
+        let buffers = self.coordinates.buffers();
         *self = Self::assemble(rest_vertices, points, hull, start, self.mode(), &buffers)?;
         Ok(Change {
             hull_changed: true,

@@ -7,7 +7,7 @@
 //! point `k` copies row `k` of every block in both, so its frames cost the same.
 
 use crate::coordinate_mode::CoordinateMode;
-use crate::coordinates::{Coordinates, OutputPrecision};
+use crate::coordinates::{CoordinateBuffers, Coordinates, OutputPrecision};
 use crate::error::ContractError;
 use crate::smooth::SmoothMesh;
 use glam::DVec3;
@@ -32,6 +32,15 @@ impl MeshCoordinates {
     }
 
     /// The paper's coordinates (their cells), none in smooth mode.
+    /// The pool the paper mode's coordinates were computed into and give their memory back to
+    /// (a new one in the smooth mode, whose weights keep their own).
+    pub fn buffers(&self) -> Arc<CoordinateBuffers> {
+        match self {
+            Self::Paper(paper) => Arc::clone(paper.buffers()),
+            Self::Smooth(_) => Arc::default(),
+        }
+    }
+
     pub fn paper(&self) -> Option<&Coordinates> {
         match self {
             Self::Paper(paper) => Some(paper),

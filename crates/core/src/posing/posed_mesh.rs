@@ -190,7 +190,7 @@ impl PosedMesh {
     pub fn apply(&mut self, edit: Edit) -> Result<Edited, CageError> {
         let (mut rest_mesh, mut triangles) = (false, false);
         // A rebuilt deformer computes into the memory the current one gives back.
-        let buffers = Arc::clone(self.deformer.coordinates().buffers());
+        let buffers = self.deformer.coordinates().buffers();
         let coordinates = match edit {
             Edit::Insert(p) => self.deformer.insert_point(p)?,
             Edit::Delete(point) => self.deformer.remove_point(point)?,

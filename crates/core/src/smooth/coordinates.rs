@@ -9,11 +9,11 @@
 //! `mvc_hull` (the triangles' barycentric ones) differ. Outside, weights can be negative, as in
 //! the paper's mode.
 
-use crate::bvh::{MORTON_BITS_PER_AXIS, morton_code};
 use crate::block::block_points;
+use crate::block::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
+use crate::bvh::{MORTON_BITS_PER_AXIS, morton_code};
 use crate::hull::ConvexHull;
 use crate::mvc::{HullMvc, MvcScratch};
-use crate::block::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
 use crate::mvc_batch::BatchScratch;
 use crate::smooth::error::SmoothError;
 use crate::smooth::handles::SmoothHandles;

@@ -21,8 +21,8 @@
 //! exponentials are updated by a polynomial instead of evaluated afresh (`evaluate`), and a
 //! lane certified one step ahead ends with an evaluation of its weights alone.
 
-use crate::lanes::{Avx2, Avx512, Lanes, Pair, horner};
 use crate::block::{BLOCK, BlockPoints, BlockRow, lanes};
+use crate::lanes::{Avx2, Avx512, Lanes, Pair, horner};
 use crate::smooth::exp::{HIGHEST, TAYLOR, exp};
 use crate::smooth::lme::LocalMaxEntropy;
 use crate::smooth::lme_batch::{

@@ -3,10 +3,10 @@
 
 use super::*;
 use crate::block::block_points;
-use crate::hull::ConvexHull;
-use crate::control_point_layouts::surrounding_points;
-use crate::mvc::FACE_TOLERANCE_RELATIVE;
 use crate::block::{BLOCK, BlockRow, lanes, used_lanes};
+use crate::control_point_layouts::surrounding_points;
+use crate::hull::ConvexHull;
+use crate::mvc::FACE_TOLERANCE_RELATIVE;
 use crate::smooth::lme_batch::{LmeBatchScratch, UPDATE_ROUNDING, every_kernel};
 use crate::smooth::newton::{
     CERTIFIED_L1, Problem, RESIDUAL_TOLERANCE_RELATIVE, evaluation_rounding,

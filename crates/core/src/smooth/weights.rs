@@ -7,9 +7,9 @@
 //! id). Computed like the paper's coordinates: in parallel chunks, written first by the thread
 //! that computes them, in huge pages.
 
-use crate::coordinates::deform_dense_block;
 use crate::block::{BLOCK, BlockRow};
 use crate::buffer_pool::{BufferPool, filled_chunks, filled_vec_from};
+use crate::coordinates::deform_dense_block;
 use crate::smooth::coordinates::{CHUNK, SmoothCoordinates, SmoothScratch};
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
