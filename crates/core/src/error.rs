@@ -90,6 +90,26 @@ impl ContractError {
         }
     }
 
+    /// The lengths eq. 2 takes: one deformed position per control point in, one per mesh
+    /// vertex out.
+    pub fn check_eq2_lengths(
+        point_count: usize,
+        vertex_count: usize,
+        deformed_points: usize,
+        out: usize,
+    ) -> Result<(), Self> {
+        Self::check_length(
+            "deformed control points (one per control point)",
+            point_count,
+            deformed_points,
+        )?;
+        Self::check_length(
+            "deformed positions (one per mesh vertex)",
+            vertex_count,
+            out,
+        )
+    }
+
     /// `Ok` when `index < count`, otherwise [`ContractError::NoSuchPoint`].
     pub fn check_point(index: usize, count: usize) -> Result<(), Self> {
         if index < count {

@@ -123,14 +123,10 @@ impl MeshCoordinates {
         deformed_points: &[DVec3],
         out: &mut [P],
     ) -> Result<(), ContractError> {
-        ContractError::check_length(
-            "deformed control points (one per control point)",
+        ContractError::check_eq2_lengths(
             self.point_count(),
-            deformed_points.len(),
-        )?;
-        ContractError::check_length(
-            "deformed positions (one per mesh vertex)",
             self.vertex_count(),
+            deformed_points.len(),
             out.len(),
         )?;
         match self {

@@ -152,14 +152,10 @@ impl Coordinates {
         deformed_points: &[DVec3],
         out: &mut [P],
     ) -> Result<(), ContractError> {
-        ContractError::check_length(
-            "deformed control points (one per control point)",
+        ContractError::check_eq2_lengths(
             self.point_count,
-            deformed_points.len(),
-        )?;
-        ContractError::check_length(
-            "deformed positions (one per mesh vertex)",
             self.vertex_count(),
+            deformed_points.len(),
             out.len(),
         )?;
         P::deform(self, deformed_points, out);
