@@ -63,7 +63,8 @@ pub fn angle_over_sine<V: Lanes>(cosine: V, sine_squared: V) -> V {
     let even = horner(g.iter().step_by(2), z);
     let odd = horner(g.iter().skip(1).step_by(2), z);
     let g = odd.mul_add(x, even);
-    let is_obtuse = cosine.lt(V::splat(0.0));
+    let t = cosine.token();
+    let is_obtuse = cosine.lt(V::splat(t, 0.0));
     // From inside the hull most edges are acute from every lane of a register; skipping the
     // inverse square root then made the `f32` hull kernel 2-4% faster (measured:
     // `hull_weights_f32` in benches/kernels.rs).
@@ -71,7 +72,7 @@ pub fn angle_over_sine<V: Lanes>(cosine: V, sine_squared: V) -> V {
         return g;
     }
     // Not finite where the sine is 0, a lane only an obtuse angle would select.
-    let obtuse = V::splat(PI).mul_add(sine_squared.inverse_sqrt(), -g);
+    let obtuse = V::splat(t, PI).mul_add(sine_squared.inverse_sqrt(), -g);
     V::select(is_obtuse, obtuse, g)
 }
 
@@ -80,13 +81,13 @@ mod tests {
     use super::*;
     use crate::lanes::check_each_register_type;
 
-    fn angle_over_sine_scalar<V: Lanes>(cosine: f64, sine_squared: f64) -> f64 {
+    fn angle_over_sine_scalar<V: Lanes>(t: V::Token, cosine: f64, sine_squared: f64) -> f64 {
         let mut out = [V::Element::default(); 16];
-        angle_over_sine(V::splat(cosine), V::splat(sine_squared)).store(&mut out);
+        angle_over_sine(V::splat(t, cosine), V::splat(t, sine_squared)).store(&mut out);
         out[0].into()
     }
 
-    fn matches_the_standard_library<V: Lanes>() {
+    fn matches_the_standard_library<V: Lanes>(t: V::Token) {
         let mut rng = fastrand::Rng::with_seed(9);
         let mut worst: f64 = 0.0;
         for i in 0..400_000 {
@@ -102,16 +103,16 @@ mod tests {
             } else {
                 1.0
             };
-            let error = (angle_over_sine_scalar::<V>(cosine, sine * sine) - expected).abs();
+            let error = (angle_over_sine_scalar::<V>(t, cosine, sine * sine) - expected).abs();
             worst = worst.max(error / expected);
         }
         assert!(worst < 8.0 * V::EPSILON, "relative error {worst}");
-        assert_eq!(angle_over_sine_scalar::<V>(1.0, 0.0), 1.0);
-        let right = angle_over_sine_scalar::<V>(0.0, 1.0);
+        assert_eq!(angle_over_sine_scalar::<V>(t, 1.0, 0.0), 1.0);
+        let right = angle_over_sine_scalar::<V>(t, 0.0, 1.0);
         assert!((right - PI / 2.0).abs() < 2.0 * V::EPSILON, "{right}");
         let near_pi = PI - 1e-6;
         let (sine, cosine) = near_pi.sin_cos();
-        let got = angle_over_sine_scalar::<V>(cosine, sine * sine);
+        let got = angle_over_sine_scalar::<V>(t, cosine, sine * sine);
         assert!(
             (got / (near_pi / sine) - 1.0).abs() < 8.0 * V::EPSILON,
             "{got}"

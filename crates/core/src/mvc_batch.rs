@@ -19,7 +19,10 @@
 use crate::angle_over_sine::angle_over_sine;
 use crate::block::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
 #[cfg(target_arch = "x86_64")]
-use crate::lanes::{Avx2, Avx2Single, Avx512, Avx512Single, Lanes, Pair};
+use crate::lanes::{
+    Avx2, Avx2Single, Avx2Token, Avx512, Avx512Single, Avx512Token, InstructionSet, Lanes, Pair,
+    avx2_function, avx512_function,
+};
 use crate::mvc::{HullMvc, HullSide, MvcScratch};
 use glam::DVec3;
 
@@ -51,17 +54,31 @@ pub fn single_precision_error_bound(h: usize) -> f64 {
     (1.5 * h as f64 + 22.0) * f64::from(f32::EPSILON) / 2.0
 }
 
-/// Per-thread buffers of the block kernels.
-#[derive(Clone, Debug, Default)]
+/// Per-thread buffers of the block kernels, and the instruction set they run on: detected once
+/// when the buffers are made, for every block of the batch they serve.
+#[derive(Clone, Debug)]
 pub struct BatchScratch {
+    /// `None`: the scalar path.
+    instruction_set: Option<InstructionSet>,
     scalar: MvcScratch,
     row: Vec<f64>,
     /// The `f64` weights of a block with lanes the `f32` kernel leaves to them.
     exact_rows: Vec<BlockRow<f64>>,
-    #[cfg(target_arch = "x86_64")]
     registers: RegisterFile<f64>,
-    #[cfg(target_arch = "x86_64")]
     single_registers: RegisterFile<f32>,
+}
+
+impl Default for BatchScratch {
+    fn default() -> Self {
+        Self {
+            instruction_set: InstructionSet::detect(),
+            scalar: MvcScratch::default(),
+            row: Vec::new(),
+            exact_rows: Vec::new(),
+            registers: RegisterFile::default(),
+            single_registers: RegisterFile::default(),
+        }
+    }
 }
 
 /// One spilled register, aligned so that its loads and stores never split a cache line.
@@ -69,67 +86,78 @@ pub struct BatchScratch {
 #[repr(align(64))]
 struct Register<T>([T; BLOCK]);
 
-/// A SIMD kernel for one block, in lanes of `T`: `(lanes nearer than the given distance to a
-/// hull plane or otherwise left to a more precise path, lanes outside the hull)`. Unsafe to
-/// call on a CPU without the kernel's features; [`kernels`] and [`single_kernels`] only give
-/// those it has.
-type Kernel<T> =
-    unsafe fn(&HullMvc, &BlockPoints, &mut RegisterFile<T>, f64, &mut [BlockRow<T>]) -> (u32, u32);
-
-/// A kernel: the name of its registers, whether this CPU has them, the kernel.
-type NamedKernel<T> = (&'static str, fn() -> bool, Kernel<T>);
-
-/// Every `f64` kernel the program has, fastest first.
-#[cfg(target_arch = "x86_64")]
-const KERNELS: [NamedKernel<f64>; 2] = [
-    ("AVX-512 f64", Avx512::is_available, weights_block_avx512),
-    ("AVX2+FMA f64", Avx2::is_available, weights_block_avx2),
-];
+/// No SIMD kernels off x86-64: every block takes the scalar path.
+#[cfg(not(target_arch = "x86_64"))]
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum InstructionSet {}
 
 #[cfg(not(target_arch = "x86_64"))]
-const KERNELS: [NamedKernel<f64>; 0] = [];
+impl InstructionSet {
+    pub(crate) fn all() -> [(&'static str, Option<Self>); 0] {
+        []
+    }
 
-/// The `f64` kernels this CPU runs, fastest first.
-fn kernels() -> impl Iterator<Item = Kernel<f64>> {
-    KERNELS
-        .into_iter()
-        .filter(|(_, available, _)| available())
-        .map(|(_, _, kernel)| kernel)
+    pub(crate) fn detect() -> Option<Self> {
+        None
+    }
+
+    pub(crate) fn available() -> impl Iterator<Item = Self> {
+        std::iter::empty()
+    }
 }
 
-/// Every `f32` kernel the program has, fastest first.
-#[cfg(target_arch = "x86_64")]
-const SINGLE_KERNELS: [NamedKernel<f32>; 2] = [
-    (
-        "AVX-512 f32",
-        Avx512::is_available,
-        weights_block_avx512_single,
-    ),
-    (
-        "AVX2+FMA f32",
-        Avx2::is_available,
-        weights_block_avx2_single,
-    ),
-];
+/// The `f64` kernel of `set` for one block: `(lanes nearer than `near` to a hull plane or
+/// otherwise left to the scalar path, lanes outside the hull)`.
+fn weights_on(
+    set: InstructionSet,
+    mvc: &HullMvc,
+    xs: &BlockPoints,
+    registers: &mut RegisterFile<f64>,
+    near: f64,
+    rows: &mut [BlockRow<f64>],
+) -> (u32, u32) {
+    match set {
+        #[cfg(target_arch = "x86_64")]
+        InstructionSet::Avx512(token) => {
+            weights_block_avx512(token, mvc, xs, registers, near, rows)
+        }
+        #[cfg(target_arch = "x86_64")]
+        InstructionSet::Avx2(token) => weights_block_avx2(token, mvc, xs, registers, near, rows),
+    }
+}
 
-#[cfg(not(target_arch = "x86_64"))]
-const SINGLE_KERNELS: [NamedKernel<f32>; 0] = [];
-
-/// The `f32` kernels this CPU runs, fastest first, each with the name of its registers.
-fn single_kernels() -> impl Iterator<Item = (&'static str, Kernel<f32>)> {
-    SINGLE_KERNELS
-        .into_iter()
-        .filter(|(_, available, _)| available())
-        .map(|(name, _, kernel)| (name, kernel))
+/// The same in `f32`: the second bits are lanes left to the `f64` path.
+fn single_weights_on(
+    set: InstructionSet,
+    mvc: &HullMvc,
+    xs: &BlockPoints,
+    registers: &mut RegisterFile<f32>,
+    near: f64,
+    rows: &mut [BlockRow<f32>],
+) -> (u32, u32) {
+    match set {
+        #[cfg(target_arch = "x86_64")]
+        InstructionSet::Avx512(token) => {
+            weights_block_avx512_single(token, mvc, xs, registers, near, rows)
+        }
+        #[cfg(target_arch = "x86_64")]
+        InstructionSet::Avx2(token) => {
+            weights_block_avx2_single(token, mvc, xs, registers, near, rows)
+        }
+    }
 }
 
 /// What [`HullMvc::weights_block_f32`] computes on, on this CPU: the registers picked at run
 /// time, which set its speed (`cagefree bench` reports it, so figures from different machines
 /// are compared knowing it).
 pub fn single_precision_kernel() -> &'static str {
-    single_kernels()
-        .next()
-        .map_or("scalar f64", |(name, _)| name)
+    match InstructionSet::detect() {
+        #[cfg(target_arch = "x86_64")]
+        Some(InstructionSet::Avx512(_)) => "AVX-512 f32",
+        #[cfg(target_arch = "x86_64")]
+        Some(InstructionSet::Avx2(_)) => "AVX2+FMA f32",
+        None => "scalar f64",
+    }
 }
 
 impl HullMvc {
@@ -142,7 +170,23 @@ impl HullMvc {
         scratch: &mut BatchScratch,
         rows: &mut [BlockRow<f64>],
     ) -> u32 {
-        self.weights_block_using(kernels().next(), xs, count, scratch, rows)
+        let registers = &mut scratch.registers;
+        let (scalar_bits, outside_bits) = scratch.instruction_set.map_or((u32::MAX, 0), |set| {
+            weights_on(set, self, xs, registers, self.tolerance(), rows)
+        });
+        let used = used_lanes(count);
+        let mut outside_bits = outside_bits & used & !scalar_bits;
+        scratch.row.resize(self.columns().len(), 0.0);
+        for l in lanes(scalar_bits & used) {
+            let x = DVec3::new(xs[0][l], xs[1][l], xs[2][l]);
+            if self.weights(x, &mut scratch.scalar, &mut scratch.row) == HullSide::Outside {
+                outside_bits |= 1 << l;
+            }
+            for (row, &w) in rows.iter_mut().zip(&scratch.row) {
+                row[l] = w;
+            }
+        }
+        outside_bits
     }
 
     /// [`HullMvc::weights_block`] rounded to `f32`, for eq. 2: computed in `f32` where the CPU
@@ -155,26 +199,10 @@ impl HullMvc {
         scratch: &mut BatchScratch,
         rows: &mut [BlockRow<f32>],
     ) -> u32 {
-        let kernel = single_kernels().next().map(|(_, kernel)| kernel);
-        self.weights_block_f32_using(kernel, xs, count, scratch, rows)
-    }
-
-    fn weights_block_f32_using(
-        &self,
-        kernel: Option<Kernel<f32>>,
-        xs: &BlockPoints,
-        count: usize,
-        scratch: &mut BatchScratch,
-        rows: &mut [BlockRow<f32>],
-    ) -> u32 {
         let near = self.diagonal() * SINGLE_PRECISION_FACE_DISTANCE;
-        #[cfg(target_arch = "x86_64")]
         let registers = &mut scratch.single_registers;
-        #[cfg(not(target_arch = "x86_64"))]
-        let registers = &mut RegisterFile::default();
-        // SAFETY: `single_kernels` lists only kernels whose features this CPU has.
-        let (near_bits, outside_bits) = kernel.map_or((u32::MAX, 0), |k| unsafe {
-            k(self, xs, registers, near, rows)
+        let (near_bits, outside_bits) = scratch.instruction_set.map_or((u32::MAX, 0), |set| {
+            single_weights_on(set, self, xs, registers, near, rows)
         });
         let exact_lanes = (near_bits | outside_bits) & used_lanes(count);
         if exact_lanes == 0 {
@@ -191,74 +219,65 @@ impl HullMvc {
         scratch.exact_rows = exact;
         exact_outside & exact_lanes
     }
-
-    fn weights_block_using(
-        &self,
-        kernel: Option<Kernel<f64>>,
-        xs: &BlockPoints,
-        count: usize,
-        scratch: &mut BatchScratch,
-        rows: &mut [BlockRow<f64>],
-    ) -> u32 {
-        #[cfg(target_arch = "x86_64")]
-        let registers = &mut scratch.registers;
-        #[cfg(not(target_arch = "x86_64"))]
-        let registers = &mut RegisterFile::default();
-        // SAFETY: `kernels` lists only kernels whose features this CPU has.
-        let (scalar_bits, outside_bits) = kernel.map_or((u32::MAX, 0), |k| unsafe {
-            k(self, xs, registers, self.tolerance(), rows)
-        });
-        let used = used_lanes(count);
-        let mut outside_bits = outside_bits & used & !scalar_bits;
-        scratch.row.resize(self.columns().len(), 0.0);
-        for l in lanes(scalar_bits & used) {
-            let x = DVec3::new(xs[0][l], xs[1][l], xs[2][l]);
-            if self.weights(x, &mut scratch.scalar, &mut scratch.row) == HullSide::Outside {
-                outside_bits |= 1 << l;
-            }
-            for (row, &w) in rows.iter_mut().zip(&scratch.row) {
-                row[l] = w;
-            }
-        }
-        outside_bits
-    }
 }
 
 /// Defines a kernel entry point: `weights_block_with` for one register type, compiled with the
-/// target features that type needs.
+/// features of its token (`$compile`, one of `lanes`' function attributes), entered with the
+/// token.
 macro_rules! kernel {
-    ($(#[$doc:meta])* $name:ident, $features:literal, $element:ty, $lanes:ty) => {
+    ($(#[$doc:meta])* $name:ident, $token:ident, $compile:ident, $element:ty, $lanes:ty) => {
         $(#[$doc])*
         #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
         fn $name(
+            token: $token,
             mvc: &HullMvc,
             xs: &BlockPoints,
             registers: &mut RegisterFile<$element>,
             near: f64,
             rows: &mut [BlockRow<$element>],
         ) -> (u32, u32) {
-            weights_block_with::<$lanes>(mvc, xs, registers, near, rows)
+            $compile! {
+                fn compiled(
+                    token: $token,
+                    mvc: &HullMvc,
+                    xs: &BlockPoints,
+                    registers: &mut RegisterFile<$element>,
+                    near: f64,
+                    rows: &mut [BlockRow<$element>],
+                ) -> (u32, u32) {
+                    weights_block_with::<$lanes>(token, mvc, xs, registers, near, rows)
+                }
+            }
+            // SAFETY: `compiled` needs the features that `$compile` enables, and `token` was
+            // made by detecting exactly those.
+            unsafe { compiled(token, mvc, xs, registers, near, rows) }
         }
     };
 }
 
 kernel!(
     weights_block_avx512,
-    "avx512f,avx2,fma",
+    Avx512Token,
+    avx512_function,
     f64,
     Pair<Pair<Avx512>>
 );
 kernel!(
     /// Two registers per value, 32 lanes: one step per block.
-    weights_block_avx512_single, "avx512f,avx2,fma", f32, Pair<Avx512Single>
+    weights_block_avx512_single, Avx512Token, avx512_function, f32, Pair<Avx512Single>
 );
-kernel!(weights_block_avx2, "avx2,fma", f64, Pair<Avx2>);
+kernel!(
+    weights_block_avx2,
+    Avx2Token,
+    avx2_function,
+    f64,
+    Pair<Avx2>
+);
 kernel!(
     /// Four registers per value, 32 lanes: one step per block, as on AVX-512. One and two
     /// registers measured 16% and 10% slower (bunny-sub2, one thread; `hull_weights_f32` in
     /// benches/kernels.rs).
-    weights_block_avx2_single, "avx2,fma", f32, Pair<Pair<Avx2Single>>
+    weights_block_avx2_single, Avx2Token, avx2_function, f32, Pair<Pair<Avx2Single>>
 );
 
 /// The values of one step of a kernel, for `h` corners, `e` edges and `t` triangles: far more
@@ -311,8 +330,12 @@ fn cross<V: Lanes>(a: &Vec3s<V>, b: &Vec3s<V>) -> Vec3s<V> {
 
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn load3<V: Lanes>([x, y, z]: &[Register<V::Element>; 3]) -> Vec3s<V> {
-    [V::load(&x.0), V::load(&y.0), V::load(&z.0)]
+fn load3<V: Lanes>(token: V::Token, [x, y, z]: &[Register<V::Element>; 3]) -> Vec3s<V> {
+    [
+        V::load(token, &x.0),
+        V::load(token, &y.0),
+        V::load(token, &z.0),
+    ]
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -332,17 +355,23 @@ fn scale<V: Lanes>([x, y, z]: Vec3s<V>, s: V) -> Vec3s<V> {
 /// `det(u_0, u_1, u_2)` of triangle `f`, from the cross product of its edge opposite corner 0.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn determinant<V: Lanes>(mvc: &HullMvc, r: &RegisterFile<V::Element>, f: usize) -> V {
+fn determinant<V: Lanes>(
+    token: V::Token,
+    mvc: &HullMvc,
+    r: &RegisterFile<V::Element>,
+    f: usize,
+) -> V {
     let (e0, s0) = mvc.opposite_edges[f][0];
-    let u: Vec3s<V> = load3(&r.to_corner[mvc.triangles[f][0]]);
-    let determinant = dot(&u, &load3(&r.edge_cross[e0]));
+    let u: Vec3s<V> = load3(token, &r.to_corner[mvc.triangles[f][0]]);
+    let determinant = dot(&u, &load3(token, &r.edge_cross[e0]));
     if s0 > 0.0 { determinant } else { -determinant }
 }
 
-/// The block in steps of `V::COUNT` lanes; see [`HullMvc::weights_block`] and [`Kernel`].
+/// The block in steps of `V::COUNT` lanes; see [`HullMvc::weights_block`] and [`weights_on`].
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn weights_block_with<V: Lanes>(
+    token: V::Token,
     mvc: &HullMvc,
     xs: &BlockPoints,
     r: &mut RegisterFile<V::Element>,
@@ -354,19 +383,26 @@ fn weights_block_with<V: Lanes>(
     let (mut scalar_bits, mut outside_bits) = (0, 0);
     for step in 0..BLOCK / V::COUNT {
         let lanes = step * V::COUNT..(step + 1) * V::COUNT;
-        let mut nearest = V::splat(f64::INFINITY);
-        let mut farthest_out = V::splat(f64::NEG_INFINITY);
+        let mut nearest = V::splat(token, f64::INFINITY);
+        let mut farthest_out = V::splat(token, f64::NEG_INFINITY);
         let corners = mvc.corners.iter().zip(&mvc.normals_at_corner);
         let spills = r.to_corner.iter_mut().zip(&mut r.inverse_distance);
         for ((c, normals), (to_corner, inverse_distance)) in corners.zip(spills) {
             let d = [
-                V::difference(c.x, &xs[0][lanes.clone()]),
-                V::difference(c.y, &xs[1][lanes.clone()]),
-                V::difference(c.z, &xs[2][lanes.clone()]),
+                V::difference(token, c.x, &xs[0][lanes.clone()]),
+                V::difference(token, c.y, &xs[1][lanes.clone()]),
+                V::difference(token, c.z, &xs[2][lanes.clone()]),
             ];
             // `x` is `n · (x − c)` above the plane of each triangle with `c` as first corner.
             for n in normals {
-                let height = -dot(&d, &[V::splat(n.x), V::splat(n.y), V::splat(n.z)]);
+                let height = -dot(
+                    &d,
+                    &[
+                        V::splat(token, n.x),
+                        V::splat(token, n.y),
+                        V::splat(token, n.z),
+                    ],
+                );
                 nearest = nearest.min(height.abs());
                 farthest_out = farthest_out.max(height);
             }
@@ -379,8 +415,8 @@ fn weights_block_with<V: Lanes>(
         // normalisation.
         let spills = r.edge_cross.iter_mut().zip(&mut r.edge_mean_term);
         for (&[j, k], (edge_cross, edge_mean_term)) in mvc.edges.iter().zip(spills) {
-            let a: Vec3s<V> = load3(&r.to_corner[j]);
-            let b: Vec3s<V> = load3(&r.to_corner[k]);
+            let a: Vec3s<V> = load3(token, &r.to_corner[j]);
+            let b: Vec3s<V> = load3(token, &r.to_corner[k]);
             let c = cross(&a, &b);
             let s = angle_over_sine(dot(&a, &b), dot(&c, &c));
             store3(edge_cross, c);
@@ -389,9 +425,9 @@ fn weights_block_with<V: Lanes>(
 
         // Reciprocal determinants, two per division.
         for f in (0..t).step_by(2) {
-            let a: V = determinant(mvc, r, f);
+            let a: V = determinant(token, mvc, r, f);
             if f + 1 < t {
-                let b: V = determinant(mvc, r, f + 1);
+                let b: V = determinant(token, mvc, r, f + 1);
                 let reciprocal = (a * b).reciprocal();
                 (reciprocal * b).store(&mut r.inverse_determinant[f].0);
                 (reciprocal * a).store(&mut r.inverse_determinant[f + 1].0);
@@ -401,7 +437,7 @@ fn weights_block_with<V: Lanes>(
         }
 
         for w in &mut r.weights {
-            V::splat(0.0).store(&mut w.0);
+            V::splat(token, 0.0).store(&mut w.0);
         }
         // Per triangle, its mean vector `m = Σ ± θ/sin θ (u_j × u_k)` over its edges, and per
         // corner `m · (u_j × u_k)` of the opposite edge over the determinant: the corner's
@@ -410,41 +446,41 @@ fn weights_block_with<V: Lanes>(
         // multiplication or a negation.
         let triangles = mvc.triangles.iter().zip(&mvc.opposite_edges);
         for ((corners, opposite), inverse) in triangles.zip(&r.inverse_determinant) {
-            let mut mean = [V::splat(0.0); 3];
+            let mut mean = [V::splat(token, 0.0); 3];
             for &(edge, sign) in opposite {
-                let m: Vec3s<V> = load3(&r.edge_mean_term[edge]);
+                let m: Vec3s<V> = load3(token, &r.edge_mean_term[edge]);
                 mean = if sign > 0.0 {
                     [mean[0] + m[0], mean[1] + m[1], mean[2] + m[2]]
                 } else {
                     [mean[0] - m[0], mean[1] - m[1], mean[2] - m[2]]
                 };
             }
-            let inverse = V::load(&inverse.0);
+            let inverse = V::load(token, &inverse.0);
             for (&corner, &(edge, sign)) in corners.iter().zip(opposite) {
-                let projection = dot(&mean, &load3(&r.edge_cross[edge]));
+                let projection = dot(&mean, &load3(token, &r.edge_cross[edge]));
                 let w = &mut r.weights[corner].0;
                 let weight = if sign > 0.0 {
-                    projection.mul_add(inverse, V::load(w))
+                    projection.mul_add(inverse, V::load(token, w))
                 } else {
-                    projection.neg_mul_add(inverse, V::load(w))
+                    projection.neg_mul_add(inverse, V::load(token, w))
                 };
                 weight.store(w);
             }
         }
 
-        let mut sum = V::splat(0.0);
+        let mut sum = V::splat(token, 0.0);
         for (w, inverse_distance) in r.weights.iter_mut().zip(&r.inverse_distance) {
-            let weight = V::load(&w.0) * V::load(&inverse_distance.0);
+            let weight = V::load(token, &w.0) * V::load(token, &inverse_distance.0);
             weight.store(&mut w.0);
             sum = sum + weight;
         }
         let inverse = sum.reciprocal();
         for (w, row) in r.weights.iter().zip(rows.iter_mut()) {
-            (V::load(&w.0) * inverse).store(&mut row[lanes.clone()]);
+            (V::load(token, &w.0) * inverse).store(&mut row[lanes.clone()]);
         }
-        let scalar = nearest.le(V::splat(near)) | !inverse.is_finite();
+        let scalar = nearest.le(V::splat(token, near)) | !inverse.is_finite();
         scalar_bits |= V::bits(scalar) << lanes.start;
-        outside_bits |= V::bits(farthest_out.gt(V::splat(mvc.tolerance()))) << lanes.start;
+        outside_bits |= V::bits(farthest_out.gt(V::splat(token, mvc.tolerance()))) << lanes.start;
     }
     (scalar_bits, outside_bits)
 }
@@ -454,14 +490,16 @@ mod tests {
     use super::*;
     use crate::hull::ConvexHull;
 
-    /// Prints which of `kernels` this CPU runs for `test` and which it skips, so that a run on
-    /// a CPU without AVX-512 says it did not test it (`cargo test -- --nocapture`).
-    fn report_kernels<T>(test: &str, kernels: &[NamedKernel<T>]) {
-        for &(name, available, _) in kernels {
-            if available() {
-                println!("{test}: runs {name}");
+    /// Prints which of the kernels in `element` this CPU runs for `test` and which it skips, so
+    /// that a run on a CPU without AVX-512 says it did not test it (`cargo test -- --nocapture`).
+    fn report_kernels(test: &str, element: &str) {
+        for (name, set) in InstructionSet::all() {
+            if set.is_some() {
+                println!("{test}: runs {name} {element}");
             } else {
-                println!("{test}: SKIPPED {name}: this CPU lacks it, so it is not tested here");
+                println!(
+                    "{test}: SKIPPED {name} {element}: this CPU lacks it, so it is not tested here"
+                );
             }
         }
     }
@@ -485,16 +523,16 @@ mod tests {
         let mut scalar_scratch = MvcScratch::default();
         let mut row = vec![0.0; h];
         let (mut inside, mut outside) = (0, 0);
-        report_kernels("every_kernel_equals_scalar", &KERNELS);
-        let every_path = kernels().map(Some).chain([None]);
+        report_kernels("every_kernel_equals_scalar", "f64");
+        let every_path = InstructionSet::available().map(Some).chain([None]);
         for (kernel, block) in every_path.flat_map(|k| xs.chunks(BLOCK).map(move |b| (k, b))) {
             let mut points = [BlockRow::splat(0.0); 3];
             for (l, p) in block.iter().enumerate() {
                 (points[0][l], points[1][l], points[2][l]) = (p.x, p.y, p.z);
             }
             let mut rows = vec![BlockRow::splat(f64::NAN); h];
-            let outside_bits =
-                mvc.weights_block_using(kernel, &points, block.len(), &mut scratch, &mut rows);
+            scratch.instruction_set = kernel;
+            let outside_bits = mvc.weights_block(&points, block.len(), &mut scratch, &mut rows);
             for (l, &x) in block.iter().enumerate() {
                 let side = mvc.weights(x, &mut scalar_scratch, &mut row);
                 let is_outside = side == HullSide::Outside;
@@ -547,15 +585,19 @@ mod tests {
         (mvc, xs)
     }
 
-    /// The largest difference between the `f64` weights and those of `kernel` (`None`: the
-    /// `f64` ones rounded), checking the outside bits on the way.
+    /// The largest difference between the `f64` weights and those the program computes in
+    /// `f32` on `set` (its `f32` kernel, with its `f64` kernel where the `f32` one leaves lanes;
+    /// `None`: the scalar `f64` weights rounded), checking the outside bits on the way.
     fn worst_single_precision_error(
         mvc: &HullMvc,
         xs: &[DVec3],
-        kernel: Option<Kernel<f32>>,
+        set: Option<InstructionSet>,
     ) -> f64 {
         let h = mvc.columns().len();
-        let mut scratch = BatchScratch::default();
+        let mut scratch = BatchScratch {
+            instruction_set: set,
+            ..BatchScratch::default()
+        };
         let mut scalar_scratch = MvcScratch::default();
         let mut exact = vec![0.0; h];
         let mut worst: f64 = 0.0;
@@ -565,8 +607,7 @@ mod tests {
                 (points[0][l], points[1][l], points[2][l]) = (p.x, p.y, p.z);
             }
             let mut rows = vec![BlockRow::splat(f32::NAN); h];
-            let outside_bits =
-                mvc.weights_block_f32_using(kernel, &points, block.len(), &mut scratch, &mut rows);
+            let outside_bits = mvc.weights_block_f32(&points, block.len(), &mut scratch, &mut rows);
             for (l, &x) in block.iter().enumerate() {
                 let side = mvc.weights(x, &mut scalar_scratch, &mut exact);
                 assert_eq!(outside_bits >> l & 1 == 1, side == HullSide::Outside, "{x}");
@@ -596,16 +637,18 @@ mod tests {
                 DVec3::new(r * azimuth.cos(), r * azimuth.sin(), z)
             })
             .collect();
-        report_kernels("single_precision_within_bound", &SINGLE_KERNELS);
+        report_kernels("single_precision_within_bound", "f32");
         for points in [small, sphere] {
             let (mvc, xs) = points_around(&points, &mut rng);
             let h = mvc.columns().len();
             let bound = single_precision_error_bound(h);
-            let every_path = single_kernels()
-                .map(|(name, kernel)| (name, Some(kernel)))
-                .chain([("f64 rounded", None)]);
-            for (name, kernel) in every_path {
-                let worst = worst_single_precision_error(&mvc, &xs, kernel);
+            let every_path = InstructionSet::all()
+                .into_iter()
+                .filter(|(_, set)| set.is_some())
+                .map(|(name, set)| (format!("{name} f32"), set))
+                .chain([("scalar f64 rounded".to_owned(), None)]);
+            for (name, set) in every_path {
+                let worst = worst_single_precision_error(&mvc, &xs, set);
                 println!(
                     "{name}, hull of {h} points: worst {worst:.3e} = {:.2} u, {:.0}% of the \
                      bound {bound:.3e}",

@@ -18,7 +18,7 @@ use crate::mvc_batch::BatchScratch;
 use crate::smooth::error::SmoothError;
 use crate::smooth::handles::SmoothHandles;
 use crate::smooth::lme::{LmeScratch, LocalMaxEntropy};
-use crate::smooth::lme_batch::{Kernel, LmeBatchScratch, every_kernel};
+use crate::smooth::lme_batch::{Kernel, LmeBatchScratch};
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -164,7 +164,7 @@ impl SmoothCoordinates {
         scratch: &mut SmoothScratch,
         rows: &mut [BlockRow<f64>],
     ) -> u32 {
-        let kernel = every_kernel().next().map(|(_, kernel)| kernel);
+        let kernel = scratch.lme_batch.kernel();
         self.weights_block_using(kernel, xs, count, scratch, rows)
     }
 
@@ -182,7 +182,7 @@ impl SmoothCoordinates {
         let outside =
             self.hull
                 .weights_block_f32(xs, count, &mut scratch.mvc_batch, &mut hull_rows);
-        let kernel = every_kernel().next().map(|(_, kernel)| kernel);
+        let kernel = scratch.lme_batch.kernel();
         self.combine(kernel, xs, count, outside, &hull_rows, scratch, rows);
         scratch.hull_rows_single = hull_rows;
         outside

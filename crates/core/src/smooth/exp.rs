@@ -86,11 +86,12 @@ pub const HIGHEST: f64 = 88.0;
 #[inline(always)]
 pub fn exp<V: Lanes>(x: V) -> V {
     let range = if V::EPSILON > 1e-10 { &SINGLE } else { &DOUBLE };
-    let clamped = x.max(V::splat(range.lowest));
-    let rounder = V::splat(range.rounder);
-    let k = (clamped * V::splat(LOG2_E) + rounder) - rounder;
-    let r = k.neg_mul_add(V::splat(range.ln2_high), clamped);
-    let r = k.neg_mul_add(V::splat(range.ln2_low), r);
+    let t = x.token();
+    let clamped = x.max(V::splat(t, range.lowest));
+    let rounder = V::splat(t, range.rounder);
+    let k = (clamped * V::splat(t, LOG2_E) + rounder) - rounder;
+    let r = k.neg_mul_add(V::splat(t, range.ln2_high), clamped);
+    let r = k.neg_mul_add(V::splat(t, range.ln2_low), r);
     horner(range.coefficients.iter(), r).times_power_of_two(k)
 }
 
@@ -99,13 +100,13 @@ mod tests {
     use super::*;
     use crate::lanes::check_each_register_type;
 
-    fn exp_scalar<V: Lanes>(x: f64) -> f64 {
+    fn exp_scalar<V: Lanes>(t: V::Token, x: f64) -> f64 {
         let mut out = [V::Element::default(); 16];
-        exp(V::splat(x)).store(&mut out);
+        exp(V::splat(t, x)).store(&mut out);
         out[0].into()
     }
 
-    fn within_two_ulps_of_the_standard_library<V: Lanes>() {
+    fn within_two_ulps_of_the_standard_library<V: Lanes>(t: V::Token) {
         let single = V::EPSILON > 1e-10;
         let (lowest, highest) = (if single { -87.0 } else { -708.0 }, HIGHEST);
         let mut rng = fastrand::Rng::with_seed(4);
@@ -118,19 +119,19 @@ mod tests {
                 _ => (rng.i32(-120..120) as f64 + 0.5) * LN_2 + (rng.f64() - 0.5) * 1e-9,
             };
             // Rounded to the lane type first, so that the exact value is that of the input.
-            V::splat(x.clamp(lowest, highest)).store(&mut out);
+            V::splat(t, x.clamp(lowest, highest)).store(&mut out);
             let x: f64 = out[0].into();
-            let (got, exact) = (exp_scalar::<V>(x), x.exp());
+            let (got, exact) = (exp_scalar::<V>(t, x), x.exp());
             assert!(
                 (got - exact).abs() <= 2.0 * V::EPSILON * exact,
                 "e^{x}: {got} vs {exact}"
             );
         }
-        assert_eq!(exp_scalar::<V>(0.0), 1.0);
-        let floor = exp_scalar::<V>(lowest);
+        assert_eq!(exp_scalar::<V>(t, 0.0), 1.0);
+        let floor = exp_scalar::<V>(t, lowest);
         assert!(floor > 0.0 && floor < 1e-37);
-        assert_eq!(exp_scalar::<V>(lowest - 100.0), floor);
-        assert_eq!(exp_scalar::<V>(f64::NEG_INFINITY), floor);
+        assert_eq!(exp_scalar::<V>(t, lowest - 100.0), floor);
+        assert_eq!(exp_scalar::<V>(t, f64::NEG_INFINITY), floor);
     }
 
     #[test]

@@ -22,7 +22,10 @@
 //! lane certified one step ahead ends with an evaluation of its weights alone.
 
 use crate::block::{BLOCK, BlockPoints, BlockRow, lanes};
-use crate::lanes::{Avx2, Avx512, Lanes, Pair, horner};
+use crate::lanes::{
+    Avx2, Avx2Token, Avx512, Avx512Token, InstructionSet, Lanes, Pair, avx2_function,
+    avx512_function, horner,
+};
 use crate::smooth::exp::{HIGHEST, TAYLOR, exp};
 use crate::smooth::lme::LocalMaxEntropy;
 use crate::smooth::lme_batch::{
@@ -36,29 +39,62 @@ const ARMIJO: f64 = 1e-4;
 
 /// The kernels this CPU runs, fastest first, each with the name of its registers.
 pub(crate) fn kernels() -> impl Iterator<Item = (&'static str, Kernel)> {
-    let avx512 = Avx512::is_available().then_some(("AVX-512 f64", weights_block_avx512 as Kernel));
-    let avx2 = Avx2::is_available().then_some(("AVX2+FMA f64", weights_block_avx2 as Kernel));
-    avx512.into_iter().chain(avx2)
+    InstructionSet::available().map(|set| match set {
+        InstructionSet::Avx512(_) => ("AVX-512 f64", set),
+        InstructionSet::Avx2(_) => ("AVX2+FMA f64", set),
+    })
 }
 
-/// Defines a kernel entry point for one register type, compiled with its target features.
+/// The lanes of `wanted` on `kernel`; see [`Kernel`].
+pub(crate) fn weights_on(
+    kernel: Kernel,
+    lme: &LocalMaxEntropy,
+    xs: &BlockPoints,
+    wanted: u32,
+    registers: &mut RegisterFile,
+    rows: &mut [BlockRow<f64>],
+) -> u32 {
+    match kernel {
+        InstructionSet::Avx512(token) => {
+            weights_block_avx512(token, lme, xs, wanted, registers, rows)
+        }
+        InstructionSet::Avx2(token) => weights_block_avx2(token, lme, xs, wanted, registers, rows),
+    }
+}
+
+/// Defines a kernel entry point for one register type: compiled with the features of its token
+/// (`$compile`, one of `lanes`' function attributes), entered with the token.
 macro_rules! kernel {
-    ($name:ident, $features:literal, $lanes:ty) => {
-        #[target_feature(enable = $features)]
+    ($name:ident, $token:ident, $compile:ident, $lanes:ty) => {
         fn $name(
+            token: $token,
             lme: &LocalMaxEntropy,
             xs: &BlockPoints,
             wanted: u32,
             registers: &mut RegisterFile,
             rows: &mut [BlockRow<f64>],
         ) -> u32 {
-            weights_block_with::<$lanes>(lme, xs, wanted, registers, rows)
+            $compile! {
+                fn compiled(
+                    token: $token,
+                    lme: &LocalMaxEntropy,
+                    xs: &BlockPoints,
+                    wanted: u32,
+                    registers: &mut RegisterFile,
+                    rows: &mut [BlockRow<f64>],
+                ) -> u32 {
+                    weights_block_with::<$lanes>(token, lme, xs, wanted, registers, rows)
+                }
+            }
+            // SAFETY: `compiled` needs the features that `$compile` enables, and `token` was
+            // made by detecting exactly those.
+            unsafe { compiled(token, lme, xs, wanted, registers, rows) }
         }
     };
 }
 
-kernel!(weights_block_avx512, "avx512f,avx2,fma", Avx512);
-kernel!(weights_block_avx2, "avx2,fma", Pair<Avx2>);
+kernel!(weights_block_avx512, Avx512Token, avx512_function, Avx512);
+kernel!(weights_block_avx2, Avx2Token, avx2_function, Pair<Avx2>);
 
 type Vec3s<V> = [V; 3];
 
@@ -124,13 +160,14 @@ fn evaluate<V: Lanes<Element = f64>, const MOMENTS: bool>(
     moved: Option<(Vec3s<V>, V)>,
     r: &mut Spills<'_>,
 ) -> (V, V, Vec3s<V>, Symmetric<V>) {
-    let mut moments = Moments::<V>::new();
+    let token = p[0].token();
+    let mut moments = Moments::<V>::new(token);
     let highest = match moved {
         Some((by, highest)) => {
             let shift = -dot(&by, p);
             for (m, f) in lme.moments.iter().zip(&mut *r.exponentials) {
                 let factor = horner(TAYLOR[..=SHORT_DEGREE].iter(), linear(&by, m, shift));
-                let w = V::load(&f.0) * factor;
+                let w = V::load(token, &f.0) * factor;
                 w.store(&mut f.0);
                 moments.add::<MOMENTS>(w, m);
             }
@@ -138,19 +175,19 @@ fn evaluate<V: Lanes<Element = f64>, const MOMENTS: bool>(
         }
         None => {
             let shift = -dot(lambda, p);
-            let mut highest = V::splat(f64::NEG_INFINITY);
+            let mut highest = V::splat(token, f64::NEG_INFINITY);
             let nodes = lme
                 .moments
                 .iter()
                 .zip(&*r.squared)
                 .zip(&mut *r.exponentials);
             for ((m, squared), f) in nodes {
-                let value = linear(lambda, m, shift - V::load(&squared.0));
+                let value = linear(lambda, m, shift - V::load(token, &squared.0));
                 highest = highest.max(value);
                 value.store(&mut f.0);
             }
             for (m, f) in lme.moments.iter().zip(&mut *r.exponentials) {
-                let w = exp(V::load(&f.0) - highest);
+                let w = exp(V::load(token, &f.0) - highest);
                 w.store(&mut f.0);
                 moments.add::<MOMENTS>(w, m);
             }
@@ -176,9 +213,13 @@ fn evaluate<V: Lanes<Element = f64>, const MOMENTS: bool>(
 /// `λ · q + constant` for a node's offset `q` from the centroid (`m[..3]`).
 #[inline(always)]
 fn linear<V: Lanes>(lambda: &Vec3s<V>, m: &[f64; 9], constant: V) -> V {
+    let token = constant.token();
     lambda[0].mul_add(
-        V::splat(m[0]),
-        lambda[1].mul_add(V::splat(m[1]), lambda[2].mul_add(V::splat(m[2]), constant)),
+        V::splat(token, m[0]),
+        lambda[1].mul_add(
+            V::splat(token, m[1]),
+            lambda[2].mul_add(V::splat(token, m[2]), constant),
+        ),
     )
 }
 
@@ -191,8 +232,8 @@ struct Moments<V> {
 
 impl<V: Lanes> Moments<V> {
     #[inline(always)]
-    fn new() -> Self {
-        let zero = V::splat(0.0);
+    fn new(token: V::Token) -> Self {
+        let zero = V::splat(token, 0.0);
         Self {
             sum: zero,
             first: [zero; 3],
@@ -203,15 +244,16 @@ impl<V: Lanes> Moments<V> {
     /// Adds node `m` with weight `w` (to the sum alone without `MOMENTS`).
     #[inline(always)]
     fn add<const MOMENTS: bool>(&mut self, w: V, m: &[f64; 9]) {
+        let token = w.token();
         self.sum = self.sum + w;
         if !MOMENTS {
             return;
         }
         for (moment, &q) in self.first.iter_mut().zip(&m[..3]) {
-            *moment = w.mul_add(V::splat(q), *moment);
+            *moment = w.mul_add(V::splat(token, q), *moment);
         }
         for (moment, &qq) in self.second.iter_mut().zip(&m[3..]) {
-            *moment = w.mul_add(V::splat(qq), *moment);
+            *moment = w.mul_add(V::splat(token, qq), *moment);
         }
     }
 }
@@ -252,15 +294,16 @@ fn predicted<V: Lanes<Element = f64>>(
     p: &Vec3s<V>,
     width_squared: V,
 ) -> Vec3s<V> {
-    let mut moved = [V::splat(0.0); 3];
-    let mut origin = [V::splat(0.0); 3];
+    let token = width_squared.token();
+    let mut moved = [V::splat(token, 0.0); 3];
+    let mut origin = [V::splat(token, 0.0); 3];
     for i in 0..3 {
-        moved[i] = p[i] - V::load(&start.point[i][offset..]);
-        origin[i] = V::load(&start.lambda[i][offset..]);
+        moved[i] = p[i] - V::load(token, &start.point[i][offset..]);
+        origin[i] = V::load(token, &start.lambda[i][offset..]);
     }
-    let mut slope = [V::splat(0.0); 6];
+    let mut slope = [V::splat(token, 0.0); 6];
     for (s, row) in slope.iter_mut().zip(&start.slope) {
-        *s = V::load(&row[offset..]);
+        *s = V::load(token, &row[offset..]);
     }
     let [sa, sb, sc, sd, se, sf] = slope;
     let correction = [
@@ -268,8 +311,8 @@ fn predicted<V: Lanes<Element = f64>>(
         sd.mul_add(moved[0], sb.mul_add(moved[1], sf * moved[2])),
         se.mul_add(moved[0], sf.mul_add(moved[1], sc * moved[2])),
     ];
-    let near = (width_squared * dot(&correction, &correction)).le(V::splat(1.0));
-    let zero = V::splat(0.0);
+    let near = (width_squared * dot(&correction, &correction)).le(V::splat(token, 1.0));
+    let zero = V::splat(token, 0.0);
     [
         origin[0] + V::select(near, correction[0], zero),
         origin[1] + V::select(near, correction[1], zero),
@@ -288,46 +331,51 @@ fn solve_group<V: Lanes<Element = f64>>(
     t: &Tolerances<V>,
     r: &mut Spills<'_>,
 ) -> Solved<V> {
+    let token = x[0].token();
     // Outside or within the face band of a facet's plane: the scalar path's.
-    let mut height = V::splat(f64::NEG_INFINITY);
+    let mut height = V::splat(token, f64::NEG_INFINITY);
     for (n, offset) in lme.faces.planes() {
-        let n = [V::splat(n.x), V::splat(n.y), V::splat(n.z)];
-        height = height.max(dot(&n, x) - V::splat(offset));
+        let n = [
+            V::splat(token, n.x),
+            V::splat(token, n.y),
+            V::splat(token, n.z),
+        ];
+        height = height.max(dot(&n, x) - V::splat(token, offset));
     }
     let origin = lme.origin;
     let p = [
-        x[0] - V::splat(origin.x),
-        x[1] - V::splat(origin.y),
-        x[2] - V::splat(origin.z),
+        x[0] - V::splat(token, origin.x),
+        x[1] - V::splat(token, origin.y),
+        x[2] - V::splat(token, origin.z),
     ];
     let mut failed = wanted & height.gt(-t.band);
     let mut done = failed | !wanted;
     for (q, squared) in lme.moments.iter().zip(&mut *r.squared) {
         let u = [
-            V::splat(q[0]) - p[0],
-            V::splat(q[1]) - p[1],
-            V::splat(q[2]) - p[2],
+            V::splat(token, q[0]) - p[0],
+            V::splat(token, q[1]) - p[1],
+            V::splat(token, q[2]) - p[2],
         ];
-        (V::splat(lme.beta) * dot(&u, &u)).store(&mut squared.0);
+        (V::splat(token, lme.beta) * dot(&u, &u)).store(&mut squared.0);
     }
     let mut lambda = predicted(start, offset, &p, t.width_squared);
-    let nowhere = V::splat(1.0).lt(V::splat(0.0));
+    let nowhere = V::splat(token, 1.0).lt(V::splat(token, 0.0));
     let mut search = Search {
         base: lambda,
         step: lambda,
-        floor: V::splat(1.0),
-        t: V::splat(1.0),
-        highest: V::splat(0.0),
-        sum: V::splat(1.0),
-        decrement_squared: V::splat(0.0),
+        floor: V::splat(token, 1.0),
+        t: V::splat(token, 1.0),
+        highest: V::splat(token, 0.0),
+        sum: V::splat(token, 1.0),
+        decrement_squared: V::splat(token, 0.0),
         checked: nowhere,
     };
-    let two_beta = V::splat(2.0 * lme.beta);
+    let two_beta = V::splat(token, 2.0 * lme.beta);
     let mut evaluations = 1;
     let mut moved = None;
     // Lanes certified one step ahead: this evaluation gives their weights.
     let mut finishing = nowhere;
-    let mut slope = [V::splat(0.0); 6];
+    let mut slope = [V::splat(token, 0.0); 6];
     loop {
         if V::bits(!done & !finishing) == 0 {
             // Only lanes certified ahead are left: their weights, and nothing else.
@@ -342,8 +390,8 @@ fn solve_group<V: Lanes<Element = f64>>(
         let (highest, total, s, j) = evaluate::<V, true>(lme, &p, &lambda, moved, r);
         done = done | finishing;
         // log Z ≤ log Z(base) − ARMIJO t ν², without a logarithm.
-        let decrease = V::splat(ARMIJO) * search.t * search.decrement_squared;
-        let drop = (search.highest - highest - decrease).min(V::splat(HIGHEST));
+        let decrease = V::splat(token, ARMIJO) * search.t * search.decrement_squared;
+        let drop = (search.highest - highest - decrease).min(V::splat(token, HIGHEST));
         let rejected = !done & search.checked & total.gt(search.sum * exp(drop));
         let accepted = !done & !rejected;
         let [ca, cb, cc, cd, ce, cf] = [
@@ -374,7 +422,7 @@ fn solve_group<V: Lanes<Element = f64>>(
             t.width_squared * residual_squared * cofactors_squared * (inverse * inverse);
         let trace = j.a + j.b + j.c;
         let certified = residual_squared.le(t.residual_squared)
-            & x_squared.le(V::splat(0.25))
+            & x_squared.le(V::splat(token, 0.25))
             & decrement_squared.le(t.certified_squared)
             & determinant.gt(t.conditioning * trace * trace);
         let finite = (newton[0] + newton[1] + newton[2] + x_squared).is_finite();
@@ -386,20 +434,21 @@ fn solve_group<V: Lanes<Element = f64>>(
         // the relative error of the computed step (J's rounding over its smallest eigenvalue,
         // at least det / trace²); then |s'| ≤ √trace ν' and ‖J'⁻¹‖ ≤ e^ρ ‖J⁻¹‖_F.
         let rho_squared = t.width_squared * dot(&newton, &newton);
-        let rho = rho_squared * (rho_squared + V::splat(1e-300)).inverse_sqrt();
+        let rho = rho_squared * (rho_squared + V::splat(token, 1e-300)).inverse_sqrt();
         let eta = t.rounding * trace * trace * inverse;
-        let half_rho_eta = rho.mul_add(V::splat(0.5), eta);
-        let ahead_squared = V::splat(1.0307) * half_rho_eta * half_rho_eta * decrement_squared;
-        let ahead = rho_squared.le(V::splat(1e-4))
+        let half_rho_eta = rho.mul_add(V::splat(token, 0.5), eta);
+        let ahead_squared =
+            V::splat(token, 1.0307) * half_rho_eta * half_rho_eta * decrement_squared;
+        let ahead = rho_squared.le(V::splat(token, 1e-4))
             & ahead_squared.le(t.certified_squared)
             & (trace * ahead_squared).le(t.residual_squared)
-            & (V::splat(1.0203)
+            & (V::splat(token, 1.0203)
                 * t.width_squared
                 * trace
                 * ahead_squared
                 * cofactors_squared
                 * (inverse * inverse))
-                .le(V::splat(0.25))
+                .le(V::splat(token, 0.25))
             & determinant.gt(t.conditioning * trace * trace);
         finishing = accepted & !done & finite & ahead;
         slope = [
@@ -423,20 +472,20 @@ fn solve_group<V: Lanes<Element = f64>>(
         // Accepted lanes take a new Newton step, whole; rejected ones half their trial, down to
         // the fraction `1 / (W |δ|)` that decreases log Z by the width bound (see `newton`),
         // which is taken untried. A whole step longer than that is tried.
-        let halved = search.t * V::splat(0.5);
+        let halved = search.t * V::splat(token, 0.5);
         let tried = halved.gt(search.floor);
         // The global width bound W |δ| for the width along δ: one operation instead of one per
         // node, and at γ = 16 the exact width saved no evaluation.
         let bound_squared = t.width_squared * dot(&newton, &newton);
-        let long = bound_squared.gt(V::splat(1.0));
-        let floor = V::select(long, bound_squared.inverse_sqrt(), V::splat(1.0));
+        let long = bound_squared.gt(V::splat(token, 1.0));
+        let floor = V::select(long, bound_squared.inverse_sqrt(), V::splat(token, 1.0));
         search = Search {
             base: select3(accepted, lambda, search.base),
             step: select3(accepted, newton, search.step),
             floor: V::select(accepted, floor, search.floor),
             t: V::select(
                 accepted,
-                V::splat(1.0),
+                V::splat(token, 1.0),
                 V::select(tried, halved, search.floor),
             ),
             highest: V::select(accepted, highest, search.highest),
@@ -454,7 +503,7 @@ fn solve_group<V: Lanes<Element = f64>>(
             lambda[1] - before[1],
             lambda[2] - before[2],
         ];
-        let short = (t.width_squared * dot(&by, &by)).le(V::splat(SHORT_STEP * SHORT_STEP));
+        let short = (t.width_squared * dot(&by, &by)).le(V::splat(token, SHORT_STEP * SHORT_STEP));
         // The exponentials are this evaluation's, at `before`, whether it was accepted or not.
         moved = (V::bits(!short) == 0).then_some((by, highest));
     }
@@ -469,10 +518,11 @@ fn store_seeds<V: Lanes<Element = f64>>(
     x: &Vec3s<V>,
     origin: glam::DVec3,
 ) {
-    let zero = V::splat(0.0);
+    let token = x[0].token();
+    let zero = V::splat(token, 0.0);
     for i in 0..3 {
         V::select(solved.failed, zero, solved.lambda[i]).store(&mut seeds.lambda[i][..]);
-        (x[i] - V::splat(origin[i])).store(&mut seeds.point[i][..]);
+        (x[i] - V::splat(token, origin[i])).store(&mut seeds.point[i][..]);
     }
     for (row, &slope) in seeds.slope.iter_mut().zip(&solved.slope) {
         V::select(solved.failed, zero, slope).store(&mut row[..]);
@@ -494,6 +544,7 @@ fn store_seeds<V: Lanes<Element = f64>>(
 /// From a seed a lane takes about 3 evaluations instead of 6.
 #[inline(always)]
 fn weights_block_with<V: Lanes<Element = f64>>(
+    token: V::Token,
     lme: &LocalMaxEntropy,
     xs: &BlockPoints,
     wanted: u32,
@@ -519,24 +570,24 @@ fn weights_block_with<V: Lanes<Element = f64>>(
     let width = lme.diagonal();
     let rounding = 3.0 * (m as f64 + 3.0) * f64::EPSILON / 2.0 * width * width;
     let tolerances = Tolerances {
-        width_squared: V::splat(width * width),
-        residual_squared: V::splat(lme.residual_tolerance().powi(2)),
-        certified_squared: V::splat(CERTIFIED_L1 * CERTIFIED_L1 / 4.0),
+        width_squared: V::splat(token, width * width),
+        residual_squared: V::splat(token, lme.residual_tolerance().powi(2)),
+        certified_squared: V::splat(token, CERTIFIED_L1 * CERTIFIED_L1 / 4.0),
         // J's entries are off by at most 3 (m + 3) u W² (see `evaluate`); with λ_min ≥ 1e4
         // times that, its computed inverse is within 1e-4 of the exact one, and
         // λ_min ≥ det / trace².
-        rounding: V::splat(rounding),
-        conditioning: V::splat(1e4 * rounding),
-        band: V::splat(lme.band()),
+        rounding: V::splat(token, rounding),
+        conditioning: V::splat(token, 1e4 * rounding),
+        band: V::splat(token, lme.band()),
     };
     let mut left = 0;
     for g in 0..groups {
         let range = g * V::COUNT..(g + 1) * V::COUNT;
-        let wanted = V::load(&flags[range.clone()]).gt(V::splat(0.5));
+        let wanted = V::load(token, &flags[range.clone()]).gt(V::splat(token, 0.5));
         let x = [
-            V::load(&points[0][range.clone()]),
-            V::load(&points[1][range.clone()]),
-            V::load(&points[2][range.clone()]),
+            V::load(token, &points[0][range.clone()]),
+            V::load(token, &points[1][range.clone()]),
+            V::load(token, &points[2][range.clone()]),
         ];
         // The seeds start from the last block's seeds, the others from the nearest seed: the
         // one before them in the block, or after (the last lane's copy past the end).
@@ -548,7 +599,7 @@ fn weights_block_with<V: Lanes<Element = f64>>(
         let solved = solve_group(lme, &x, wanted, &r.start, offset, &tolerances, &mut spills);
         let inverse = solved.sum.reciprocal();
         for (f, row) in r.exponentials.iter().zip(r.permuted.iter_mut()) {
-            (V::load(&f.0) * inverse).store(&mut row[range.clone()]);
+            (V::load(token, &f.0) * inverse).store(&mut row[range.clone()]);
         }
         if g == 0 {
             store_seeds(&mut r.start, &solved, &x, lme.origin);

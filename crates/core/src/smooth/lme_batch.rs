@@ -3,7 +3,11 @@
 
 use crate::block::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
 #[cfg(target_arch = "x86_64")]
-use crate::smooth::kernel::kernels;
+use crate::lanes::InstructionSet;
+#[cfg(not(target_arch = "x86_64"))]
+use crate::mvc_batch::InstructionSet;
+#[cfg(target_arch = "x86_64")]
+use crate::smooth::kernel::{kernels, weights_on};
 use crate::smooth::lme::{LmeScratch, LocalMaxEntropy};
 use glam::DVec3;
 
@@ -68,22 +72,40 @@ impl Default for Start {
     }
 }
 
-/// A SIMD kernel: the lanes of `wanted` into `rows` (one per control point), returning the
-/// lanes it left to the scalar path. Unsafe to call on a CPU without the kernel's features;
-/// `kernels` only gives those it has.
-pub(crate) type Kernel =
-    unsafe fn(&LocalMaxEntropy, &BlockPoints, u32, &mut RegisterFile, &mut [BlockRow<f64>]) -> u32;
+/// A SIMD kernel, named by the instruction set it runs on (whose value proves this CPU has
+/// it): it computes the lanes of `wanted` into `rows` (one per control point) and returns the
+/// lanes it left to the scalar path.
+pub(crate) type Kernel = InstructionSet;
 
-/// Per-thread buffers of [`LocalMaxEntropy::weights_block`], and where the next block's
-/// solves start (where the last block's ended: see [`LmeBatchScratch::restart`]).
-#[derive(Clone, Debug, Default)]
+/// Per-thread buffers of [`LocalMaxEntropy::weights_block`], the kernel they run (detected once,
+/// when they are made, for every block they serve), and where the next block's solves start
+/// (where the last block's ended: see [`LmeBatchScratch::restart`]).
+#[derive(Clone, Debug)]
 pub struct LmeBatchScratch {
+    /// `None`: the scalar path.
+    kernel: Option<Kernel>,
     pub(crate) scalar: LmeScratch,
     row: Vec<f64>,
     registers: RegisterFile,
 }
 
+impl Default for LmeBatchScratch {
+    fn default() -> Self {
+        Self {
+            kernel: InstructionSet::detect(),
+            scalar: LmeScratch::default(),
+            row: Vec::new(),
+            registers: RegisterFile::default(),
+        }
+    }
+}
+
 impl LmeBatchScratch {
+    /// The kernel these buffers serve (`None`: the scalar path).
+    pub(crate) fn kernel(&self) -> Option<Kernel> {
+        self.kernel
+    }
+
     /// Starts the next block's solves from `λ = 0`. The results differ by at most the
     /// certified bound whatever the start; restarting at fixed places (each parallel work
     /// item's first block) keeps them bit for bit the same from run to run.
@@ -118,8 +140,7 @@ impl LocalMaxEntropy {
         scratch: &mut LmeBatchScratch,
         rows: &mut [BlockRow<f64>],
     ) {
-        let kernel = every_kernel().next().map(|(_, kernel)| kernel);
-        self.weights_block_using(kernel, xs, count, scratch, rows);
+        self.weights_block_using(scratch.kernel, xs, count, scratch, rows);
     }
 
     pub(crate) fn weights_block_using(
@@ -151,9 +172,12 @@ impl LocalMaxEntropy {
         scratch: &mut LmeBatchScratch,
         rows: &mut [BlockRow<f64>],
     ) -> u32 {
-        // SAFETY: `every_kernel` lists only kernels whose features this CPU has.
-        kernel.map_or(wanted, |k| unsafe {
-            k(self, xs, wanted, &mut scratch.registers, rows)
-        })
+        #[cfg(target_arch = "x86_64")]
+        let left = kernel.map_or(wanted, |kernel| {
+            weights_on(kernel, self, xs, wanted, &mut scratch.registers, rows)
+        });
+        #[cfg(not(target_arch = "x86_64"))]
+        let left = kernel.map_or(wanted, |kernel| match kernel {});
+        left
     }
 }
