@@ -19,6 +19,9 @@ pub const PACKED_Z: PackedNormal = [0, 0];
 /// The packed direction of each of `vectors` into `out`, as far as both reach. The vectors need
 /// not be unit length; one without a direction (zero or not finite) becomes +Z. Compiled for
 /// wide registers, so that it runs in many lanes at once.
+///
+/// Safe code that LLVM vectorises; `multiversion` compiles it per target and picks one at the
+/// first call (why not the tokens of `lanes`: see `lanes/mod.rs`).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx512bw+avx2+fma", "x86_64+avx2+fma"))]
 pub fn pack_normals(vectors: &[Vec3A], out: &mut [PackedNormal]) {
     for (packed, vector) in out.iter_mut().zip(vectors) {

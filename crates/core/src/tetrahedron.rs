@@ -35,6 +35,8 @@ impl TetFrame {
     }
 }
 
+/// Safe code that LLVM vectorises; `multiversion` compiles it per target and picks one at the
+/// first call (why not the tokens of `lanes`: see `lanes/mod.rs`).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn barycentric_block(origin: DVec3, m: DMat3, xs: &BlockPoints) -> [BlockRow<f64>; 4] {
     let mut w = [BlockRow::splat(0.0); 4];

@@ -83,6 +83,9 @@ impl Coordinates {
 /// Stores `found` into the lanes `stale` of a block: its `cells` and its rows (hull rows, then
 /// the four cell rows). Where a vertex gains or loses its cell, its hull weights are scaled by ½
 /// or 2 (exact in `f32`); whole rows at once, the other lanes multiplied by 1.
+///
+/// Safe code that LLVM vectorises; `multiversion` compiles it per target and picks one at the
+/// first call (why not the tokens of `lanes`: see `lanes/mod.rs`).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 pub(super) fn store_block(
     stale: u32,
@@ -134,6 +137,9 @@ pub(super) fn store_block(
 /// Eq. 2 for one block in `f32`: `Σ w q'` over the hull rows, then over the four cell rows.
 /// Products and sums stay unfused and in one order on every path and CPU, so a frame is bit for
 /// bit the same everywhere (golden images compare them).
+///
+/// Safe code that LLVM vectorises; `multiversion` compiles it per target and picks one at the
+/// first call (why not the tokens of `lanes`: see `lanes/mod.rs`).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn deform_block(
     rows: &[BlockRow<f32>],
@@ -174,6 +180,9 @@ fn deform_block(
 
 /// Eq. 2 for one block of dense rows in `f32` (one row per point, the smooth mode's storage):
 /// the hull rows' sum of [`deform_block`] over every point, in the same unfused order.
+///
+/// Safe code that LLVM vectorises; `multiversion` compiles it per target and picks one at the
+/// first call (why not the tokens of `lanes`: see `lanes/mod.rs`).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 pub(crate) fn deform_dense_block(rows: &[BlockRow<f32>], points: &[Vec3], out: &mut [Vec3]) {
     let mut sum = [[0.0f32; BLOCK]; 3];

@@ -91,6 +91,9 @@ pub(super) fn locate_block(
 /// Tries `cell` on all lanes of `pending` at once and moves those inside it into `found`;
 /// returns whether there were any. The lanes are tested on whole registers, and a block that
 /// lies wholly in the cell, the usual case, takes its weights in one copy.
+///
+/// Safe code that LLVM vectorises; `multiversion` compiles it per target and picks one at the
+/// first call (why not the tokens of `lanes`: see `lanes/mod.rs`).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn take_lanes_inside(
     partition: &Partition,

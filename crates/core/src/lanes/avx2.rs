@@ -26,7 +26,7 @@ macro_rules! avx2_lanes {
             type Output = Self;
             #[inline(always)]
             fn neg(self) -> Self {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 Self(unsafe { $xor(self.0, $set1(-0.0)) })
             }
         }
@@ -35,7 +35,8 @@ macro_rules! avx2_lanes {
             type Output = Self;
             #[inline(always)]
             fn not(self) -> Self {
-                // SAFETY: self (a mask is made only by comparing registers, which exist).
+                // SAFETY: `self` was made by comparing registers, whose existence proves that
+                // their token was detected (see the module documentation).
                 Self(unsafe { $xor(self.0, $from_integer_bits(_mm256_set1_epi32(-1))) })
             }
         }
@@ -47,7 +48,7 @@ macro_rules! avx2_lanes {
 
             #[inline(always)]
             fn abs(self) -> Self {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 Self(unsafe { $andnot($set1(-0.0), self.0) })
             }
 
@@ -59,7 +60,7 @@ macro_rules! avx2_lanes {
 
             #[inline(always)]
             fn flip_sign(self, mask: $mask) -> Self {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 Self(unsafe { $xor(self.0, $and(mask.0, $set1(-0.0))) })
             }
 
@@ -93,13 +94,13 @@ avx2_lanes! {
     /// AVX2 has no `f64` estimate, so this is the exact square root and a division.
     #[inline(always)]
     fn inverse_sqrt(self) -> Self {
-        // SAFETY: self.
+        // SAFETY: `self` exists, so its token was detected (see the module documentation).
         Self(unsafe { _mm256_sqrt_pd(self.0) }).reciprocal()
     }
 
     #[inline(always)]
     fn times_power_of_two(self, k: Self) -> Self {
-        // SAFETY: self.
+        // SAFETY: `self` exists, so its token was detected (see the module documentation).
         Self(unsafe {
             let k = _mm256_cvtepi32_epi64(_mm256_cvtpd_epi32(k.0));
             let bits = _mm256_add_epi64(_mm256_castpd_si256(self.0), _mm256_slli_epi64::<52>(k));
@@ -109,7 +110,7 @@ avx2_lanes! {
 }
 
 avx2_lanes! {
-    /// One AVX2 register of 8 `f32` lanes, for the same reason as [`Avx512Single`]; where
+    /// One AVX2 register of 8 `f32` lanes, for the same reason as [`super::Avx512Single`]; where
     /// AVX-512 is missing, it replaces 4 `f64` lanes whose inverse square root is a square
     /// root and a division.
     Avx2Single(__m256),
@@ -125,7 +126,7 @@ avx2_lanes! {
     fn difference(token: Avx2Token, minuend: f64, subtrahends: &[f64]) -> Self {
         let low = Avx2::difference(token, minuend, subtrahends);
         let high = Avx2::difference(token, minuend, &subtrahends[Avx2::COUNT..]);
-        // SAFETY: token.
+        // SAFETY: `token` was made by detecting this type's features.
         Self(unsafe { _mm256_set_m128(_mm256_cvtpd_ps(high.0), _mm256_cvtpd_ps(low.0)) })
     }
 
@@ -133,13 +134,13 @@ avx2_lanes! {
     /// squares it to about 2⁻²³.
     #[inline(always)]
     fn inverse_sqrt(self) -> Self {
-        // SAFETY: self.
+        // SAFETY: `self` exists, so its token was detected (see the module documentation).
         refine_inverse_sqrt(self, Self(unsafe { _mm256_rsqrt_ps(self.0) }))
     }
 
     #[inline(always)]
     fn times_power_of_two(self, k: Self) -> Self {
-        // SAFETY: self.
+        // SAFETY: `self` exists, so its token was detected (see the module documentation).
         Self(unsafe {
             let k = _mm256_cvtps_epi32(k.0);
             let bits = _mm256_add_epi32(_mm256_castps_si256(self.0), _mm256_slli_epi32::<23>(k));

@@ -37,7 +37,7 @@ macro_rules! avx512_lanes {
 
             #[inline(always)]
             fn abs(self) -> Self {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 Self(unsafe { $abs(self.0) })
             }
 
@@ -49,7 +49,7 @@ macro_rules! avx512_lanes {
 
             #[inline(always)]
             fn flip_sign(self, mask: $mask) -> Self {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 Self(unsafe {
                     let bits = $to_integer_bits(self.0);
                     let sign = $set1_integer($sign_bit);
@@ -64,7 +64,7 @@ macro_rules! avx512_lanes {
 
             #[inline(always)]
             fn times_power_of_two(self, k: Self) -> Self {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 Self(unsafe { $scalef(self.0, k.0) })
             }
 
@@ -93,7 +93,7 @@ avx512_lanes! {
     /// A 14-bit estimate and two Newton steps: 2⁻¹⁴ → 2⁻²⁷ → below 2⁻⁵³.
     #[inline(always)]
     fn inverse_sqrt(self) -> Self {
-        // SAFETY: self.
+        // SAFETY: `self` exists, so its token was detected (see the module documentation).
         let estimate = Self(unsafe { _mm512_rsqrt14_pd(self.0) });
         refine_inverse_sqrt(self, refine_inverse_sqrt(self, estimate))
     }
@@ -116,7 +116,7 @@ avx512_lanes! {
     fn difference(token: Avx512Token, minuend: f64, subtrahends: &[f64]) -> Self {
         let low = Avx512::difference(token, minuend, subtrahends);
         let high = Avx512::difference(token, minuend, &subtrahends[Avx512::COUNT..]);
-        // SAFETY: token.
+        // SAFETY: `token` was made by detecting this type's features.
         Self(unsafe {
             let low = _mm512_castps256_ps512(_mm512_cvtpd_ps(low.0));
             let high = _mm256_castps_pd(_mm512_cvtpd_ps(high.0));
@@ -127,7 +127,7 @@ avx512_lanes! {
     /// The 14-bit estimate and one Newton step: 2⁻¹⁴ → 2⁻²⁷, below `f32`'s 2⁻²⁴.
     #[inline(always)]
     fn inverse_sqrt(self) -> Self {
-        // SAFETY: self.
+        // SAFETY: `self` exists, so its token was detected (see the module documentation).
         refine_inverse_sqrt(self, Self(unsafe { _mm512_rsqrt14_ps(self.0) }))
     }
 }

@@ -19,17 +19,29 @@
 //! entered the same way: compiled with a token's features ([`avx512_function`]), called once
 //! per block with the token that [`InstructionSet::detect`] gave for the whole batch.
 //!
+//! # Why `multiversion` stays on five other functions
+//! Cell location (`take_lanes_inside`), eq. 2 (`deform_block`, `deform_dense_block`), storing
+//! located cells, the block barycentrics of a tetrahedron and the normal packing are plain safe
+//! loops that LLVM vectorises: no intrinsic, no `unsafe`, no register type. `multiversion`
+//! compiles each body once per target with that target's features and picks one at the first
+//! call (its own detection, cached in a static): sound without our help, and one detection per
+//! process, not per call. Tokens would have to reproduce that with a `#[target_feature]`
+//! wrapper per function and set, or with a closure passed into one (as `pulp`'s `vectorize`),
+//! which is compiled with the features only where LLVM inlines the closure; and those loops
+//! want AVX-512 VL and BW, which no register type here uses.
+//!
 //! # Why not `pulp` or `fearless_simd`
 //! Both give this pattern (tokens from detection, generic code over a `Simd` trait); neither
-//! carries this kernel without our own trait on top. `fearless_simd` 1.3's AVX-512 level
-//! requires the Ice Lake set (VBMI, IFMA, BITALG, ...), so Skylake-X and Cascade Lake servers
-//! would drop to AVX2 and half the lanes, and its `Simd` trait has no inverse square root
-//! estimate nor `scalef`. `pulp` 0.22's `Simd` trait has neither (only `sqrt`, which shares the
-//! divider: see above) and names each operation per element type (`add_f64s`, `add_f32s`), so
-//! one kernel over `f32` and `f64`, and over [`Pair`]s of registers, would still need this
-//! trait, built on its raw-intrinsic wrappers of `V3`/`V4` instead of `core::arch`: a
-//! dependency of eight crates in exchange for the `unsafe` blocks below, whose argument is the
-//! one above.
+//! carries these kernels without this trait on top. `fearless_simd` 1.3's AVX-512 level
+//! requires the Ice Lake set (VBMI, IFMA, BITALG, VNNI, GFNI, ...), so Skylake-X and Cascade
+//! Lake servers would drop to AVX2 and half the lanes; its `Simd` trait has no inverse square
+//! root estimate and no `scalef`. `pulp` 0.22's `Simd` trait has neither (only `sqrt`, which
+//! shares the divider: see above) and names each operation per element type (`add_f64s`,
+//! `add_f32s`), so one kernel over `f32` and `f64` lanes and over [`Pair`]s would still need
+//! this trait, implemented on the raw-intrinsic wrappers of its `V3`/`V4` tokens instead of
+//! `core::arch`: `pulp` and four crates new to the tree (`paste`, `reborrow`, `raw-cpuid`,
+//! `pulp-wasm-simd-flag`) for the `unsafe` blocks below, whose argument is the one above, and
+//! a `V4` that asks for AVX-512 BW, CD, DQ and VL, which these kernels do not use.
 
 use std::ops::{Add, BitAnd, BitOr, BitXor, Mul, Neg, Not, Sub};
 
@@ -167,9 +179,6 @@ macro_rules! lanes_type {
         binary!($ty, Sub, sub, $sub);
         binary!($ty, Mul, mul, $mul);
 
-        // Each `SAFETY: token` below: the token was made by detecting the features of this
-        // type's instructions. Each `SAFETY: self`: `self` exists, so its token was detected
-        // (see the module documentation).
         impl Lanes for $ty {
             type Element = $element;
             type Mask = $mask;
@@ -179,39 +188,42 @@ macro_rules! lanes_type {
 
             #[inline(always)]
             fn token(self) -> $token {
-                // SAFETY: self, and that detection is what `already_detected` requires.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation),
+                // which is what `already_detected` requires.
                 unsafe { $token::already_detected() }
             }
 
             #[inline(always)]
-            fn splat(_: $token, value: f64) -> Self {
-                // SAFETY: token.
+            fn splat(_token: $token, value: f64) -> Self {
+                // SAFETY: `_token` was made by detecting this type's features.
                 Self(unsafe { $set1(value as $element) })
             }
 
             #[inline(always)]
-            fn load(_: $token, values: &[$element]) -> Self {
+            fn load(_token: $token, values: &[$element]) -> Self {
                 let values = &values[..Self::COUNT];
-                // SAFETY: token; `values` holds the `COUNT` elements read (sliced above).
+                // SAFETY: `_token` was made by detecting this type's features; `values` holds
+                // the `COUNT` elements read (sliced above).
                 Self(unsafe { $loadu(values.as_ptr()) })
             }
 
             #[inline(always)]
             fn store(self, values: &mut [$element]) {
                 let values = &mut values[..Self::COUNT];
-                // SAFETY: self; `values` holds the `COUNT` elements written (sliced above).
+                // SAFETY: `self` exists, so its token was detected; `values` holds the `COUNT`
+                // elements written (sliced above).
                 unsafe { $storeu(values.as_mut_ptr(), self.0) }
             }
 
             #[inline(always)]
             fn mul_add(self, b: Self, c: Self) -> Self {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 Self(unsafe { $fmadd(self.0, b.0, c.0) })
             }
 
             #[inline(always)]
             fn neg_mul_add(self, b: Self, c: Self) -> Self {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 Self(unsafe { $fnmadd(self.0, b.0, c.0) })
             }
 
@@ -220,37 +232,37 @@ macro_rules! lanes_type {
             /// (`hull_weights_*` in benches/kernels.rs): the kernel divides seven times per step.
             #[inline(always)]
             fn reciprocal(self) -> Self {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 Self(unsafe { $div($set1(1.0), self.0) })
             }
 
             #[inline(always)]
             fn min(self, other: Self) -> Self {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 Self(unsafe { $min(self.0, other.0) })
             }
 
             #[inline(always)]
             fn max(self, other: Self) -> Self {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 Self(unsafe { $max(self.0, other.0) })
             }
 
             #[inline(always)]
             fn lt(self, other: Self) -> $mask {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 $mask(unsafe { $cmp::<_CMP_LT_OQ>(self.0, other.0) })
             }
 
             #[inline(always)]
             fn gt(self, other: Self) -> $mask {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 $mask(unsafe { $cmp::<_CMP_GT_OQ>(self.0, other.0) })
             }
 
             #[inline(always)]
             fn le(self, other: Self) -> $mask {
-                // SAFETY: self.
+                // SAFETY: `self` exists, so its token was detected (see the module documentation).
                 $mask(unsafe { $cmp::<_CMP_LE_OQ>(self.0, other.0) })
             }
 
