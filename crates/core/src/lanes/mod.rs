@@ -27,21 +27,24 @@
 //! call (its own detection, cached in a static): sound without our help, and one detection per
 //! process, not per call. Tokens would have to reproduce that with a `#[target_feature]`
 //! wrapper per function and set, or with a closure passed into one (as `pulp`'s `vectorize`),
-//! which is compiled with the features only where LLVM inlines the closure; and those loops
-//! want AVX-512 VL and BW, which no register type here uses.
+//! which is compiled with the features only where LLVM inlines the closure. The two differ in
+//! one choice: `multiversion` 0.9 compiles an AVX-512 clone only for the Ice Lake set (VBMI,
+//! IFMA, BITALG, GFNI, ..., its defence against Skylake-X's AVX-512 down-clocking), so on
+//! Skylake-X and Cascade Lake those loops run their AVX2 clones while the tokens' kernels run
+//! AVX-512; on Zen 4, Zen 5 and Ice Lake and later both use AVX-512.
 //!
 //! # Why not `pulp` or `fearless_simd`
 //! Both give this pattern (tokens from detection, generic code over a `Simd` trait); neither
 //! carries these kernels without this trait on top. `fearless_simd` 1.3's AVX-512 level
-//! requires the Ice Lake set (VBMI, IFMA, BITALG, VNNI, GFNI, ...), so Skylake-X and Cascade
-//! Lake servers would drop to AVX2 and half the lanes; its `Simd` trait has no inverse square
-//! root estimate and no `scalef`. `pulp` 0.22's `Simd` trait has neither (only `sqrt`, which
-//! shares the divider: see above) and names each operation per element type (`add_f64s`,
-//! `add_f32s`), so one kernel over `f32` and `f64` lanes and over [`Pair`]s would still need
-//! this trait, implemented on the raw-intrinsic wrappers of its `V3`/`V4` tokens instead of
-//! `core::arch`: `pulp` and four crates new to the tree (`paste`, `reborrow`, `raw-cpuid`,
-//! `pulp-wasm-simd-flag`) for the `unsafe` blocks below, whose argument is the one above, and
-//! a `V4` that asks for AVX-512 BW, CD, DQ and VL, which these kernels do not use.
+//! requires the Ice Lake set too, so Skylake-X and Cascade Lake servers would run these kernels
+//! on AVX2 and half the lanes; its `Simd` trait has no inverse square root estimate and no
+//! `scalef`. `pulp` 0.22's `Simd` trait has neither (only `sqrt`, which shares the divider:
+//! see above) and names each operation per element type (`add_f64s`, `add_f32s`), so one
+//! kernel over `f32` and `f64` lanes and over [`Pair`]s would still need this trait,
+//! implemented on the raw-intrinsic wrappers of its `V3`/`V4` tokens instead of `core::arch`:
+//! `pulp` and four crates new to the tree (`paste`, `reborrow`, `raw-cpuid`,
+//! `pulp-wasm-simd-flag`) in exchange for the `unsafe` blocks below, whose argument is the one
+//! above, and a `V4` that asks for AVX-512 BW, CD, DQ and VL, which these kernels do not use.
 
 use std::ops::{Add, BitAnd, BitOr, BitXor, Mul, Neg, Not, Sub};
 
