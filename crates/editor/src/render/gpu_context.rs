@@ -1,5 +1,6 @@
 //! A wgpu device of our own for rendering without a window, with errors turned into values: wgpu's
-//! default is to panic on them.
+//! default is to panic on them. Clones share the device and its error slot, so that one device
+//! can serve several renderers (the tests run every renderer and UI harness on one).
 
 use std::sync::{Arc, Mutex, PoisonError};
 
@@ -15,8 +16,10 @@ pub enum AdapterChoice {
     Software,
 }
 
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct GpuContext {
+    /// The instance the adapter came from, which egui_wgpu wants to be handed the device.
+    pub instance: wgpu::Instance,
     pub adapter: wgpu::Adapter,
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
@@ -83,6 +86,7 @@ impl GpuContext {
             );
         });
         Ok(Self {
+            instance,
             adapter,
             device,
             queue,
@@ -90,7 +94,7 @@ impl GpuContext {
         })
     }
 
-    /// The first error reported since the last call, if any.
+    /// The first error reported on the device since the last call, by any of its users.
     pub fn take_error(&self) -> Option<RenderError> {
         self.error
             .lock()

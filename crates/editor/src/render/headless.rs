@@ -23,14 +23,19 @@ pub struct HeadlessRenderer {
 
 impl HeadlessRenderer {
     pub fn new(choice: AdapterChoice) -> Result<Self, RenderError> {
-        let gpu = GpuContext::new(choice)?;
+        Ok(Self::on(GpuContext::new(choice)?))
+    }
+
+    /// A renderer (its own pipelines and buffers) on a device already made, shared with its
+    /// other users.
+    pub fn on(gpu: GpuContext) -> Self {
         let scene = SceneRenderer::new(&gpu.adapter, &gpu.device, &gpu.queue);
         let overlay = OverlayPass::new(&gpu.device);
-        Ok(Self {
+        Self {
             gpu,
             scene,
             overlay,
-        })
+        }
     }
 
     /// The adapter in use, e.g. to report which driver made an image.

@@ -25,7 +25,7 @@ mod viewport;
 
 pub use camera::{BoundingSphere, OrbitCamera, ViewRay};
 pub use error::{GeometryError, RenderError, SOFTWARE_VULKAN_PACKAGE};
-pub use gpu_context::AdapterChoice;
+pub use gpu_context::{AdapterChoice, GpuContext};
 pub use headless::HeadlessRenderer;
 pub use render_options::{Antialiasing, RenderOptions};
 pub use scene_geometry::{Heatmap, Marker, MarkerKind, SceneGeometry};

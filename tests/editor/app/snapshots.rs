@@ -1,16 +1,20 @@
-//! Snapshot images of the editor's panels, rendered by egui_kittest through wgpu (lavapipe in
-//! CI), so a change to what the side panel or the menus show is seen. Regenerate with
-//! `UPDATE_SNAPSHOTS=1 cargo test -p cagefree-editor --test app_snapshots` and look at the images
-//! in `crates/editor/tests/snapshots/` before committing them.
+//! Golden images of the editor's panels, rendered by egui_kittest on the shared lavapipe device,
+//! so a change to what the side panel or the menus show is seen; [`crate::golden`] compares
+//! them and says how to update them.
 
 use cagefree_editor::app::{AppOptions, EditorApp};
 use egui::vec2;
-use egui_kittest::{Harness, SnapshotOptions};
+use egui_kittest::Harness;
+use egui_kittest::wgpu::WgpuTestRenderer;
 
+use crate::golden::check_golden_within;
+use crate::gpu;
+
+/// The editor on the teapot, drawing with its 3D viewport on the shared device.
 fn harness() -> Harness<'static, EditorApp> {
     Harness::builder()
         .with_size(vec2(1100.0, 760.0))
-        .wgpu()
+        .renderer(WgpuTestRenderer::from_setup(gpu::wgpu_setup()))
         .build_eframe(|cc| {
             EditorApp::new(cc, None, AppOptions::for_tests())
                 .expect("the editor starts on the teapot")
@@ -25,8 +29,7 @@ const LIVE_TIMING_PIXELS: usize = 1500;
 fn editor_on_the_embedded_teapot() {
     let mut harness = harness();
     harness.run_steps(4);
-    harness.snapshot_options(
-        "editor_teapot",
-        &SnapshotOptions::new().max_failed_pixels(LIVE_TIMING_PIXELS),
-    );
+    let image = harness.render().unwrap();
+    gpu::assert_no_error();
+    check_golden_within("editor_teapot", &image, LIVE_TIMING_PIXELS);
 }

@@ -1,14 +1,6 @@
 //! Golden-image regression tests of the renderer, rendered headless with Mesa's software Vulkan
-//! driver (lavapipe) so that every machine produces the same pixels.
-//!
-//! A failing comparison writes `<name>.actual.png` and `<name>.diff.png` next to the golden image in
-//! tests/golden/. After checking that a change is intended, regenerate the goldens with
-//! `CAGEFREE_BLESS=1 cargo test -p cagefree-editor --test golden_images`, then look at them.
-
-// Helpers outside #[test] functions unwrap too; a panic is how a test reports.
-#![allow(clippy::unwrap_used)]
-
-use std::path::{Path, PathBuf};
+//! driver (lavapipe) so that every machine produces the same pixels; [`crate::golden`] compares
+//! them and says how to update them.
 
 use cagefree_core::control_point_layouts::surrounding_points;
 use cagefree_core::io::read_mesh;
@@ -18,41 +10,21 @@ use cagefree_core::{CoordinateMode, HandleMode, Mesh};
 use cagefree_editor::default_model::teapot;
 use cagefree_editor::posed_scene::PosedScene;
 use cagefree_editor::render::{
-    AdapterChoice, Antialiasing, HeadlessRenderer, OrbitCamera, RenderOptions,
-    SOFTWARE_VULKAN_PACKAGE, SceneGeometry, ViewportCallback, ViewportRenderer, overlay,
+    Antialiasing, HeadlessRenderer, OrbitCamera, RenderOptions, SOFTWARE_VULKAN_PACKAGE,
+    SceneGeometry, ViewportCallback, ViewportRenderer, overlay,
 };
 use glam::{DQuat, DVec3, Vec3};
 use image::RgbaImage;
 use std::sync::Arc;
 
+use crate::golden::{MAX_CHANGED_PIXELS, PIXEL_THRESHOLD, check_golden, repo_root};
+use crate::gpu::{self, renderer};
+
 /// Size of every golden image: small keeps the suite fast, large enough to judge by eye.
 const SIZE_PX: [u32; 2] = [480, 360];
-/// dify's per-pixel perceptual (YIQ) difference above which a pixel counts as changed; the value
-/// egui's own snapshot tests use.
-const PIXEL_THRESHOLD: f32 = 0.6;
-/// Changed pixels tolerated (0.1% of the image), for another Mesa or LLVM version rounding a few
-/// edge pixels differently. A real regression changes far more.
-const MAX_CHANGED_PIXELS: i32 = 172;
-const BLESS_VARIABLE: &str = "CAGEFREE_BLESS";
 
-fn repo_root() -> PathBuf {
-    let editor_crate = Path::new(env!("CARGO_MANIFEST_DIR"));
-    editor_crate.ancestors().nth(2).unwrap().to_path_buf()
-}
-
-fn golden_dir() -> PathBuf {
-    repo_root().join("tests/golden")
-}
-
-#[path = "common/large_mesh.rs"]
+#[path = "../common/large_mesh.rs"]
 mod large_mesh;
-
-/// A renderer on lavapipe, or a failure naming the package that provides it: never a skip.
-fn renderer() -> HeadlessRenderer {
-    HeadlessRenderer::new(AdapterChoice::Software).unwrap_or_else(|error| {
-        panic!("golden images are rendered with lavapipe ({SOFTWARE_VULKAN_PACKAGE}): {error}")
-    })
-}
 
 /// Control points around `mesh`: the 8 points a new mesh gets in the editor (the hull), then
 /// the given mesh vertices (interior points, in that order).
@@ -121,68 +93,6 @@ fn render(scene: &PosedScene, adjust: impl FnOnce(&mut RenderOptions)) -> RgbaIm
     let mut options = options_framing(&geometry);
     adjust(&mut options);
     renderer().render(&geometry, &options).unwrap()
-}
-
-/// Compares `actual` with tests/golden/`name`.png, or replaces the golden when blessing.
-fn check_golden(name: &str, actual: &RgbaImage) {
-    let dir = golden_dir();
-    let golden_path = dir.join(format!("{name}.png"));
-    let actual_path = dir.join(format!("{name}.actual.png"));
-    let diff_path = dir.join(format!("{name}.diff.png"));
-    let regenerate = format!(
-        "if the change is intended, regenerate with `{BLESS_VARIABLE}=1 cargo test -p \
-         cagefree-editor --test golden_images` and look at the new image"
-    );
-    for stale in [&actual_path, &diff_path] {
-        if stale.exists() {
-            std::fs::remove_file(stale).unwrap();
-        }
-    }
-    if std::env::var_os(BLESS_VARIABLE).is_some_and(|v| v != "0") {
-        actual.save(&golden_path).unwrap();
-        return;
-    }
-    let golden = match image::open(&golden_path) {
-        Ok(golden) => golden.to_rgba8(),
-        Err(error) => {
-            actual.save(&actual_path).unwrap();
-            panic!(
-                "no golden image {} ({error}); the render is in {}; {regenerate}",
-                golden_path.display(),
-                actual_path.display()
-            );
-        }
-    };
-    if golden.dimensions() != actual.dimensions() {
-        actual.save(&actual_path).unwrap();
-        panic!(
-            "{name}: the golden image is {:?} px but the render is {:?} px ({}); {regenerate}",
-            golden.dimensions(),
-            actual.dimensions(),
-            actual_path.display()
-        );
-    }
-    let diff = dify::diff::get_results(
-        golden,
-        actual.clone(),
-        PIXEL_THRESHOLD,
-        true,
-        Some(0.15),
-        &None,
-        &None,
-    );
-    let (changed_pixels, diff_image) = diff.unwrap_or_default();
-    if changed_pixels > MAX_CHANGED_PIXELS {
-        actual.save(&actual_path).unwrap();
-        diff_image.save(&diff_path).unwrap();
-        panic!(
-            "{name}: {changed_pixels} pixels differ from {} (at most {MAX_CHANGED_PIXELS} may); \
-             see {} and {} (changes in red); {regenerate}",
-            golden_path.display(),
-            actual_path.display(),
-            diff_path.display()
-        );
-    }
 }
 
 #[test]
@@ -281,7 +191,10 @@ fn same_scene_and_options_give_identical_bytes() {
     let mut renderer = renderer();
     let first = renderer.render(&geometry, &options).unwrap();
     let again = renderer.render(&geometry, &options).unwrap();
-    let fresh = self::renderer().render(&geometry, &options).unwrap();
+    // On a device of its own, as each `cagefree render` has.
+    let fresh = HeadlessRenderer::on(gpu::software_device())
+        .render(&geometry, &options)
+        .unwrap();
     assert!(first.as_raw() == again.as_raw(), "a second render differs");
     assert!(
         first.as_raw() == fresh.as_raw(),
@@ -321,10 +234,7 @@ fn editor_viewport_matches_headless_render() {
     let scene = teapot_heatmap_scene();
     let geometry = scene.geometry();
     let options = options_framing(&geometry);
-    let render_state = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
+    let render_state = gpu::render_state();
     ViewportRenderer::install(&render_state, &egui_wgpu::RendererOptions::PREDICTABLE);
     ViewportRenderer::update(&render_state, |scene, device, queue| {
         scene.upload(device, queue, &geometry)
@@ -349,6 +259,7 @@ fn editor_viewport_matches_headless_render() {
         });
     let in_window = harness.render().unwrap();
     assert!(ViewportRenderer::take_error(&render_state).is_none());
+    gpu::assert_no_error();
     let headless = renderer().render(&geometry, &options).unwrap();
     assert_eq!(in_window.dimensions(), headless.dimensions());
     let (changed, diff) = dify::diff::get_results(
@@ -356,19 +267,25 @@ fn editor_viewport_matches_headless_render() {
         in_window.clone(),
         PIXEL_THRESHOLD,
         true,
-        Some(0.15),
+        None,
         &None,
         &None,
     )
     .unwrap_or_default();
-    if changed > MAX_CHANGED_PIXELS {
-        let dir = golden_dir();
-        in_window
-            .save(dir.join("editor_viewport.actual.png"))
-            .unwrap();
-        diff.save(dir.join("editor_viewport.diff.png")).unwrap();
+    if changed as usize > MAX_CHANGED_PIXELS {
+        // Not a golden image: what the two renders were is left in the build's scratch folder.
+        let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+        let (new, diff_path) = (
+            dir.join("editor_viewport.new.png"),
+            dir.join("editor_viewport.diff.png"),
+        );
+        in_window.save(&new).unwrap();
+        diff.save(&diff_path).unwrap();
         panic!(
-            "{changed} pixels differ between the viewport and headless rendering, see tests/golden/editor_viewport.*.png"
+            "{changed} pixels differ between the viewport and headless rendering (at most \
+             {MAX_CHANGED_PIXELS} may): the viewport's image is {}, the changes in red in {}",
+            new.display(),
+            diff_path.display()
         );
     }
 }
@@ -405,10 +322,7 @@ fn a_mesh_of_bunny_sub2s_size_renders_and_updates() {
 /// The editor's per-frame work while dragging: `update_vertices` through the viewport's scene
 /// renderer, then waiting for the GPU to take the data; any error fails the test.
 fn update_vertices_as_while_dragging(geometry: &SceneGeometry<'_>) {
-    let render_state = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
+    let render_state = gpu::render_state();
     ViewportRenderer::install(&render_state, &egui_wgpu::RendererOptions::PREDICTABLE);
     ViewportRenderer::update(&render_state, |renderer, device, queue| {
         renderer.upload(device, queue, geometry)
@@ -428,6 +342,7 @@ fn update_vertices_as_while_dragging(geometry: &SceneGeometry<'_>) {
         .poll(wgpu::PollType::wait_indefinitely())
         .unwrap();
     assert!(ViewportRenderer::take_error(&render_state).is_none());
+    gpu::assert_no_error();
 }
 
 /// Without a Vulkan driver the tests must fail and say what to install. The child process runs
@@ -438,12 +353,17 @@ fn without_a_vulkan_driver_the_failure_names_the_package() {
         return;
     }
     let output = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "teapot_rest", "--test-threads", "1"])
+        .args([
+            "--exact",
+            "golden_images::teapot_rest",
+            "--test-threads",
+            "1",
+        ])
         .env("CAGEFREE_CHILD_WITHOUT_VULKAN", "1")
         .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
         .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
         .env("WGPU_BACKEND", "vulkan")
-        .env_remove(BLESS_VARIABLE)
+        .env_remove("UPDATE_SNAPSHOTS")
         .output()
         .unwrap();
     let text = String::from_utf8_lossy(&output.stdout) + String::from_utf8_lossy(&output.stderr);

@@ -1,23 +1,14 @@
 //! The real editor app driven through egui_kittest like a user: click the mesh to insert a
 //! point, drag it and check the mesh moved as eq. 2 says, delete it, undo and redo.
 
-#![allow(
-    clippy::unwrap_used,
-    reason = "test helpers: a panic is the test failing"
-)]
-
 use cagefree_core::Deformer;
-use cagefree_editor::app::{AppOptions, Document, EditorApp, insertion_point, ray_through};
+use cagefree_editor::app::{EditorApp, insertion_point, ray_through};
 use egui::{Event, Key, Modifiers, PointerButton, Pos2, Vec2, vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 use glam::DVec3;
 
-fn harness() -> Harness<'static, EditorApp> {
-    Harness::builder()
-        .with_size(vec2(1100.0, 760.0))
-        .build_eframe(|cc| EditorApp::new(cc, None, AppOptions::for_tests()).unwrap())
-}
+use super::{assert_shape_is_eq2, eq2, harness};
 
 fn press(harness: &mut Harness<'_, EditorApp>, pos: Pos2, pressed: bool, modifiers: Modifiers) {
     harness.event(Event::PointerButton {
@@ -35,26 +26,6 @@ fn click(harness: &mut Harness<'_, EditorApp>, pos: Pos2, modifiers: Modifiers) 
     press(harness, pos, true, modifiers);
     press(harness, pos, false, modifiers);
     harness.run_steps(2);
-}
-
-/// Eq. 2 from scratch for the document, to compare with what the editor shows.
-fn eq2(document: &Document) -> Vec<DVec3> {
-    Deformer::new(&document.mesh.positions, &document.rest_points())
-        .unwrap()
-        .deform(&document.deformed_points(), document.mode)
-        .unwrap()
-}
-
-fn assert_shape_is_eq2(app: &EditorApp) {
-    let expected = eq2(app.editor().document());
-    let shown = app.editor().solver().shape().positions_in_file_order();
-    assert_eq!(shown.len(), expected.len());
-    for (shown, expected) in shown.iter().zip(&expected) {
-        assert!(
-            shown.as_dvec3().distance(*expected) < 1e-5,
-            "{shown} vs {expected}"
-        );
-    }
 }
 
 #[test]

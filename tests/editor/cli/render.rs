@@ -1,0 +1,32 @@
+//! `cagefree render`: the image formats.
+
+use super::{cagefree, stderr_line, write_command, write_scene};
+
+#[test]
+fn render_writes_jpeg_for_jpg_and_refuses_other_extensions() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "paper");
+    let out = dir.path().join("shot.jpg");
+    let output = cagefree(&[
+        "render",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--size",
+        "64x48",
+    ]);
+    assert!(output.status.success(), "{output:?}");
+    let bytes = std::fs::read(&out).unwrap();
+    assert_eq!(
+        &bytes[..3],
+        [0xFF, 0xD8, 0xFF],
+        "JPEG's start-of-image marker"
+    );
+    let decoded = image::load_from_memory(&bytes).unwrap();
+    assert_eq!((decoded.width(), decoded.height()), (64, 48));
+
+    let output = write_command("render", &scene, &dir.path().join("shot.bmp"));
+    let line = stderr_line(&output);
+    assert!(line.contains(".png or .jpg or .jpeg"), "{line}");
+}
