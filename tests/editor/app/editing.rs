@@ -2,31 +2,13 @@
 //! point, drag it and check the mesh moved as eq. 2 says, delete it, undo and redo.
 
 use cagefree_core::Deformer;
-use cagefree_editor::app::{EditorApp, insertion_point, ray_through};
-use egui::{Event, Key, Modifiers, PointerButton, Pos2, Vec2, vec2};
-use egui_kittest::Harness;
+use cagefree_editor::app::{insertion_point, ray_through};
+use egui::{Key, Modifiers, PointerButton, Vec2, vec2};
 use egui_kittest::kittest::Queryable as _;
 use glam::DVec3;
 
+use super::input::{button, click};
 use super::{assert_shape_is_eq2, eq2, harness};
-
-fn press(harness: &mut Harness<'_, EditorApp>, pos: Pos2, pressed: bool, modifiers: Modifiers) {
-    harness.event(Event::PointerButton {
-        pos,
-        button: PointerButton::Primary,
-        pressed,
-        modifiers,
-    });
-    harness.step();
-}
-
-fn click(harness: &mut Harness<'_, EditorApp>, pos: Pos2, modifiers: Modifiers) {
-    harness.hover_at(pos);
-    harness.step();
-    press(harness, pos, true, modifiers);
-    press(harness, pos, false, modifiers);
-    harness.run_steps(2);
-}
 
 #[test]
 fn click_inserts_drag_deforms_delete_and_undo_redo_restore_exact_states() {
@@ -74,18 +56,18 @@ fn click_inserts_drag_deforms_delete_and_undo_redo_restore_exact_states() {
         .unwrap();
     harness.hover_at(grab);
     harness.step();
-    press(&mut harness, grab, true, Modifiers::NONE);
+    button(&mut harness, grab, PointerButton::Primary, true);
     for step in 1..=5 {
         harness.hover_at(grab + Vec2::new(8.0, -5.0) * step as f32);
         harness.step();
         // The mesh follows in the same frame, not on release.
         assert_shape_is_eq2(harness.state());
     }
-    press(
+    button(
         &mut harness,
         grab + vec2(40.0, -25.0),
+        PointerButton::Primary,
         false,
-        Modifiers::NONE,
     );
     harness.run_steps(2);
     let dragged = harness.state().editor().document().clone();

@@ -4,6 +4,7 @@
 
 mod document_edits;
 mod editing;
+mod input;
 mod posing;
 mod random_actions;
 mod snapshots;
