@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{SCENE_POINTS, cagefree, run_ok, stderr_line, teapot_path};
+use super::{SCENE_POINTS, cagefree, run_ok, stderr_line, teapot_path, write_command};
 
 /// A key of the teapot scene: its time, and the two points it moves with their targets.
 type Key = (f64, [(usize, [f64; 3]); 2]);
@@ -205,13 +205,7 @@ fn animate_and_render_time_refuse_a_scene_without_keys_in_one_line() {
         false,
     );
     let out = dir.path().join("anim.glb");
-    let output = cagefree(&[
-        "animate",
-        "--scene",
-        still.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let output = write_command("animate", &still, &out);
     let line = stderr_line(&output);
     assert!(
         line.contains("still.json") && line.contains("no \"animation\""),

@@ -1,19 +1,13 @@
 //! `cagefree coords`: the coordinate matrix as .npy, and only as .npy.
 
-use super::{cagefree, scene_with_local_mesh, stderr_line, write_command, write_scene};
+use super::{scene_with_local_mesh, stderr_line, write_command, write_scene};
 
 #[test]
 fn coords_writes_a_numpy_matrix_whose_rows_are_partitions_of_unity() {
     let dir = tempfile::tempdir().unwrap();
     let scene = write_scene(dir.path(), "paper");
     let out = dir.path().join("alpha.npy");
-    let output = cagefree(&[
-        "coords",
-        "--scene",
-        scene.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let output = write_command("coords", &scene, &out);
     assert!(output.status.success(), "{output:?}");
     let bytes = std::fs::read(&out).unwrap();
     let npy = npyz::NpyFile::new(&bytes[..]).unwrap();

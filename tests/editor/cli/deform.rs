@@ -1,6 +1,6 @@
 //! `cagefree deform`: every mesh format it lists, with the file's vertices, in range.
 
-use super::{cagefree, stderr_line, teapot_path, write_command, write_scene};
+use super::{stderr_line, teapot_path, write_command, write_scene};
 
 #[test]
 fn deform_writes_every_format_with_the_files_vertex_count() {
@@ -9,13 +9,7 @@ fn deform_writes_every_format_with_the_files_vertex_count() {
         let scene = write_scene(dir.path(), handles);
         for ext in ["obj", "ply", "glb", "stl"] {
             let out = dir.path().join(format!("deformed-{handles}.{ext}"));
-            let output = cagefree(&[
-                "deform",
-                "--scene",
-                scene.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-            ]);
+            let output = write_command("deform", &scene, &out);
             assert!(output.status.success(), "{output:?}");
             let mesh = cagefree_core::io::read_mesh(&out).unwrap();
             assert_eq!(mesh.triangles.len(), 992);

@@ -1,6 +1,6 @@
 //! The same scene in units from 1e-200 to 1e200 gives the same partitions and coordinates.
 
-use super::{SCENE_POINTS, cagefree, read_npy, write_scaled_scene};
+use super::{SCENE_POINTS, cagefree, read_npy, write_command, write_scaled_scene};
 
 #[test]
 fn info_and_coords_do_not_depend_on_the_units() {
@@ -12,13 +12,7 @@ fn info_and_coords_do_not_depend_on_the_units() {
         assert!(output.status.success(), "{scale:e}: {output:?}");
         let info: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
         let out = dir.path().join(format!("alpha-{scale:e}.npy"));
-        let output = cagefree(&[
-            "coords",
-            "--scene",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let output = write_command("coords", &scene, &out);
         assert!(output.status.success(), "{scale:e}: {output:?}");
         let alpha = read_npy(&out);
         assert!(
