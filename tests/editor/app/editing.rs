@@ -1,61 +1,14 @@
 //! The real editor app driven through egui_kittest like a user: click the mesh to insert a
 //! point, drag it and check the mesh moved as eq. 2 says, delete it, undo and redo.
 
-#![allow(
-    clippy::unwrap_used,
-    reason = "test helpers: a panic is the test failing"
-)]
-
 use cagefree_core::Deformer;
-use cagefree_editor::app::{AppOptions, Document, EditorApp, insertion_point, ray_through};
-use egui::{Event, Key, Modifiers, PointerButton, Pos2, Vec2, vec2};
-use egui_kittest::Harness;
+use cagefree_editor::app::{insertion_point, ray_through};
+use egui::{Key, Modifiers, PointerButton, Vec2, vec2};
 use egui_kittest::kittest::Queryable as _;
 use glam::DVec3;
 
-fn harness() -> Harness<'static, EditorApp> {
-    Harness::builder()
-        .with_size(vec2(1100.0, 760.0))
-        .build_eframe(|cc| EditorApp::new(cc, None, AppOptions::for_tests()).unwrap())
-}
-
-fn press(harness: &mut Harness<'_, EditorApp>, pos: Pos2, pressed: bool, modifiers: Modifiers) {
-    harness.event(Event::PointerButton {
-        pos,
-        button: PointerButton::Primary,
-        pressed,
-        modifiers,
-    });
-    harness.step();
-}
-
-fn click(harness: &mut Harness<'_, EditorApp>, pos: Pos2, modifiers: Modifiers) {
-    harness.hover_at(pos);
-    harness.step();
-    press(harness, pos, true, modifiers);
-    press(harness, pos, false, modifiers);
-    harness.run_steps(2);
-}
-
-/// Eq. 2 from scratch for the document, to compare with what the editor shows.
-fn eq2(document: &Document) -> Vec<DVec3> {
-    Deformer::new(&document.mesh.positions, &document.rest_points())
-        .unwrap()
-        .deform(&document.deformed_points(), document.mode)
-        .unwrap()
-}
-
-fn assert_shape_is_eq2(app: &EditorApp) {
-    let expected = eq2(app.editor().document());
-    let shown = app.editor().solver().shape().positions_in_file_order();
-    assert_eq!(shown.len(), expected.len());
-    for (shown, expected) in shown.iter().zip(&expected) {
-        assert!(
-            shown.as_dvec3().distance(*expected) < 1e-5,
-            "{shown} vs {expected}"
-        );
-    }
-}
+use super::input::{button, click};
+use super::{assert_shape_is_eq2, eq2, harness};
 
 #[test]
 fn click_inserts_drag_deforms_delete_and_undo_redo_restore_exact_states() {
@@ -103,18 +56,18 @@ fn click_inserts_drag_deforms_delete_and_undo_redo_restore_exact_states() {
         .unwrap();
     harness.hover_at(grab);
     harness.step();
-    press(&mut harness, grab, true, Modifiers::NONE);
+    button(&mut harness, grab, PointerButton::Primary, true);
     for step in 1..=5 {
         harness.hover_at(grab + Vec2::new(8.0, -5.0) * step as f32);
         harness.step();
         // The mesh follows in the same frame, not on release.
         assert_shape_is_eq2(harness.state());
     }
-    press(
+    button(
         &mut harness,
         grab + vec2(40.0, -25.0),
+        PointerButton::Primary,
         false,
-        Modifiers::NONE,
     );
     harness.run_steps(2);
     let dragged = harness.state().editor().document().clone();
