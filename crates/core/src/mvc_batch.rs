@@ -20,8 +20,7 @@ use crate::angle_over_sine::angle_over_sine;
 use crate::block::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
 #[cfg(target_arch = "x86_64")]
 use crate::lanes::{
-    Avx2, Avx2Single, Avx2Token, Avx512, Avx512Single, Avx512Token, InstructionSet, Lanes, Pair,
-    avx2_function, avx512_function,
+    Avx2, Avx2Single, Avx512, Avx512Single, InstructionSet, Lanes, Pair, token_function,
 };
 use crate::mvc::{HullMvc, HullSide, MvcScratch};
 use glam::DVec3;
@@ -222,62 +221,37 @@ impl HullMvc {
 }
 
 /// Defines a kernel entry point: `weights_block_with` for one register type, compiled with the
-/// features of its token (`$compile`, one of `lanes`' function attributes), entered with the
-/// token.
+/// features of its token and entered with the token.
 macro_rules! kernel {
-    ($(#[$doc:meta])* $name:ident, $token:ident, $compile:ident, $element:ty, $lanes:ty) => {
-        $(#[$doc])*
-        #[cfg(target_arch = "x86_64")]
-        fn $name(
-            token: $token,
-            mvc: &HullMvc,
-            xs: &BlockPoints,
-            registers: &mut RegisterFile<$element>,
-            near: f64,
-            rows: &mut [BlockRow<$element>],
-        ) -> (u32, u32) {
-            $compile! {
-                fn compiled(
-                    token: $token,
-                    mvc: &HullMvc,
-                    xs: &BlockPoints,
-                    registers: &mut RegisterFile<$element>,
-                    near: f64,
-                    rows: &mut [BlockRow<$element>],
-                ) -> (u32, u32) {
-                    weights_block_with::<$lanes>(token, mvc, xs, registers, near, rows)
-                }
+    ($(#[$doc:meta])* $name:ident, $token:ident, $element:ty, $lanes:ty) => {
+        token_function! {
+            $(#[$doc])*
+            #[cfg(target_arch = "x86_64")]
+            fn $name(
+                token: $token,
+                mvc: &HullMvc,
+                xs: &BlockPoints,
+                registers: &mut RegisterFile<$element>,
+                near: f64,
+                rows: &mut [BlockRow<$element>],
+            ) -> (u32, u32) {
+                weights_block_with::<$lanes>(token, mvc, xs, registers, near, rows)
             }
-            // SAFETY: `compiled` needs the features that `$compile` enables, and `token` was
-            // made by detecting exactly those.
-            unsafe { compiled(token, mvc, xs, registers, near, rows) }
         }
     };
 }
 
-kernel!(
-    weights_block_avx512,
-    Avx512Token,
-    avx512_function,
-    f64,
-    Pair<Pair<Avx512>>
-);
+kernel!(weights_block_avx512, Avx512Token, f64, Pair<Pair<Avx512>>);
 kernel!(
     /// Two registers per value, 32 lanes: one step per block.
-    weights_block_avx512_single, Avx512Token, avx512_function, f32, Pair<Avx512Single>
+    weights_block_avx512_single, Avx512Token, f32, Pair<Avx512Single>
 );
-kernel!(
-    weights_block_avx2,
-    Avx2Token,
-    avx2_function,
-    f64,
-    Pair<Avx2>
-);
+kernel!(weights_block_avx2, Avx2Token, f64, Pair<Avx2>);
 kernel!(
     /// Four registers per value, 32 lanes: one step per block, as on AVX-512. One and two
     /// registers measured 16% and 10% slower (bunny-sub2, one thread; `hull_weights_f32` in
     /// benches/kernels.rs).
-    weights_block_avx2_single, Avx2Token, avx2_function, f32, Pair<Pair<Avx2Single>>
+    weights_block_avx2_single, Avx2Token, f32, Pair<Pair<Avx2Single>>
 );
 
 /// The values of one step of a kernel, for `h` corners, `e` edges and `t` triangles: far more

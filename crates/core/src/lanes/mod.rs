@@ -16,8 +16,9 @@
 //! [`Lanes::difference`]) take the token; every other operation makes values from values. So
 //! wherever a value of a lane type exists, its token was detected, and the instructions of that
 //! type may run: that is the argument each `SAFETY` comment below gives. The kernels are
-//! entered the same way: compiled with a token's features ([`avx512_function`]), called once
-//! per block with the token that [`InstructionSet::detect`] gave for the whole batch.
+//! entered the same way: compiled with a token's features and called with the token
+//! ([`token_function`]), once per block with the token that [`InstructionSet::detect`] gave for
+//! the whole batch.
 //!
 //! # Why `multiversion` stays on five other functions
 //! Cell location (`take_lanes_inside`), eq. 2 (`deform_block`, `deform_dense_block`), storing
@@ -287,8 +288,8 @@ mod tokens;
 pub use avx2::{Avx2, Avx2Single};
 pub use avx512::{Avx512, Avx512Single};
 pub use pair::Pair;
+pub(crate) use tokens::token_function;
 pub use tokens::{Avx2Token, Avx512Token, InstructionSet};
-pub(crate) use tokens::{avx2_function, avx512_function};
 
 /// `Σ cₖ zᵏ` for the coefficients `cₖ`, lowest degree first, by Horner's scheme.
 #[inline(always)]

@@ -1,7 +1,7 @@
 //! Proofs that this CPU has an instruction set: zero-sized values that only run-time detection
 //! makes, so that holding one is the check. Every register type of [`super`] is built from one
-//! of these, and every kernel entered with one; this file alone names each set's features, in
-//! its detection and in the attribute that compiles a kernel for it.
+//! of these, and every kernel entered with one ([`token_function`]); this file alone names each
+//! set's features, in its detection and in the attribute that compiles a kernel for it.
 
 /// Proof that this CPU has AVX-512 F, AVX2 and FMA (the kernels for AVX-512 use AVX2 and FMA
 /// instructions too, and conversions between 256- and 512-bit registers).
@@ -59,24 +59,45 @@ impl Avx2Token {
     }
 }
 
-/// Compiles a function for the features an [`Avx512Token`] proves. Such a function is `unsafe`
-/// to call; the caller holds the token and says so.
-macro_rules! avx512_function {
-    ($function:item) => {
-        #[target_feature(enable = "avx512f,avx2,fma")]
-        $function
+/// Defines the safe function `fn $name(token: Avx512Token or Avx2Token, ...)` whose body is
+/// compiled with the features the token proves: the way a kernel is entered, so that holding
+/// the token is the check. The feature lists here are those the tokens' `detect` checks.
+macro_rules! token_function {
+    (
+        $(#[$attribute:meta])*
+        fn $name:ident($token:ident: Avx512Token $(, $argument:ident: $type:ty)* $(,)?)
+            -> $output:ty $body:block
+    ) => {
+        $crate::lanes::token_function! {
+            @"avx512f,avx2,fma" $(#[$attribute])*
+            fn $name($token: $crate::lanes::Avx512Token $(, $argument: $type)*) -> $output $body
+        }
+    };
+    (
+        $(#[$attribute:meta])*
+        fn $name:ident($token:ident: Avx2Token $(, $argument:ident: $type:ty)* $(,)?)
+            -> $output:ty $body:block
+    ) => {
+        $crate::lanes::token_function! {
+            @"avx2,fma" $(#[$attribute])*
+            fn $name($token: $crate::lanes::Avx2Token $(, $argument: $type)*) -> $output $body
+        }
+    };
+    (
+        @$features:literal $(#[$attribute:meta])*
+        fn $name:ident($token:ident: $token_type:ty $(, $argument:ident: $type:ty)*)
+            -> $output:ty $body:block
+    ) => {
+        $(#[$attribute])*
+        fn $name($token: $token_type $(, $argument: $type)*) -> $output {
+            #[target_feature(enable = $features)]
+            fn compiled($token: $token_type $(, $argument: $type)*) -> $output $body
+            // SAFETY: `compiled` needs exactly the features whose detection made `$token`.
+            unsafe { compiled($token $(, $argument)*) }
+        }
     };
 }
-pub(crate) use avx512_function;
-
-/// Compiles a function for the features an [`Avx2Token`] proves; see [`avx512_function`].
-macro_rules! avx2_function {
-    ($function:item) => {
-        #[target_feature(enable = "avx2,fma")]
-        $function
-    };
-}
-pub(crate) use avx2_function;
+pub(crate) use token_function;
 
 /// The instruction set a kernel runs on, with its proof: detected once where a batch's buffers
 /// are made, then passed to every block of it.

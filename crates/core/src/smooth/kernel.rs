@@ -22,10 +22,7 @@
 //! lane certified one step ahead ends with an evaluation of its weights alone.
 
 use crate::block::{BLOCK, BlockPoints, BlockRow, lanes};
-use crate::lanes::{
-    Avx2, Avx2Token, Avx512, Avx512Token, InstructionSet, Lanes, Pair, avx2_function,
-    avx512_function, horner,
-};
+use crate::lanes::{Avx2, Avx512, InstructionSet, Lanes, Pair, horner, token_function};
 use crate::smooth::exp::{HIGHEST, TAYLOR, exp};
 use crate::smooth::lme::LocalMaxEntropy;
 use crate::smooth::lme_batch::{
@@ -63,38 +60,26 @@ pub(crate) fn weights_on(
 }
 
 /// Defines a kernel entry point for one register type: compiled with the features of its token
-/// (`$compile`, one of `lanes`' function attributes), entered with the token.
+/// and entered with the token.
 macro_rules! kernel {
-    ($name:ident, $token:ident, $compile:ident, $lanes:ty) => {
-        fn $name(
-            token: $token,
-            lme: &LocalMaxEntropy,
-            xs: &BlockPoints,
-            wanted: u32,
-            registers: &mut RegisterFile,
-            rows: &mut [BlockRow<f64>],
-        ) -> u32 {
-            $compile! {
-                fn compiled(
-                    token: $token,
-                    lme: &LocalMaxEntropy,
-                    xs: &BlockPoints,
-                    wanted: u32,
-                    registers: &mut RegisterFile,
-                    rows: &mut [BlockRow<f64>],
-                ) -> u32 {
-                    weights_block_with::<$lanes>(token, lme, xs, wanted, registers, rows)
-                }
+    ($name:ident, $token:ident, $lanes:ty) => {
+        token_function! {
+            fn $name(
+                token: $token,
+                lme: &LocalMaxEntropy,
+                xs: &BlockPoints,
+                wanted: u32,
+                registers: &mut RegisterFile,
+                rows: &mut [BlockRow<f64>],
+            ) -> u32 {
+                weights_block_with::<$lanes>(token, lme, xs, wanted, registers, rows)
             }
-            // SAFETY: `compiled` needs the features that `$compile` enables, and `token` was
-            // made by detecting exactly those.
-            unsafe { compiled(token, lme, xs, wanted, registers, rows) }
         }
     };
 }
 
-kernel!(weights_block_avx512, Avx512Token, avx512_function, Avx512);
-kernel!(weights_block_avx2, Avx2Token, avx2_function, Pair<Avx2>);
+kernel!(weights_block_avx512, Avx512Token, Avx512);
+kernel!(weights_block_avx2, Avx2Token, Pair<Avx2>);
 
 type Vec3s<V> = [V; 3];
 
