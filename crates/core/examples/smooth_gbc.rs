@@ -13,15 +13,16 @@
 
 #![allow(clippy::print_stdout)]
 
-use cagefree_core::Deformer;
 use cagefree_core::control_point_layouts::benchmark_points;
 use cagefree_core::hull::ConvexHull;
 use cagefree_core::io::read_mesh;
+use cagefree_core::mesh_coordinates::MeshCoordinateBuffers;
 use cagefree_core::mvc_batch::single_precision_kernel;
 use cagefree_core::smooth::{
     DEFAULT_LOCALITY, LmeScratch, SmoothCoordinates, SmoothWeights, smooth_kernel,
 };
 use cagefree_core::vertex_order::VertexOrder;
+use cagefree_core::{CoordinateMode, Deformer};
 use std::error::Error;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -74,19 +75,22 @@ fn main() -> Result<(), Box<dyn Error>> {
     let hull = ConvexHull::new(&points)?;
     let (mut paper, mut paper_cpu) = (Vec::new(), Vec::new());
     let (mut smooth, mut smooth_cpu) = (Vec::new(), Vec::new());
+    // Each mode's builds reuse the memory of the one before, as the editor's rebuilds do.
+    let buffers = MeshCoordinateBuffers::default();
     let mut deformer = None;
     let mut weights = SmoothWeights::default();
     for _ in 0..runs {
         drop(deformer.take());
         let cpu = cpu_ms();
-        let built = Deformer::new(vertices, &points)?;
+        let built =
+            Deformer::with_mode_and_buffers(vertices, &points, CoordinateMode::Paper, &buffers)?;
         paper_cpu.push(cpu_ms() - cpu);
         paper.push(built.timings().gbc_ms);
         deformer = Some(built);
         drop(std::mem::take(&mut weights));
         let (start, cpu) = (Instant::now(), cpu_ms());
         let coordinates = SmoothCoordinates::new(&points, &hull, locality)?;
-        weights = SmoothWeights::compute(vertices, &coordinates);
+        weights = SmoothWeights::compute(vertices, &coordinates, buffers.smooth());
         smooth.push(start.elapsed().as_secs_f64() * 1e3);
         smooth_cpu.push(cpu_ms() - cpu);
     }

@@ -6,11 +6,11 @@
 //! insertion order: every edit of the points recomputes them all ([`SmoothMesh`]).
 
 use crate::coordinate_mode::CoordinateMode;
-use crate::coordinates::{CoordinateBuffers, Coordinates, NO_CELL, OutputPrecision};
+use crate::coordinates::{Coordinates, NO_CELL, OutputPrecision};
 use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::hull::{ConvexHull, validate_points};
-use crate::mesh_coordinates::MeshCoordinates;
+use crate::mesh_coordinates::{MeshCoordinateBuffers, MeshCoordinates};
 use crate::mvc::{HullMvc, MvcScratch};
 use crate::normalized_frame::bounds;
 use crate::partition::{CellChange, Partition, unique_edges};
@@ -72,6 +72,8 @@ pub struct Deformer {
     hull_mvc: HullMvc,
     partition: Partition,
     coordinates: MeshCoordinates,
+    /// Where the coordinates are computed into and give their memory back to.
+    buffers: MeshCoordinateBuffers,
     /// Hull weights of each interior point's rest position, for the paper mode's interpolating
     /// handles: `(point, weights per hull column)` (the smooth mode keeps its own).
     interior_hull_weights: Vec<(u32, Vec<f64>)>,
@@ -154,17 +156,17 @@ impl Deformer {
         points: &[DVec3],
         mode: CoordinateMode,
     ) -> Result<Self, CageError> {
-        Self::with_mode_and_buffers(rest_vertices, points, mode, &Arc::default())
+        Self::with_mode_and_buffers(rest_vertices, points, mode, &Default::default())
     }
 
-    /// [`Self::with_mode`] computing the paper mode's coordinates into the memory `buffers`
-    /// keeps, and giving them back there when rebuilt or dropped: for callers that build again
-    /// and again.
+    /// [`Self::with_mode`] computing the coordinates into the memory `buffers` keeps, and
+    /// giving them back there when recomputed or dropped: for callers that build again and
+    /// again.
     pub fn with_mode_and_buffers(
         rest_vertices: &[DVec3],
         points: &[DVec3],
         mode: CoordinateMode,
-        buffers: &Arc<CoordinateBuffers>,
+        buffers: &MeshCoordinateBuffers,
     ) -> Result<Self, CageError> {
         if let Some(index) = rest_vertices.iter().position(|p| !p.is_finite()) {
             return Err(CageError::NonFiniteVertex { index });
@@ -182,7 +184,7 @@ impl Deformer {
         hull: ConvexHull,
         start: Instant,
         mode: CoordinateMode,
-        buffers: &Arc<CoordinateBuffers>,
+        buffers: &MeshCoordinateBuffers,
     ) -> Result<Self, CageError> {
         let normalized_points = hull.normalized(&points);
         let normalized_vertices =
@@ -191,19 +193,22 @@ impl Deformer {
         let hull_mvc = HullMvc::new(&hull, &normalized_points);
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
-        let coordinates =
-            match mode {
-                CoordinateMode::Paper => MeshCoordinates::Paper(Coordinates::compute(
-                    normalized_vertices,
-                    &normalized_points,
-                    &hull_mvc,
-                    &partition,
-                    buffers,
-                )),
-                CoordinateMode::Smooth { locality } => MeshCoordinates::Smooth(
-                    SmoothMesh::compute(normalized_vertices, &normalized_points, &hull, locality)?,
-                ),
-            };
+        let coordinates = match mode {
+            CoordinateMode::Paper => MeshCoordinates::Paper(Coordinates::compute(
+                normalized_vertices,
+                &normalized_points,
+                &hull_mvc,
+                &partition,
+                buffers.paper(),
+            )),
+            CoordinateMode::Smooth { locality } => MeshCoordinates::Smooth(SmoothMesh::compute(
+                normalized_vertices,
+                &normalized_points,
+                &hull,
+                locality,
+                buffers.smooth(),
+            )?),
+        };
         let gbc_ms = elapsed_ms(start);
         let mut deformer = Self {
             points,
@@ -213,6 +218,7 @@ impl Deformer {
             hull_mvc,
             partition,
             coordinates,
+            buffers: buffers.clone(),
             interior_hull_weights: Vec::new(),
             timings: Timings {
                 connectivity_ms,
@@ -235,6 +241,11 @@ impl Deformer {
                 panic!("invalid partitions after an edit: {error}");
             }
         }
+    }
+
+    /// The memory the coordinates are computed into, for another engine of the same mesh.
+    pub fn buffers(&self) -> &MeshCoordinateBuffers {
+        &self.buffers
     }
 
     /// The coordinate mode the deformer was built in.
@@ -266,7 +277,7 @@ impl Deformer {
         let hull = ConvexHull::new(&points)?;
         let removed = self.partition.cell_ids();
         let rest_vertices = Arc::clone(&self.rest_vertices);
-        let buffers = self.coordinates.buffers();
+        let buffers = self.buffers.clone();
         *self = Self::assemble(rest_vertices, points, hull, start, self.mode(), &buffers)?;
         Ok(Change {
             hull_changed: true,
@@ -330,9 +341,7 @@ impl Deformer {
                 ChangedVertices::Some(coordinates.relocate(&partition, &cells.added, stale))
             }
             MeshCoordinates::Smooth(smooth) => {
-                let vertices = Arc::clone(smooth.vertices());
-                let locality = smooth.locality();
-                *smooth = SmoothMesh::compute(vertices, &normalized_points, &hull, locality)?;
+                *smooth = smooth.recomputed(&normalized_points, &hull, self.buffers.smooth())?;
                 ChangedVertices::All
             }
         };
@@ -396,9 +405,7 @@ impl Deformer {
                 coordinates.relocate_all(&partition);
             }
             MeshCoordinates::Smooth(smooth) => {
-                let vertices = Arc::clone(smooth.vertices());
-                let locality = smooth.locality();
-                *smooth = SmoothMesh::compute(vertices, &normalized_points, &hull, locality)?;
+                *smooth = smooth.recomputed(&normalized_points, &hull, self.buffers.smooth())?;
             }
         }
         let cells = CellChange {

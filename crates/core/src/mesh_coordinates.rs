@@ -9,9 +9,30 @@
 use crate::coordinate_mode::CoordinateMode;
 use crate::coordinates::{CoordinateBuffers, Coordinates, OutputPrecision};
 use crate::error::ContractError;
-use crate::smooth::SmoothMesh;
+use crate::smooth::{SmoothMesh, SmoothWeightBuffers};
 use glam::DVec3;
 use std::sync::Arc;
+
+/// The memory of dropped coordinates of either mode, for the next ones computed into: owned by
+/// whoever computes them again and again (a [`crate::Deformer`] on every edit that recomputes
+/// them, the bench building a mesh's coordinates run after run). Cloning shares the pools.
+#[derive(Clone, Debug, Default)]
+pub struct MeshCoordinateBuffers {
+    paper: Arc<CoordinateBuffers>,
+    smooth: Arc<SmoothWeightBuffers>,
+}
+
+impl MeshCoordinateBuffers {
+    /// The paper mode's pools.
+    pub fn paper(&self) -> &Arc<CoordinateBuffers> {
+        &self.paper
+    }
+
+    /// The smooth mode's pools.
+    pub fn smooth(&self) -> &Arc<SmoothWeightBuffers> {
+        &self.smooth
+    }
+}
 
 /// The stored coordinates of a mesh, in one mode.
 #[derive(Clone, Debug)]
@@ -32,15 +53,6 @@ impl MeshCoordinates {
     }
 
     /// The paper's coordinates (their cells), none in smooth mode.
-    /// The pool the paper mode's coordinates were computed into and give their memory back to
-    /// (a new one in the smooth mode, whose weights keep their own).
-    pub fn buffers(&self) -> Arc<CoordinateBuffers> {
-        match self {
-            Self::Paper(paper) => Arc::clone(paper.buffers()),
-            Self::Smooth(_) => Arc::default(),
-        }
-    }
-
     pub fn paper(&self) -> Option<&Coordinates> {
         match self {
             Self::Paper(paper) => Some(paper),

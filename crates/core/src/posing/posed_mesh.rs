@@ -5,11 +5,11 @@ use super::edit::{Edit, Edited};
 use super::frame::{Frame, Shown, next_serial};
 use super::picking::Picking;
 use crate::coordinate_mode::CoordinateMode;
-use crate::coordinates::CoordinateBuffers;
 use crate::deformer::{Change, ChangedVertices, Deformer, PointKind};
 use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::mesh::Mesh;
+use crate::mesh_coordinates::MeshCoordinateBuffers;
 use crate::normals::VertexNormals;
 use crate::partition::CellChange;
 use crate::ray::{Hit, Ray};
@@ -96,16 +96,16 @@ impl PosedMesh {
         points: &[DVec3],
         params: BuildParams,
     ) -> Result<Self, CageError> {
-        Self::build_with_buffers(mesh, points, params, &Arc::default())
+        Self::build_with_buffers(mesh, points, params, &MeshCoordinateBuffers::default())
     }
 
     /// [`PosedMesh::build`] computing the coordinates into the memory `buffers` keeps (see
-    /// [`CoordinateBuffers`]): for callers that build engines again and again, as the bench.
+    /// [`MeshCoordinateBuffers`]): for callers that build engines again and again, as the bench.
     pub fn build_with_buffers(
         mesh: Arc<Mesh>,
         points: &[DVec3],
         params: BuildParams,
-        buffers: &Arc<CoordinateBuffers>,
+        buffers: &MeshCoordinateBuffers,
     ) -> Result<Self, CageError> {
         let order = VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count());
         let local = order.mesh(&mesh);
@@ -190,7 +190,7 @@ impl PosedMesh {
     pub fn apply(&mut self, edit: Edit) -> Result<Edited, CageError> {
         let (mut rest_mesh, mut triangles) = (false, false);
         // A rebuilt deformer computes into the memory the current one gives back.
-        let buffers = self.deformer.coordinates().buffers();
+        let buffers = self.deformer.buffers().clone();
         let coordinates = match edit {
             Edit::Insert(p) => self.deformer.insert_point(p)?,
             Edit::Delete(point) => self.deformer.remove_point(point)?,
@@ -401,7 +401,7 @@ fn new_deformer(
     mode: CoordinateMode,
     rest_vertices: &[DVec3],
     points: &[DVec3],
-    buffers: &Arc<CoordinateBuffers>,
+    buffers: &MeshCoordinateBuffers,
 ) -> Result<Deformer, CageError> {
     Deformer::with_mode_and_buffers(rest_vertices, points, mode, buffers)
 }

@@ -11,7 +11,7 @@ use crate::smooth::coordinates::SmoothCoordinates;
 use crate::smooth::error::SmoothError;
 use crate::smooth::handles::SmoothHandles;
 use crate::smooth::locality::Locality;
-use crate::smooth::weights::SmoothWeights;
+use crate::smooth::weights::{SmoothWeightBuffers, SmoothWeights};
 use glam::{DVec3, Vec3};
 use std::sync::Arc;
 
@@ -28,16 +28,18 @@ pub struct SmoothMesh {
 }
 
 impl SmoothMesh {
-    /// The coordinates of `vertices` for `points`, whose hull is `hull`, at `locality`.
+    /// The coordinates of `vertices` for `points`, whose hull is `hull`, at `locality`, into
+    /// the memory `buffers` keeps.
     pub fn compute(
         vertices: Arc<[DVec3]>,
         points: &[DVec3],
         hull: &ConvexHull,
         locality: Locality,
+        buffers: &Arc<SmoothWeightBuffers>,
     ) -> Result<Self, SmoothError> {
         let coordinates = SmoothCoordinates::new(points, hull, locality.get())?;
         let (weights, handles) = rayon::join(
-            || SmoothWeights::compute(&vertices, &coordinates),
+            || SmoothWeights::compute(&vertices, &coordinates, buffers),
             || coordinates.interpolating_handles(&hull.interior_points()),
         );
         Ok(Self {
@@ -47,6 +49,18 @@ impl SmoothMesh {
             weights,
             handles,
         })
+    }
+
+    /// The coordinates of the same vertices at the same locality for other `points` (after an
+    /// edit of them), into the memory `buffers` keeps.
+    pub fn recomputed(
+        &self,
+        points: &[DVec3],
+        hull: &ConvexHull,
+        buffers: &Arc<SmoothWeightBuffers>,
+    ) -> Result<Self, SmoothError> {
+        let vertices = Arc::clone(&self.vertices);
+        Self::compute(vertices, points, hull, self.locality, buffers)
     }
 
     pub fn vertices(&self) -> &Arc<[DVec3]> {

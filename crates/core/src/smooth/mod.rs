@@ -50,4 +50,4 @@ pub use lme_batch::smooth_kernel;
 pub use locality::{DEFAULT_LOCALITY, Locality};
 pub use mesh::SmoothMesh;
 pub use newton::Solution;
-pub use weights::SmoothWeights;
+pub use weights::{SmoothWeightBuffers, SmoothWeights};

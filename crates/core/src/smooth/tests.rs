@@ -13,6 +13,7 @@ use crate::smooth::newton::{
 };
 use crate::{CoordinateMode, Deformer, PointKind};
 use glam::DVec3;
+use std::sync::Arc;
 
 fn random(rng: &mut fastrand::Rng) -> DVec3 {
     DVec3::new(rng.f64(), rng.f64(), rng.f64())
@@ -521,8 +522,8 @@ fn the_results_do_not_depend_on_the_threads_or_the_run() {
             .all(|(a, b)| a.to_bits() == b.to_bits())
     );
     let (stored, stored_again) = (
-        SmoothWeights::compute(&xs, &coordinates),
-        one_thread.install(|| SmoothWeights::compute(&xs, &coordinates)),
+        SmoothWeights::compute(&xs, &coordinates, &Arc::default()),
+        one_thread.install(|| SmoothWeights::compute(&xs, &coordinates, &Arc::default())),
     );
     for point in 0..points.len() {
         assert_eq!(stored.column(point), stored_again.column(point));
@@ -594,7 +595,7 @@ fn the_stored_f32_weights_are_the_f64_ones_rounded() {
     let vertices: Vec<DVec3> = (0..3 * BLOCK + 2100 + 7)
         .map(|_| (random(&mut rng) - 0.5) * 2.3)
         .collect();
-    let stored = SmoothWeights::compute(&vertices, &coordinates);
+    let stored = SmoothWeights::compute(&vertices, &coordinates, &Arc::default());
     let dense = coordinates.weights_of(&vertices);
     let m = points.len();
     assert!(stored.outside_count() > 0);

@@ -13,12 +13,18 @@ use crate::coordinates::deform_dense_block;
 use crate::smooth::coordinates::{CHUNK, SmoothCoordinates, SmoothScratch};
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
+use std::sync::Arc;
 
-/// The buffers of the last weights dropped, for the next ones computed (as the paper's
-/// coordinates keep theirs in a [`crate::coordinates::CoordinateBuffers`]: the editor replaces
-/// its weights on every edit). Still process-wide statics here, not yet a pool the caller owns.
-static SPARE_ROWS: BufferPool<BlockRow<f32>> = BufferPool::new();
-static SPARE_OUTSIDE: BufferPool<bool> = BufferPool::new();
+/// The memory of dropped [`SmoothWeights`], for the next ones computed into: every edit of the
+/// points recomputes them all, so an engine's next weights write memory the process has already
+/// touched. Owned by whoever computes weights again and again (through
+/// [`crate::mesh_coordinates::MeshCoordinateBuffers`], beside the paper mode's pools), shared
+/// through an `Arc`.
+#[derive(Debug, Default)]
+pub struct SmoothWeightBuffers {
+    rows: BufferPool<BlockRow<f32>>,
+    outside: BufferPool<bool>,
+}
 
 /// The stored smooth coordinates of a mesh.
 #[derive(Clone, Debug, Default)]
@@ -27,18 +33,25 @@ pub struct SmoothWeights {
     vertex_count: usize,
     outside: Vec<bool>,
     rows: Vec<BlockRow<f32>>,
+    /// Where the buffers go when these weights are dropped, for the next ones computed.
+    buffers: Arc<SmoothWeightBuffers>,
 }
 
 impl SmoothWeights {
-    /// The coordinates of `vertices`, in parallel.
-    pub fn compute(vertices: &[DVec3], coordinates: &SmoothCoordinates) -> Self {
+    /// The coordinates of `vertices`, in parallel, into the memory `buffers` keeps (where the
+    /// weights give it back when dropped).
+    pub fn compute(
+        vertices: &[DVec3],
+        coordinates: &SmoothCoordinates,
+        buffers: &Arc<SmoothWeightBuffers>,
+    ) -> Self {
         let (n, m) = (vertices.len(), coordinates.point_count());
-        let mut outside = filled_vec_from(&SPARE_OUTSIDE, n, false);
+        let mut outside = filled_vec_from(&buffers.outside, n, false);
         let items = outside
             .par_chunks_mut(CHUNK)
             .zip(vertices.par_chunks(CHUNK));
         let rows = filled_chunks(
-            &SPARE_ROWS,
+            &buffers.rows,
             n.div_ceil(BLOCK) * m,
             CHUNK / BLOCK * m,
             BlockRow::splat(0.0),
@@ -53,6 +66,7 @@ impl SmoothWeights {
             vertex_count: n,
             outside,
             rows,
+            buffers: Arc::clone(buffers),
         }
     }
 
@@ -119,7 +133,39 @@ impl SmoothWeights {
 
 impl Drop for SmoothWeights {
     fn drop(&mut self) {
-        SPARE_ROWS.keep(std::mem::take(&mut self.rows));
-        SPARE_OUTSIDE.keep(std::mem::take(&mut self.outside));
+        self.buffers.rows.keep(std::mem::take(&mut self.rows));
+        self.buffers.outside.keep(std::mem::take(&mut self.outside));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hull::ConvexHull;
+    use crate::smooth::DEFAULT_LOCALITY;
+
+    #[test]
+    fn weights_reuse_the_memory_their_owners_pool_kept_and_no_other() {
+        let mut points: Vec<DVec3> = (0..8)
+            .map(|i| DVec3::new((i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2 & 1) as f64))
+            .collect();
+        points.push(DVec3::new(0.4, 0.5, 0.6));
+        let hull = ConvexHull::new(&points).unwrap();
+        let coordinates = SmoothCoordinates::new(&points, &hull, DEFAULT_LOCALITY).unwrap();
+        let vertices: Vec<DVec3> = (0..3000)
+            .map(|v| DVec3::new(v as f64 / 3000.0, 0.3, 0.7))
+            .collect();
+        let (ours, theirs) = (Arc::default(), Arc::default());
+        let first = SmoothWeights::compute(&vertices, &coordinates, &ours);
+        let memory = (first.rows.as_ptr(), first.outside.as_ptr());
+        let column = first.column(8);
+        drop(first);
+        // `ours` holds the first weights' memory, so other weights cannot be given it.
+        let other = SmoothWeights::compute(&vertices, &coordinates, &theirs);
+        assert_ne!(other.rows.as_ptr(), memory.0);
+        let again = SmoothWeights::compute(&vertices, &coordinates, &ours);
+        assert_eq!((again.rows.as_ptr(), again.outside.as_ptr()), memory);
+        assert_eq!(again.column(8), column);
+        assert_eq!(other.column(8), column);
     }
 }

@@ -13,6 +13,7 @@ use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, RenderOptions}
 use cagefree_core::animation::{Animation, PoseKey};
 use cagefree_core::control_point_layouts::benchmark_points;
 use cagefree_core::io::{read_mesh, write_shape_animation};
+use cagefree_core::mesh_coordinates::MeshCoordinateBuffers;
 use cagefree_core::mvc_batch::single_precision_kernel;
 use cagefree_core::posing::{
     BuildParams, Drawn, Edit, Frame, MAX_DRAG_POINTS, Posed, PosedMesh, Summation,
@@ -217,7 +218,7 @@ fn timed_builds(
 ) -> anyhow::Result<(Vec<Timings>, PosedMesh)> {
     // The builds share one pool of coordinate buffers, as the editor's rebuilds of one engine
     // do.
-    let buffers = Arc::default();
+    let buffers = MeshCoordinateBuffers::default();
     let mut builds = Vec::new();
     let mut engine = None;
     for _ in 0..runs {
