@@ -196,31 +196,22 @@ fn an_unprepared_gesture_starts_its_drag_on_its_first_moving_frame() {
             "nothing drawn yet to start from"
         );
         let mut targets = points.clone();
-        targets[4] += DVec3::new(0.1, 0.0, 0.05);
-        let posed = engine
-            .pose(&targets, handles, Summation::Incremental, &mut frame)
-            .unwrap();
-        assert_eq!(
-            posed.drawn,
-            Drawn::Drag {
+        // Then another point moving too: a drag of it starts from the frame just drawn.
+        for (point, step) in [
+            (4, DVec3::new(0.1, 0.0, 0.05)),
+            (9, DVec3::new(0.0, 0.1, 0.0)),
+        ] {
+            targets[point] += step;
+            let posed = engine
+                .pose(&targets, handles, Summation::Incremental, &mut frame)
+                .unwrap();
+            let started = Drawn::Drag {
                 moving: 1,
-                started: true
-            }
-        );
-        assert_frame_is_eq2(&engine, &frame, &targets, handles);
-        // Another point moving too: a drag of it starts from the frame just drawn.
-        targets[9] += DVec3::new(0.0, 0.1, 0.0);
-        let posed = engine
-            .pose(&targets, handles, Summation::Incremental, &mut frame)
-            .unwrap();
-        assert_eq!(
-            posed.drawn,
-            Drawn::Drag {
-                moving: 1,
-                started: true
-            }
-        );
-        assert_frame_is_eq2(&engine, &frame, &targets, handles);
+                started: true,
+            };
+            assert_eq!(posed.drawn, started, "moving point {point}");
+            assert_frame_is_eq2(&engine, &frame, &targets, handles);
+        }
         // Every point at once is more than a drag takes when there are more of them than that.
         let all: Vec<DVec3> = targets.iter().map(|p| *p + DVec3::X * 0.01).collect();
         let posed = engine

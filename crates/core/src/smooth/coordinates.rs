@@ -26,18 +26,22 @@ use rayon::prelude::*;
 /// each item's solves start afresh, so the results do not depend on which thread took it.
 pub(crate) const CHUNK: usize = 2048;
 
-/// A weight as stored, with its type's block kernel.
+/// A weight as stored: `f64` for files and analysis, `f32` for eq. 2. The types differ only in
+/// the hull's block kernel (the `f32` one is within 2.5e-7 of the `f64` weights) and in the
+/// scratch rows it writes; the rest is computed in `f64`.
 pub(crate) trait Weight: Copy + Default + Send + Sync {
     fn from_f64(value: f64) -> Self;
     fn to_f64(self) -> f64;
-    /// `α` of a block into `rows` ([`SmoothCoordinates::weights_block`] or its `f32` twin).
-    fn block(
-        coordinates: &SmoothCoordinates,
+    /// The hull's mean value coordinates of a block, in this type.
+    fn hull_block(
+        hull: &HullMvc,
         xs: &BlockPoints,
         count: usize,
-        scratch: &mut SmoothScratch,
+        scratch: &mut BatchScratch,
         rows: &mut [BlockRow<Self>],
     ) -> u32;
+    /// The rows of `scratch` that [`Weight::hull_block`] writes.
+    fn hull_rows(scratch: &mut SmoothScratch) -> &mut Vec<BlockRow<Self>>;
 }
 
 impl Weight for f64 {
@@ -47,14 +51,17 @@ impl Weight for f64 {
     fn to_f64(self) -> f64 {
         self
     }
-    fn block(
-        coordinates: &SmoothCoordinates,
+    fn hull_block(
+        hull: &HullMvc,
         xs: &BlockPoints,
         count: usize,
-        scratch: &mut SmoothScratch,
+        scratch: &mut BatchScratch,
         rows: &mut [BlockRow<Self>],
     ) -> u32 {
-        coordinates.weights_block(xs, count, scratch, rows)
+        hull.weights_block(xs, count, scratch, rows)
+    }
+    fn hull_rows(scratch: &mut SmoothScratch) -> &mut Vec<BlockRow<Self>> {
+        &mut scratch.hull_rows
     }
 }
 
@@ -65,14 +72,17 @@ impl Weight for f32 {
     fn to_f64(self) -> f64 {
         f64::from(self)
     }
-    fn block(
-        coordinates: &SmoothCoordinates,
+    fn hull_block(
+        hull: &HullMvc,
         xs: &BlockPoints,
         count: usize,
-        scratch: &mut SmoothScratch,
+        scratch: &mut BatchScratch,
         rows: &mut [BlockRow<Self>],
     ) -> u32 {
-        coordinates.weights_block_f32(xs, count, scratch, rows)
+        hull.weights_block_f32(xs, count, scratch, rows)
+    }
+    fn hull_rows(scratch: &mut SmoothScratch) -> &mut Vec<BlockRow<Self>> {
+        &mut scratch.hull_rows_single
     }
 }
 
@@ -156,53 +166,27 @@ impl SmoothCoordinates {
     }
 
     /// `α` of the first `count` points of `xs` into `rows` (one row of [`BLOCK`] per control
-    /// point); returns a bit per point outside the hull.
-    pub fn weights_block(
-        &self,
-        xs: &BlockPoints,
-        count: usize,
-        scratch: &mut SmoothScratch,
-        rows: &mut [BlockRow<f64>],
-    ) -> u32 {
-        let kernel = every_kernel().next().map(|(_, kernel)| kernel);
-        self.weights_block_using(kernel, xs, count, scratch, rows)
-    }
-
-    /// [`Self::weights_block`] rounded to `f32`, for eq. 2: the hull half from the hull's `f32`
-    /// kernel (within 2.5e-7 of its `f64` weights), the rest in `f64`.
-    pub fn weights_block_f32(
-        &self,
-        xs: &BlockPoints,
-        count: usize,
-        scratch: &mut SmoothScratch,
-        rows: &mut [BlockRow<f32>],
-    ) -> u32 {
-        let mut hull_rows = std::mem::take(&mut scratch.hull_rows_single);
-        hull_rows.resize(self.hull.columns().len(), BlockRow::splat(0.0));
-        let outside =
-            self.hull
-                .weights_block_f32(xs, count, &mut scratch.mvc_batch, &mut hull_rows);
-        let kernel = every_kernel().next().map(|(_, kernel)| kernel);
-        self.combine(kernel, xs, count, outside, &hull_rows, scratch, rows);
-        scratch.hull_rows_single = hull_rows;
-        outside
-    }
-
-    pub(crate) fn weights_block_using(
+    /// point, in `f64` or `f32`), the `lme` half on `kernel` where it certifies it (none: the
+    /// scalar path throughout); returns a bit per point outside the hull.
+    pub(crate) fn weights_block_using<T: Weight>(
         &self,
         kernel: Option<Kernel>,
         xs: &BlockPoints,
         count: usize,
         scratch: &mut SmoothScratch,
-        rows: &mut [BlockRow<f64>],
+        rows: &mut [BlockRow<T>],
     ) -> u32 {
-        let mut hull_rows = std::mem::take(&mut scratch.hull_rows);
-        hull_rows.resize(self.hull.columns().len(), BlockRow::splat(0.0));
-        let outside = self
-            .hull
-            .weights_block(xs, count, &mut scratch.mvc_batch, &mut hull_rows);
+        let mut hull_rows = std::mem::take(T::hull_rows(scratch));
+        hull_rows.resize(self.hull.columns().len(), BlockRow::splat(T::default()));
+        let outside = T::hull_block(
+            &self.hull,
+            xs,
+            count,
+            &mut scratch.mvc_batch,
+            &mut hull_rows,
+        );
         self.combine(kernel, xs, count, outside, &hull_rows, scratch, rows);
-        scratch.hull_rows = hull_rows;
+        *T::hull_rows(scratch) = hull_rows;
         outside
     }
 
@@ -318,13 +302,15 @@ impl SmoothCoordinates {
         radix_sort_codes(&mut order, &mut scratch.sorted);
         let mut solved = vec![BlockRow::splat(T::default()); m];
         let mut points = [DVec3::ZERO; BLOCK];
+        let kernel = every_kernel().next().map(|(_, kernel)| kernel);
         scratch.restart();
         for block in order.chunks(BLOCK) {
             for (p, &key) in points.iter_mut().zip(block) {
                 *p = xs[key as u32 as usize];
             }
             let xs_block = block_points(&points[..block.len()]);
-            let out = T::block(self, &xs_block, block.len(), scratch, &mut solved);
+            let out =
+                self.weights_block_using(kernel, &xs_block, block.len(), scratch, &mut solved);
             for (lane, &key) in block.iter().enumerate() {
                 let v = key as u32 as usize;
                 let (to, at) = (&mut rows[v / BLOCK * m..][..m], v % BLOCK);
