@@ -211,7 +211,8 @@ impl Editor {
             self.solver.sync(&self.document, &self.waker, self.blocking)
         {
             let message = error.to_string();
-            // The document's rest state cannot carry a deformation: drop the edit that made it.
+            // The document cannot carry a deformation (its rest state, or its pose under its
+            // handles): drop the edit that made it; the shape on screen is still the one before.
             let label = self.history.revert(&mut self.document);
             self.clamp_selection();
             self.fail(match label {
@@ -711,4 +712,41 @@ fn load(path: &Path) -> anyhow::Result<Loaded> {
 pub fn is_scene(path: &Path) -> bool {
     path.extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_pose_its_handles_cannot_solve_is_undone_with_an_error_and_the_shape_kept() {
+        let mut editor = Editor::with_default_scene(None, true).unwrap();
+        editor.set_coordinates(CoordinateMode::SMOOTH);
+        // A second interior point 1e-7 diagonals from the first (coinciding only below 1e-9):
+        // their smooth coordinates are all but equal, a singular system for interpolating
+        // handles (condition ~1e12), though the paper's handles pose it.
+        let first = editor.document().points[8].rest;
+        let (lo, hi) = editor.document().mesh.bounds().unwrap();
+        editor.insert_point(first + DVec3::new(1.0, 0.3, 0.2).normalize() * 1e-7 * lo.distance(hi));
+        assert_eq!(editor.error(), None);
+        let shown = editor.solver().shape().positions().to_vec();
+        assert_eq!(shown.len(), editor.document().mesh.vertex_count());
+
+        editor.set_mode(HandleMode::Interpolating);
+        let error = editor.error().expect("the failed pose is reported");
+        assert!(
+            error.starts_with(
+                "Handles: interpolating was undone: interpolating handles cannot be solved"
+            ),
+            "{error}"
+        );
+        assert_eq!(editor.document().mode, HandleMode::Paper);
+        assert_eq!(editor.history().undo_label(), Some("Insert point 9"));
+        assert_eq!(editor.history().redo_label(), None);
+        assert_eq!(editor.solver().shape().positions(), &shown[..]);
+        // The edit before it still poses.
+        editor.dismiss_error();
+        editor.poll();
+        assert_eq!(editor.error(), None);
+    }
 }

@@ -123,12 +123,13 @@ pub enum SyncStatus {
     Ready,
     /// Waiting for a worker.
     Busy,
-    /// The document's rest state cannot be solved; the caller should go back to the last good
-    /// state. Says why.
+    /// The document's rest state cannot be solved, or its pose cannot be drawn (interpolating
+    /// handles in smooth mode on a singular system); the shape on screen stays the last good
+    /// one, and the caller should go back to the last good state. Says why.
     Failed(SolveError),
 }
 
-/// Why a document's rest state has no engine.
+/// Why a document has no engine or no shape.
 #[derive(Debug, thiserror::Error)]
 pub enum SolveError {
     #[error(transparent)]
@@ -190,8 +191,10 @@ impl Solver {
                 return SyncStatus::Failed(failure);
             }
             if self.engine(document).is_some() {
-                self.update_shape(document);
-                return SyncStatus::Ready;
+                return match self.update_shape(document) {
+                    Ok(()) => SyncStatus::Ready,
+                    Err(error) => SyncStatus::Failed(error.into()),
+                };
             }
             if self.job.is_some() {
                 return SyncStatus::Busy;
@@ -287,18 +290,34 @@ impl Solver {
         None
     }
 
-    /// Eq. 2 and normals for the document's pose, skipped when the shape shows it already.
-    fn update_shape(&mut self, document: &Document) {
+    /// Eq. 2 and normals for the document's pose, skipped when the shape shows it already. On an
+    /// error the shape is left as it was.
+    fn update_shape(&mut self, document: &Document) -> Result<(), CageError> {
         let summation = if self.in_gesture {
             Summation::Incremental
         } else {
             Summation::Full
         };
         let Some(engine) = self.engine.as_mut() else {
-            return;
+            return Ok(());
         };
         let shape = &mut self.shape;
-        // Topology is compared once per new mesh (a bake keeps it), not every frame.
+        let shown_vertices = shape.positions().len();
+        let start = std::time::Instant::now();
+        // The points match the engine (checked by `engine`), so this fails only for interpolating
+        // handles in smooth mode on a singular system (`SmoothError::SingularHandles`), which
+        // leaves the frame as it was.
+        let posed = engine.pose(
+            &document.deformed_points(),
+            document.mode,
+            summation,
+            &mut shape.frame,
+        )?;
+        if posed.drawn != Drawn::Unchanged {
+            self.last_pose_ms = start.elapsed().as_secs_f64() * 1e3;
+        }
+        // Topology is compared once per new mesh (a bake keeps it), not every frame, and taken
+        // only with a frame of it, so that the triangles always index the positions.
         if !shape
             .mesh
             .as_ref()
@@ -306,8 +325,7 @@ impl Solver {
         {
             let triangles = engine.triangles();
             if !Arc::ptr_eq(&shape.triangles, triangles)
-                && (shape.triangles != *triangles
-                    || shape.positions().len() != engine.vertex_count())
+                && (shape.triangles != *triangles || shown_vertices != engine.vertex_count())
             {
                 shape.topology_revision += 1;
             }
@@ -315,19 +333,7 @@ impl Solver {
             shape.mesh = Some(Arc::clone(engine.mesh()));
             shape.order = Some(Arc::clone(engine.order()));
         }
-        let start = std::time::Instant::now();
-        // The points match the engine (checked by `engine`), so this fails only for interpolating
-        // handles in smooth mode on a singular system (`SmoothError::SingularHandles`), which
-        // leaves the frame as it was and is not reported yet.
-        let posed = engine.pose(
-            &document.deformed_points(),
-            document.mode,
-            summation,
-            &mut shape.frame,
-        );
-        if posed.is_ok_and(|posed| posed.drawn != Drawn::Unchanged) {
-            self.last_pose_ms = start.elapsed().as_secs_f64() * 1e3;
-        }
+        Ok(())
     }
 
     /// Readies the drag of `points` before they move (the button went down on it), so that the
