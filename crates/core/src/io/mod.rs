@@ -15,7 +15,6 @@
 mod error;
 mod format;
 mod gltf;
-mod gltf_animation;
 mod input_file;
 mod lines;
 mod obj;
@@ -152,7 +151,7 @@ pub fn write_mesh(
 
 /// Writes an animation as one GLB: the `rest` mesh, one morph target per key with the key's
 /// shape, and an animation that blends them linearly at the key times (see
-/// [`gltf_animation`]). Written atomically, as [`write_mesh`] writes.
+/// `gltf/animation.rs`). Written atomically, as [`write_mesh`] writes.
 pub fn write_shape_animation(
     path: &Path,
     rest: &Mesh,
@@ -160,7 +159,7 @@ pub fn write_shape_animation(
 ) -> Result<(), MeshIoError> {
     validate_mesh(rest, path)?;
     validate_f32_range(rest, MeshFormat::Glb, path)?;
-    write_file(path, |out| gltf_animation::write(out, rest, keys, path))
+    write_file(path, |out| gltf::write_animation(out, rest, keys, path))
 }
 
 /// Runs a format writer inside [`write_atomically`], whose own failures (temporary file, sync,

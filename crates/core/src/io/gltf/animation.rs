@@ -19,16 +19,16 @@ use json::animation::{Interpolation, Property};
 use json::validation::Checked::Valid;
 use rayon::prelude::*;
 
-use super::MeshIoError;
-use super::gltf::{FloatUse, GlbBuilder, write_container};
+use super::write::{FloatUse, GlbBuilder, write_container};
 use crate::Mesh;
 use crate::animation::KeyShape;
+use crate::io::MeshIoError;
 use crate::normals::VertexNormals;
 use crate::packed_normal::{PACKED_Z, PackedNormal, unpack_normal};
 
 /// Writes `rest` with `keys` as one GLB (see the module documentation). `rest` has passed the
 /// mesh checks, `f32` range included; the keys are checked here.
-pub(super) fn write(
+pub(in crate::io) fn write(
     out: &mut dyn Write,
     rest: &Mesh,
     keys: &[KeyShape],
