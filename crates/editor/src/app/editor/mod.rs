@@ -1,26 +1,32 @@
 //! The editor without a window: the document, its history, the deformer that follows it, the
 //! selection, files being opened, and the one place errors end up. The UI and the tests drive
 //! the same methods.
+//!
+//! The parts: this module holds the editor's state, its polling of background work and its
+//! history steps; `point_edits` the edits of the control points, each committed as one undo
+//! step; `scene_file` reading and writing scene files.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::Context as _;
-use cagefree_core::hull::ConvexHull;
-use cagefree_core::io::read_mesh;
-use cagefree_core::io::scene::{ControlPoint, Scene};
+use cagefree_core::Mesh;
+use cagefree_core::io::scene::ControlPoint;
 use cagefree_core::posing::PosedMesh;
-use cagefree_core::{CageError, CoordinateMode, HandleMode, Mesh};
 use glam::DVec3;
 
 use super::background::{Poll, Task, Waker};
 use super::document::{Document, MeshOrigin};
 use super::history::{History, StateId};
-use super::mirror::Partner;
 use super::pose_tools::PoseTools;
 use super::selection::Selection;
 use super::solver::{Solver, SyncStatus, build_engine};
+
+mod point_edits;
+mod scene_file;
+
+use scene_file::load;
 
 /// A document read and solved off the UI thread.
 #[derive(Debug)]
@@ -325,283 +331,6 @@ impl Editor {
         self.poll();
     }
 
-    /// The document with its current pose made the rest pose, ready for a structural edit.
-    fn baked(&mut self) -> Option<Document> {
-        self.end_gesture();
-        let mut document = self.document.clone();
-        if document.is_deformed() {
-            if document.animation.is_some() {
-                self.fail(
-                    "this scene has an animation: adding or removing points while it is posed would change the shape of every key, so put all points back at rest first (A, then Alt+G)",
-                );
-                return None;
-            }
-            let Some(vertices) = self.solver.deformed_vertices(&self.document) else {
-                self.fail("the coordinates are still being computed: try again in a moment");
-                return None;
-            };
-            document.bake(vertices);
-        }
-        Some(document)
-    }
-
-    /// Checks that `document`'s points can carry a deformation before committing it, so a bad
-    /// edit is refused at once instead of undone later.
-    fn check_points(&mut self, document: &Document) -> bool {
-        match ConvexHull::new(&document.rest_points()) {
-            Ok(_) => true,
-            Err(error) => {
-                self.fail(error.to_string());
-                false
-            }
-        }
-    }
-
-    /// Appends a control point at `position` (on the current shape); it becomes the last in
-    /// the partition order. If the mesh is deformed, the current shape becomes the rest shape.
-    /// With the mirror on, its mirror image follows it (unless it lies on the plane), in the
-    /// same undo step.
-    pub fn insert_point(&mut self, position: DVec3) {
-        let Some(mut next) = self.baked() else {
-            return;
-        };
-        let mut positions = vec![position];
-        if let Some(reflection) = self.tools.mirror.reflection()
-            && !reflection.on_plane(position)
-        {
-            positions.push(reflection.reflect(position));
-        }
-        for &position in &positions {
-            if let Err(error) = next.push_point(position) {
-                self.fail(error.to_string());
-                return;
-            }
-        }
-        if self.check_points(&next) {
-            let first = next.points.len() - positions.len();
-            let label = match positions.len() {
-                1 => format!("Insert point {first}"),
-                _ => format!("Insert points {first} and its mirror {}", first + 1),
-            };
-            self.commit(label, next);
-            self.selection = Selection::only(first);
-        }
-    }
-
-    /// Deletes control point `index`; later points move down by one. Bakes like an insertion.
-    pub fn delete_point(&mut self, index: usize) {
-        if index >= self.document.points.len() {
-            return;
-        }
-        let Some(mut next) = self.baked() else {
-            return;
-        };
-        if let Err(error) = next.remove_point(index) {
-            self.fail(CageError::from(error).to_string());
-            return;
-        }
-        if self.check_points(&next) {
-            self.commit(format!("Delete point {index}"), next);
-            self.selection = Selection::default();
-        }
-    }
-
-    /// Deletes every selected point in one undo step.
-    pub fn delete_selected(&mut self) {
-        let mut points = self.selection.points();
-        if points.is_empty() {
-            return;
-        }
-        let Some(mut next) = self.baked() else {
-            return;
-        };
-        // From the last, so the indices still to delete stay put.
-        points.reverse();
-        for &index in &points {
-            if let Err(error) = next.remove_point(index) {
-                self.fail(error.to_string());
-                return;
-            }
-        }
-        if self.check_points(&next) {
-            let label = format!(
-                "Delete {}",
-                super::transform_modal::describe_points(&points)
-            );
-            self.commit(label, next);
-            self.selection = Selection::default();
-        }
-    }
-
-    /// Moves control point `from` to position `to` of the insertion order (which rebuilds
-    /// partition 1 in the new order). Bakes like an insertion.
-    pub fn reorder_point(&mut self, from: usize, to: usize) {
-        let count = self.document.points.len();
-        if from >= count || to >= count || from == to {
-            return;
-        }
-        let Some(mut next) = self.baked() else {
-            return;
-        };
-        if let Err(error) = next.move_point(from, to) {
-            self.fail(CageError::from(error).to_string());
-            return;
-        }
-        self.commit(format!("Move point {from} to place {to}"), next);
-        self.selection = Selection::only(to);
-    }
-
-    /// Drags point `index` to `deformed` (with the mirror on, its partner by the mirrored
-    /// move). Successive calls form one undo step, closed by [`Self::end_gesture`]; the shape
-    /// follows at the next [`Self::poll`].
-    pub fn set_deformed(&mut self, index: usize, deformed: DVec3) {
-        let Some(current) = self.document.points.get(index).map(|p| p.deformed) else {
-            return;
-        };
-        if self.gesture.is_none() {
-            self.begin_gesture(format!("Move point {index}"));
-        }
-        let mut targets = vec![(index, deformed)];
-        if let Some(reflection) = self.tools.mirror.reflection()
-            && let Partner::Point(partner) =
-                reflection.partners(&self.document.rest_points())[index]
-        {
-            let moved = reflection.reflect(deformed) - reflection.reflect(current);
-            targets.push((partner, self.document.points[partner].deformed + moved));
-        }
-        self.set_targets(&targets);
-    }
-
-    /// Starts an edit spread over frames (a transform), one undo step until
-    /// [`Self::end_gesture`], or undone without a trace by [`Self::cancel_gesture`].
-    pub fn begin_gesture(&mut self, label: impl Into<String>) {
-        self.end_gesture();
-        self.gesture = Some(Gesture {
-            label: label.into(),
-            before: self.document.clone(),
-        });
-    }
-
-    /// Moves points of the gesture under way to new targets (non-finite ones are skipped).
-    pub fn set_targets(&mut self, targets: &[(usize, DVec3)]) {
-        if self.gesture.is_none() {
-            return;
-        }
-        for &(index, deformed) in targets {
-            if let Some(point) = self.document.points.get_mut(index)
-                && deformed.is_finite()
-            {
-                point.deformed = deformed;
-            }
-        }
-    }
-
-    /// Drops the gesture under way: the document is exactly what it was before it.
-    pub fn cancel_gesture(&mut self) {
-        if let Some(gesture) = self.gesture.take() {
-            self.document = gesture.before;
-            self.poll();
-        }
-    }
-
-    /// Closes a drag or numeric edit as one undo step (nothing if nothing changed).
-    pub fn end_gesture(&mut self) {
-        if let Some(gesture) = self.gesture.take()
-            && gesture.before != self.document
-        {
-            self.history.record(gesture.label, gesture.before);
-        }
-    }
-
-    pub fn is_in_gesture(&self) -> bool {
-        self.gesture.is_some()
-    }
-
-    /// Puts point `index` back at its rest position.
-    pub fn reset_point(&mut self, index: usize) {
-        let mut next = self.document.clone();
-        if let Some(point) = next.points.get_mut(index) {
-            point.deformed = point.rest;
-            self.commit(format!("Reset point {index}"), next);
-        }
-    }
-
-    /// Puts the selected points back at rest (Alt+G, as Blender clears a location).
-    pub fn reset_selected(&mut self) {
-        let points = self.selection.points();
-        let mut next = self.document.clone();
-        for &index in &points {
-            if let Some(point) = next.points.get_mut(index) {
-                point.deformed = point.rest;
-            }
-        }
-        let label = format!("Reset {}", super::transform_modal::describe_points(&points));
-        self.commit(label, next);
-    }
-
-    /// Puts every point back at its rest position: the rest mesh again.
-    pub fn reset_all(&mut self) {
-        let mut next = self.document.clone();
-        for point in &mut next.points {
-            point.deformed = point.rest;
-        }
-        self.commit("Reset all points".to_owned(), next);
-    }
-
-    pub fn set_mode(&mut self, mode: HandleMode) {
-        let mut next = self.document.clone();
-        next.mode = mode;
-        self.commit(format!("Handles: {}", mode.name()), next);
-    }
-
-    /// Switches the coordinate mode (or the smooth mode's locality): one undo step; the engine
-    /// is rebuilt in the background.
-    pub fn set_coordinates(&mut self, coordinates: CoordinateMode) {
-        if coordinates == self.document.coordinates {
-            return;
-        }
-        let mut next = self.document.clone();
-        next.coordinates = coordinates;
-        let label = match coordinates.locality() {
-            None => "Coordinates: paper".to_owned(),
-            Some(locality) => format!("Coordinates: smooth, locality {}", locality.get()),
-        };
-        self.commit(label, next);
-    }
-
-    /// The one-click fix for vertices outside the hull: adds the 8 points around the (current)
-    /// mesh's bounding box, which enclose every vertex.
-    pub fn add_surrounding_points(&mut self) {
-        let Some(mut next) = self.baked() else {
-            return;
-        };
-        // Corners already there (the usual start) are not added twice.
-        let surrounding = next.surrounding_points();
-        let diagonal = surrounding[0].rest.distance(surrounding[7].rest);
-        let missing: Vec<ControlPoint> = surrounding
-            .into_iter()
-            .filter(|corner| {
-                next.points
-                    .iter()
-                    .all(|p| p.rest.distance(corner.rest) > 1e-6 * diagonal)
-            })
-            .collect();
-        if missing.is_empty() {
-            self.notify("The 8 surrounding points are already there");
-            return;
-        }
-        let label = format!("Add {} surrounding points", missing.len());
-        for corner in missing {
-            if let Err(error) = next.push_point(corner.rest) {
-                self.fail(error.to_string());
-                return;
-            }
-        }
-        if self.check_points(&next) {
-            self.commit(label, next);
-        }
-    }
-
     pub fn undo(&mut self) {
         self.end_gesture();
         if self.history.undo(&mut self.document).is_some() {
@@ -634,89 +363,12 @@ impl Editor {
             triangles: self.document.mesh.triangles.clone(),
         })
     }
-
-    /// Refuses `path` when it is the file the rest mesh was read from (compared as files, so a
-    /// link or another spelling of it too): a scene or an export written there would replace
-    /// the mesh the scene needs.
-    pub fn refuse_rest_mesh(&self, path: &Path) -> anyhow::Result<()> {
-        if let MeshOrigin::File(mesh_path) = &self.document.mesh_origin
-            && same_file::is_same_file(path, mesh_path).unwrap_or(false)
-        {
-            anyhow::bail!(
-                "{} is the rest mesh of this scene; writing there would replace it, choose another file",
-                path.display()
-            );
-        }
-        Ok(())
-    }
-
-    /// Saves the scene to `path` (atomically). A rest mesh that is not exactly a file on disk
-    /// (the embedded teapot, a baked shape) is written next to it as `<scene>.rest.ply`.
-    pub fn save_scene(&mut self, path: &Path) -> anyhow::Result<()> {
-        self.refuse_rest_mesh(path)?;
-        self.end_gesture();
-        let mesh_path = match &self.document.mesh_origin {
-            MeshOrigin::File(mesh_path) => mesh_path.clone(),
-            MeshOrigin::Unsaved { .. } => {
-                let mesh_path = path.with_extension("rest.ply");
-                cagefree_core::io::write_mesh(&mesh_path, &self.document.mesh, None)?;
-                mesh_path
-            }
-        };
-        let scene = Scene {
-            mesh_path: mesh_path.clone(),
-            handles: self.document.mode,
-            coordinates: self.document.coordinates,
-            control_points: self.document.points.clone(),
-            animation: self.document.animation.clone(),
-        };
-        scene.save(path)?;
-        // The rest mesh is now that file; not an edit, so no undo step.
-        self.document.mesh_origin = MeshOrigin::File(mesh_path);
-        self.scene_path = Some(path.to_owned());
-        self.saved_state = self.history.current_id();
-        Ok(())
-    }
-}
-
-/// Reads a mesh (given the 8 surrounding points) or a scene and solves it: everything an open
-/// needs, off the UI thread.
-fn load(path: &Path) -> anyhow::Result<Loaded> {
-    let (document, scene_path) = if is_scene(path) {
-        let scene = Scene::load(path)?;
-        let mesh = Arc::new(read_mesh(&scene.mesh_path)?);
-        let document = Document {
-            mesh,
-            mesh_origin: MeshOrigin::File(scene.mesh_path),
-            points: scene.control_points,
-            mode: scene.handles,
-            coordinates: scene.coordinates,
-            animation: scene.animation,
-        };
-        (document, Some(path.to_owned()))
-    } else {
-        let mesh = Arc::new(read_mesh(path)?);
-        let origin = MeshOrigin::File(path.to_owned());
-        (Document::with_surrounding_points(mesh, origin), None)
-    };
-    let mesh = Arc::clone(&document.mesh);
-    let engine = build_engine(mesh, &document.rest_points(), document.coordinates)?;
-    Ok(Loaded {
-        document,
-        engine,
-        scene_path,
-    })
-}
-
-/// Scenes are JSON; everything else is taken for a mesh.
-pub fn is_scene(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cagefree_core::{CoordinateMode, HandleMode};
 
     #[test]
     fn a_pose_its_handles_cannot_solve_is_undone_with_an_error_and_the_shape_kept() {

@@ -1,0 +1,91 @@
+//! Scene files: opening one (or a bare mesh) off the UI thread, and saving the document as one.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use cagefree_core::io::read_mesh;
+use cagefree_core::io::scene::Scene;
+
+use super::{Editor, Loaded};
+use crate::app::document::{Document, MeshOrigin};
+use crate::app::solver::build_engine;
+
+impl Editor {
+    /// Refuses `path` when it is the file the rest mesh was read from (compared as files, so a
+    /// link or another spelling of it too): a scene or an export written there would replace
+    /// the mesh the scene needs.
+    pub fn refuse_rest_mesh(&self, path: &Path) -> anyhow::Result<()> {
+        if let MeshOrigin::File(mesh_path) = &self.document.mesh_origin
+            && same_file::is_same_file(path, mesh_path).unwrap_or(false)
+        {
+            anyhow::bail!(
+                "{} is the rest mesh of this scene; writing there would replace it, choose another file",
+                path.display()
+            );
+        }
+        Ok(())
+    }
+
+    /// Saves the scene to `path` (atomically). A rest mesh that is not exactly a file on disk
+    /// (the embedded teapot, a baked shape) is written next to it as `<scene>.rest.ply`.
+    pub fn save_scene(&mut self, path: &Path) -> anyhow::Result<()> {
+        self.refuse_rest_mesh(path)?;
+        self.end_gesture();
+        let mesh_path = match &self.document.mesh_origin {
+            MeshOrigin::File(mesh_path) => mesh_path.clone(),
+            MeshOrigin::Unsaved { .. } => {
+                let mesh_path = path.with_extension("rest.ply");
+                cagefree_core::io::write_mesh(&mesh_path, &self.document.mesh, None)?;
+                mesh_path
+            }
+        };
+        let scene = Scene {
+            mesh_path: mesh_path.clone(),
+            handles: self.document.mode,
+            coordinates: self.document.coordinates,
+            control_points: self.document.points.clone(),
+            animation: self.document.animation.clone(),
+        };
+        scene.save(path)?;
+        // The rest mesh is now that file; not an edit, so no undo step.
+        self.document.mesh_origin = MeshOrigin::File(mesh_path);
+        self.scene_path = Some(path.to_owned());
+        self.saved_state = self.history.current_id();
+        Ok(())
+    }
+}
+
+/// Reads a mesh (given the 8 surrounding points) or a scene and solves it: everything an open
+/// needs, off the UI thread.
+pub(super) fn load(path: &Path) -> anyhow::Result<Loaded> {
+    let (document, scene_path) = if is_scene(path) {
+        let scene = Scene::load(path)?;
+        let mesh = Arc::new(read_mesh(&scene.mesh_path)?);
+        let document = Document {
+            mesh,
+            mesh_origin: MeshOrigin::File(scene.mesh_path),
+            points: scene.control_points,
+            mode: scene.handles,
+            coordinates: scene.coordinates,
+            animation: scene.animation,
+        };
+        (document, Some(path.to_owned()))
+    } else {
+        let mesh = Arc::new(read_mesh(path)?);
+        let origin = MeshOrigin::File(path.to_owned());
+        (Document::with_surrounding_points(mesh, origin), None)
+    };
+    let mesh = Arc::clone(&document.mesh);
+    let engine = build_engine(mesh, &document.rest_points(), document.coordinates)?;
+    Ok(Loaded {
+        document,
+        engine,
+        scene_path,
+    })
+}
+
+/// Scenes are JSON; everything else is taken for a mesh.
+pub fn is_scene(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+}
