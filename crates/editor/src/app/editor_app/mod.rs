@@ -1,12 +1,19 @@
 //! The eframe application: menus, panels, the 3D view, dialogs, shortcuts, dropped files,
 //! screenshots, and the prompt before unsaved work is lost.
+//!
+//! The parts: this module holds the application's state, its commands and its frame;
+//! `file_actions` what it does with files (opening, the dialogs' answers, saving, exports,
+//! screenshots, dropped files); `menu_bar_ui` the menus, the status bar and the prompt.
+
+mod file_actions;
+mod menu_bar_ui;
 
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, mpsc};
+use std::sync::mpsc;
 use std::time::Instant;
 
-use cagefree_core::{HandleMode, Mesh};
-use egui::{Id, Modal, ViewportCommand};
+use cagefree_core::HandleMode;
+use egui::ViewportCommand;
 
 use super::editor::Editor;
 use super::file_dialogs::{FileAction, FileDialogs};
@@ -14,13 +21,13 @@ use super::help_ui::help_ui;
 use super::point_transform::TransformKind;
 use super::recent_files::RecentFiles;
 use super::selection::Selection;
-use super::shortcuts::{Command, pressed_commands, shortcut_text};
+use super::shortcuts::{Command, pressed_commands};
 use super::side_panel_ui::{FrameTimes, SidePanel, side_panel_ui};
 use super::timeline_ui::{Timeline, timeline_ui};
 use super::transform_modal::start_transform;
 use super::view_settings::ViewSettings;
 use super::viewport_ui::{Viewport, viewport_ui};
-use crate::render::{ViewportRenderer, colormap};
+use crate::render::ViewportRenderer;
 
 /// How the application is set up: a user's window, or a test harness.
 #[derive(Clone, Debug)]
@@ -155,32 +162,6 @@ impl EditorApp {
         self.timeline.go_to(&mut self.editor, time_s);
     }
 
-    /// Opens `source`, first asking about unsaved work.
-    fn request_open(&mut self, path: PathBuf) {
-        if self.editor.has_unsaved_changes() {
-            self.discarding = Some(Discarding::Open(path));
-        } else {
-            self.open(path);
-        }
-    }
-
-    fn open(&mut self, path: PathBuf) {
-        if let Err(error) = self.recent.add(&path) {
-            self.editor.fail(error.to_string());
-        }
-        self.editor.open(path);
-    }
-
-    fn ask_for_file(&mut self, ctx: &egui::Context, action: FileAction) {
-        let directory = self
-            .editor
-            .scene_path()
-            .or_else(|| self.recent.paths().first().map(PathBuf::as_path))
-            .and_then(Path::parent)
-            .map(Path::to_owned);
-        self.dialogs.ask(action, directory, &Some(ctx.clone()));
-    }
-
     fn run_command(&mut self, ctx: &egui::Context, command: Command) {
         match command {
             Command::Undo => self.editor.undo(),
@@ -253,290 +234,6 @@ impl EditorApp {
             Command::Help => self.show_help ^= true,
         }
     }
-
-    fn save_scene(&mut self, path: &Path) {
-        match self.editor.save_scene(path) {
-            Ok(()) => {
-                self.editor.notify(format!("Saved {}", path.display()));
-                if let Err(error) = self.recent.add(path) {
-                    self.editor.fail(error.to_string());
-                }
-            }
-            Err(error) => self.editor.fail(format!("Saving failed: {error:#}")),
-        }
-    }
-
-    fn file_chosen(&mut self, ctx: &egui::Context, action: FileAction, path: PathBuf) {
-        let written = match action {
-            FileAction::Open => {
-                self.open(path);
-                return;
-            }
-            FileAction::SaveSceneAs => {
-                self.save_scene(&path);
-                return;
-            }
-            FileAction::ExportDeformedMesh => self.export_deformed(&path),
-            FileAction::ExportHeatmap => self.export_heatmap(&path),
-            FileAction::ExportAnimation => self.export_animation(&path),
-            FileAction::Screenshot => {
-                let sender = self.screenshot_results.0.clone();
-                let waker = ctx.clone();
-                ctx.send_viewport_cmd(ViewportCommand::Screenshot(egui::ScreenshotCallback::new(
-                    move |image| {
-                        let _ = sender.send(save_png(&path, &image).map(|()| path));
-                        waker.request_repaint();
-                    },
-                )));
-                return;
-            }
-        };
-        match written {
-            Ok(()) => self.editor.notify(format!("Wrote {}", path.display())),
-            Err(error) => self.editor.fail(format!("Export failed: {error:#}")),
-        }
-    }
-
-    fn export_deformed(&self, path: &Path) -> anyhow::Result<()> {
-        self.editor.refuse_rest_mesh(path)?;
-        let mesh = self
-            .editor
-            .deformed_mesh()
-            .ok_or_else(|| anyhow::anyhow!("the coordinates are still being computed"))?;
-        cagefree_core::io::write_mesh(path, &mesh, None)?;
-        Ok(())
-    }
-
-    /// The keys as a glTF binary, one morph target per key, as `cagefree animate` writes it.
-    fn export_animation(&self, path: &Path) -> anyhow::Result<()> {
-        anyhow::ensure!(
-            path.extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("glb")),
-            "an animation is written as a glTF binary: give the file the extension .glb"
-        );
-        self.editor.refuse_rest_mesh(path)?;
-        let document = self.editor.document();
-        let animation = document.animation.as_ref().ok_or_else(|| {
-            anyhow::anyhow!("the scene has no keys yet: pose it and press I to set one")
-        })?;
-        let engine = self
-            .editor
-            .solver()
-            .engine(document)
-            .ok_or_else(|| anyhow::anyhow!("the coordinates are still being computed"))?;
-        let keys = animation.shapes(engine, document.mode)?;
-        cagefree_core::io::write_shape_animation(path, engine.mesh(), &keys)?;
-        Ok(())
-    }
-
-    /// The deformed mesh coloured by the selected point's coordinate, as the heatmap shows it.
-    fn export_heatmap(&self, path: &Path) -> anyhow::Result<()> {
-        self.editor.refuse_rest_mesh(path)?;
-        let point = self
-            .editor
-            .selection()
-            .ok_or_else(|| anyhow::anyhow!("select a control point first"))?;
-        let column = self
-            .editor
-            .solver()
-            .column_in_file_order(self.editor.document(), point)
-            .ok_or_else(|| anyhow::anyhow!("the coordinates are still being computed"))?;
-        let [low, high] = colormap::zero_to_max(column.iter().map(|&alpha| alpha as f32));
-        let colors: Vec<[u8; 3]> = column
-            .iter()
-            .map(|&alpha| {
-                let [r, g, b, _] =
-                    colormap::color_at((alpha as f32 - low) / (high - low)).to_array();
-                [r, g, b]
-            })
-            .collect();
-        let mesh: Mesh = self
-            .editor
-            .deformed_mesh()
-            .ok_or_else(|| anyhow::anyhow!("the coordinates are still being computed"))?;
-        cagefree_core::io::write_mesh(path, &mesh, Some(&colors))?;
-        Ok(())
-    }
-
-    /// Files dropped on the window: the first one is opened.
-    fn handle_dropped_files(&mut self, ctx: &egui::Context) {
-        let dropped = ctx.input(|i| i.raw.dropped_files.first().map(|f| f.path().to_owned()));
-        if let Some(path) = dropped {
-            self.request_open(path);
-        }
-    }
-
-    fn menu_bar_ui(&mut self, ui: &mut egui::Ui) {
-        let ctx = ui.ctx().clone();
-        let mut run = None;
-        let item = |ui: &mut egui::Ui, command: Command, run: &mut Option<Command>| {
-            let shortcut = shortcut_text(ui.ctx(), command);
-            let mut button = egui::Button::new(command.description());
-            // A command without a key (Export animation) gets no empty shortcut column.
-            if !shortcut.is_empty() {
-                button = button.shortcut_text(shortcut);
-            }
-            if ui.add(button).clicked() {
-                *run = Some(command);
-            }
-        };
-        egui::MenuBar::new().ui(ui, |ui| {
-            ui.menu_button("File", |ui| {
-                item(ui, Command::Open, &mut run);
-                ui.menu_button("Open recent", |ui| {
-                    if self.recent.paths().is_empty() {
-                        ui.weak("nothing yet");
-                    }
-                    for path in self.recent.paths().to_vec() {
-                        if ui.button(path.display().to_string()).clicked() {
-                            self.request_open(path);
-                        }
-                    }
-                });
-                ui.separator();
-                item(ui, Command::SaveScene, &mut run);
-                item(ui, Command::SaveSceneAs, &mut run);
-                item(ui, Command::ExportDeformedMesh, &mut run);
-                item(ui, Command::ExportHeatmap, &mut run);
-                item(ui, Command::ExportAnimation, &mut run);
-                item(ui, Command::Screenshot, &mut run);
-                ui.separator();
-                if ui.button("Quit").clicked() {
-                    ctx.send_viewport_cmd(ViewportCommand::Close);
-                }
-            });
-            ui.menu_button("Edit", |ui| {
-                let undo = self.editor.history().undo_label().map(str::to_owned);
-                let redo = self.editor.history().redo_label().map(str::to_owned);
-                let undo_text = undo.map_or("Undo".to_owned(), |label| format!("Undo {label}"));
-                let redo_text = redo.map_or("Redo".to_owned(), |label| format!("Redo {label}"));
-                let can_undo = self.editor.history().undo_label().is_some();
-                let can_redo = self.editor.history().redo_label().is_some();
-                if ui
-                    .add_enabled(
-                        can_undo,
-                        egui::Button::new(undo_text)
-                            .shortcut_text(shortcut_text(&ctx, Command::Undo)),
-                    )
-                    .clicked()
-                {
-                    run = Some(Command::Undo);
-                }
-                if ui
-                    .add_enabled(
-                        can_redo,
-                        egui::Button::new(redo_text)
-                            .shortcut_text(shortcut_text(&ctx, Command::Redo)),
-                    )
-                    .clicked()
-                {
-                    run = Some(Command::Redo);
-                }
-                ui.separator();
-                item(ui, Command::DeleteSelected, &mut run);
-                ui.separator();
-                item(ui, Command::SelectAll, &mut run);
-                item(ui, Command::Deselect, &mut run);
-                item(ui, Command::InvertSelection, &mut run);
-                item(ui, Command::BoxSelect, &mut run);
-                ui.separator();
-                item(ui, Command::Grab, &mut run);
-                item(ui, Command::Rotate, &mut run);
-                item(ui, Command::Scale, &mut run);
-                ui.separator();
-                item(ui, Command::ResetSelected, &mut run);
-                item(ui, Command::ResetAll, &mut run);
-                if ui.button("Add 8 surrounding points").clicked() {
-                    self.editor.add_surrounding_points();
-                }
-            });
-            ui.menu_button("View", |ui| {
-                ui.checkbox(&mut self.settings.wireframe, "Wireframe (W)");
-                ui.checkbox(&mut self.settings.partitions, "Partitions (P)");
-                ui.checkbox(
-                    &mut self.settings.heatmap,
-                    "Heatmap of the selected point (H)",
-                );
-                ui.checkbox(&mut self.settings.labels, "Point numbers (L)");
-                ui.separator();
-                item(ui, Command::FrameAll, &mut run);
-                for view in [
-                    super::camera_control::AxisView::Front,
-                    super::camera_control::AxisView::Back,
-                    super::camera_control::AxisView::Right,
-                    super::camera_control::AxisView::Left,
-                    super::camera_control::AxisView::Top,
-                    super::camera_control::AxisView::Bottom,
-                ] {
-                    item(ui, Command::View(view), &mut run);
-                }
-            });
-            ui.menu_button("Handles", |ui| {
-                let current = self.editor.document().mode;
-                for mode in HandleMode::ALL {
-                    if ui.radio(current == mode, mode.name()).clicked() && current != mode {
-                        self.editor.set_mode(mode);
-                    }
-                }
-                ui.separator();
-                super::coordinates_ui::coordinates_menu_ui(ui, &mut self.editor);
-            });
-            ui.menu_button("Help", |ui| item(ui, Command::Help, &mut run));
-        });
-        if let Some(command) = run {
-            self.run_command(&ctx, command);
-        }
-    }
-
-    fn status_bar_ui(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
-            if let Some(error) = self.editor.error().map(str::to_owned) {
-                ui.colored_label(ui.visuals().error_fg_color, format!("Error: {error}"));
-                if ui.small_button("Dismiss").clicked() {
-                    self.editor.dismiss_error();
-                }
-            } else if let Some(notice) = self.editor.notice() {
-                ui.label(notice);
-            } else {
-                ui.weak("Click the mesh to add a point, drag a point to deform, F1 for help.");
-            }
-        });
-    }
-
-    /// Asks what to do with unsaved work before an open or quit goes ahead.
-    fn discard_prompt_ui(&mut self, ctx: &egui::Context) {
-        let Some(discarding) = self.discarding.clone() else {
-            return;
-        };
-        let mut answer = None;
-        Modal::new(Id::unique("unsaved changes")).show(ctx, |ui| {
-            ui.heading("Unsaved changes");
-            ui.label("The current scene has changes that are not saved. Discard them?");
-            ui.horizontal(|ui| {
-                if ui.button("Discard changes").clicked() {
-                    answer = Some(true);
-                }
-                if ui.button("Cancel").clicked() {
-                    answer = Some(false);
-                }
-            });
-        });
-        match answer {
-            Some(true) => {
-                self.discarding = None;
-                match discarding {
-                    Discarding::Open(path) => self.open(path),
-                    Discarding::PickFileToOpen => self.ask_for_file(ctx, FileAction::Open),
-                    Discarding::Quit => {
-                        self.quitting = true;
-                        ctx.send_viewport_cmd(ViewportCommand::Close);
-                    }
-                }
-            }
-            Some(false) => self.discarding = None,
-            None => {}
-        }
-    }
 }
 
 impl std::fmt::Debug for EditorApp {
@@ -547,22 +244,6 @@ impl std::fmt::Debug for EditorApp {
             .field("has_renderer", &self.render_state.is_some())
             .finish_non_exhaustive()
     }
-}
-
-fn save_png(path: &Path, image: &Arc<egui::ColorImage>) -> Result<(), ScreenshotError> {
-    let [width, height] = image.size;
-    let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-    let buffer = image::RgbaImage::from_raw(width as u32, height as u32, bytes).ok_or(
-        ScreenshotError::WrongSize {
-            width,
-            height,
-            pixels: image.pixels.len(),
-        },
-    )?;
-    buffer.save(path).map_err(|source| ScreenshotError::Write {
-        path: path.to_owned(),
-        source,
-    })
 }
 
 impl eframe::App for EditorApp {
