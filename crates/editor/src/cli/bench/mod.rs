@@ -6,6 +6,14 @@
 //! recomputes every vertex, and a drag frame, which should cost what the paper's does. Everything runs through the posing engine the editor
 //! uses ([`PosedMesh`], which numbers the vertices as the editor does), so the per-frame
 //! figures are the editor's.
+//!
+//! The parts: this module measures a mesh and runs the command; `frames` times the editor's
+//! frames (full sums, a drag, a transform), `table` prints the rows.
+
+mod frames;
+mod table;
+
+use frames::{frame_figures, one_point_drag};
 
 use crate::default_model::{TEAPOT_NAME, teapot};
 use crate::posed_scene::PosedScene;
@@ -15,11 +23,9 @@ use cagefree_core::control_point_layouts::benchmark_points;
 use cagefree_core::io::{read_mesh, write_shape_animation};
 use cagefree_core::mesh_coordinates::MeshCoordinateBuffers;
 use cagefree_core::mvc_batch::single_precision_kernel;
-use cagefree_core::posing::{
-    BuildParams, Drawn, Edit, Frame, MAX_DRAG_POINTS, Posed, PosedMesh, Summation,
-};
+use cagefree_core::posing::{BuildParams, Edit, PosedMesh};
 use cagefree_core::{CoordinateMode, HandleMode, Mesh, Timings};
-use glam::{DQuat, DVec3};
+use glam::DVec3;
 use serde::Serialize;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -32,9 +38,6 @@ const RENDER_SIZE_PX: [u32; 2] = [1280, 960];
 
 /// Keys of the animation whose export is timed (issue 18 asks for 10 keys of bunny-sub2 in 2 s).
 const ANIMATION_KEYS: usize = 10;
-
-/// Points in the selection whose transform the bench times (issue 18's posing tools).
-const SELECTION: usize = 10;
 
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
@@ -231,183 +234,6 @@ fn timed_builds(
     Ok((builds, engine))
 }
 
-/// Per-frame medians, in milliseconds (see [`BenchRow`]).
-struct FrameFigures {
-    deform_ms: f64,
-    deform_normals_ms: f64,
-    upload_ms: Option<f64>,
-    drag: GestureFigures,
-    transform: GestureFigures,
-}
-
-/// A gesture's medians: readying it, then per frame eq. 2, normals, and all with the upload.
-struct GestureFigures {
-    start_ms: f64,
-    deform_ms: f64,
-    normals_ms: f64,
-    frame_ms: Option<f64>,
-}
-
-/// Uploads the frame's vertices to `gpu` if there is one; returns the milliseconds the CPU
-/// spent on it.
-fn upload(gpu: Option<&mut HeadlessRenderer>, frame: &Frame) -> anyhow::Result<Option<f64>> {
-    let Some(gpu) = gpu else {
-        return Ok(None);
-    };
-    let mut uploaded = Ok(());
-    let upload_ms = time_ms(|| uploaded = gpu.update_vertices(frame.positions(), frame.normals()));
-    uploaded?;
-    gpu.finish()?;
-    Ok(Some(upload_ms))
-}
-
-/// The editor's frames: full eq. 2 to `targets`, then a drag of point 0 (a hull corner) and a
-/// transform of a selection of 10 points, frame by frame as the editor draws them.
-fn frame_figures(
-    engine: &mut PosedMesh,
-    targets: &[DVec3],
-    runs: u32,
-    mut gpu: Option<&mut HeadlessRenderer>,
-) -> anyhow::Result<FrameFigures> {
-    let mut frame = Frame::default();
-    let frames = (runs * 3) as usize;
-    // Every point nudged, every other frame, so that each frame is drawn anew.
-    let nudged: Vec<DVec3> = targets.iter().map(|&p| p + DVec3::splat(1e-4)).collect();
-    let (mut deform, mut deform_normals) = (Vec::new(), Vec::new());
-    for i in 0..frames {
-        let pose = if i % 2 == 0 { &nudged } else { targets };
-        let posed = engine.pose(pose, HandleMode::Paper, Summation::Full, &mut frame)?;
-        anyhow::ensure!(posed.drawn == Drawn::FullSum, "a new pose was not drawn");
-        deform.push(posed.positions_ms);
-        deform_normals.push(posed.positions_ms + posed.normals_ms);
-    }
-    engine.pose(targets, HandleMode::Paper, Summation::Full, &mut frame)?;
-    if let Some(gpu) = gpu.as_deref_mut() {
-        gpu.set_mesh(frame.positions(), frame.normals(), engine.triangles())?;
-        gpu.finish()?;
-    }
-    let mut upload_samples = Vec::new();
-    let drag = drag_of_point_0(engine, &mut frame, targets, runs, |frame| {
-        let upload_ms = upload(gpu.as_deref_mut(), frame)?;
-        upload_samples.extend(upload_ms);
-        Ok(upload_ms)
-    })?;
-    let selection: Vec<usize> = (targets.len() - SELECTION..targets.len()).collect();
-    let median_point =
-        selection.iter().map(|&i| targets[i]).sum::<DVec3>() / selection.len() as f64;
-    let rotation = DQuat::from_rotation_z(0.2_f64.to_radians());
-    let transform = gesture_figures(
-        engine,
-        &mut frame,
-        targets,
-        &selection,
-        runs,
-        |pose, selection| {
-            for &i in selection {
-                pose[i] = median_point + rotation * (pose[i] - median_point);
-            }
-        },
-        |frame| upload(gpu.as_deref_mut(), frame),
-    )?;
-    let optional_median = |samples: Vec<f64>| (!samples.is_empty()).then(|| median(samples));
-    Ok(FrameFigures {
-        deform_ms: median(deform),
-        deform_normals_ms: median(deform_normals),
-        upload_ms: optional_median(upload_samples),
-        drag,
-        transform,
-    })
-}
-
-/// The drag of point 0 (a hull corner) from `targets`, uploaded by `upload`.
-fn drag_of_point_0(
-    engine: &mut PosedMesh,
-    frame: &mut Frame,
-    targets: &[DVec3],
-    runs: u32,
-    upload: impl FnMut(&Frame) -> anyhow::Result<Option<f64>>,
-) -> anyhow::Result<GestureFigures> {
-    let step = 1e-3 * targets[0].distance(targets[1]);
-    let move_on = |pose: &mut [DVec3], _: &[usize]| pose[0].x += step;
-    gesture_figures(engine, frame, targets, &[0], runs, move_on, upload)
-}
-
-/// [`drag_of_point_0`] on a fresh frame drawn at `targets`, without uploads.
-fn one_point_drag(
-    engine: &mut PosedMesh,
-    targets: &[DVec3],
-    runs: u32,
-) -> anyhow::Result<GestureFigures> {
-    let mut frame = Frame::default();
-    engine.pose(targets, HandleMode::Paper, Summation::Full, &mut frame)?;
-    drag_of_point_0(engine, &mut frame, targets, runs, |_| Ok(None))
-}
-
-/// A gesture moving `selection` from `targets` as the editor runs one: readied before the first
-/// move (timed `runs` times, each from another pose of the points outside the selection), then
-/// `3 runs` frames, each moved on by `move_on` and drawn incrementally (by the drag, or by the
-/// full sum beyond [`MAX_DRAG_POINTS`] moving points), then uploaded by
-/// `upload` (which returns its milliseconds where there is a GPU).
-fn gesture_figures(
-    engine: &mut PosedMesh,
-    frame: &mut Frame,
-    targets: &[DVec3],
-    selection: &[usize],
-    runs: u32,
-    mut move_on: impl FnMut(&mut [DVec3], &[usize]),
-    mut upload: impl FnMut(&Frame) -> anyhow::Result<Option<f64>>,
-) -> anyhow::Result<GestureFigures> {
-    let outside = (0..targets.len())
-        .find(|i| !selection.contains(i))
-        .ok_or_else(|| anyhow::anyhow!("the selection is every point"))?;
-    let mut pose = targets.to_vec();
-    let mut start = Vec::new();
-    // More points than a drag takes are drawn by the full sum, as in the editor.
-    let drags = selection.len() <= MAX_DRAG_POINTS;
-    // Successive drags reuse the buffers of the first, as in the editor.
-    for run in 0..runs {
-        pose[outside] = targets[outside] + DVec3::splat(1e-4 * f64::from(run));
-        engine.pose(&pose, HandleMode::Paper, Summation::Full, frame)?;
-        let mut ready = false;
-        start.push(time_ms(|| {
-            ready = engine.prepare_drag(selection, HandleMode::Paper, frame);
-        }));
-        anyhow::ensure!(
-            ready == drags,
-            "the drag of {selection:?} was readied: {ready}, expected {drags}"
-        );
-    }
-    let drawn = if drags {
-        Drawn::Drag {
-            moving: selection.len(),
-            started: false,
-        }
-    } else {
-        Drawn::FullSum
-    };
-    let (mut deform, mut normals, mut whole) = (Vec::new(), Vec::new(), Vec::new());
-    for _ in 0..runs * 3 {
-        move_on(&mut pose, selection);
-        let posed: Posed = engine.pose(&pose, HandleMode::Paper, Summation::Incremental, frame)?;
-        anyhow::ensure!(
-            posed.drawn == drawn,
-            "the gesture of {selection:?} drew {:?}, not {drawn:?}",
-            posed.drawn
-        );
-        deform.push(posed.positions_ms);
-        normals.push(posed.normals_ms);
-        if let Some(upload_ms) = upload(frame)? {
-            whole.push(posed.positions_ms + posed.normals_ms + upload_ms);
-        }
-    }
-    Ok(GestureFigures {
-        start_ms: median(start),
-        deform_ms: median(deform),
-        normals_ms: median(normals),
-        frame_ms: (!whole.is_empty()).then(|| median(whole)),
-    })
-}
-
 /// Median time of `cagefree render`'s GPU work on `mesh` posed at `targets`.
 fn median_render_ms(
     gpu: &mut HeadlessRenderer,
@@ -483,81 +309,6 @@ fn median_animate_ms(engine: &PosedMesh, points: &[DVec3], runs: u32) -> anyhow:
     Ok(median(samples))
 }
 
-/// A figure that may be missing, as the table prints it.
-fn optional_ms(ms: Option<f64>) -> String {
-    ms.map_or_else(|| "-".to_owned(), |ms| format!("{ms:.2}"))
-}
-
-fn table(rows: &[BenchRow]) -> String {
-    let mut text = format!(
-        "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17} {:>9} {:>10} {:>15} {:>11} {:>20} {:>15} {:>16} {:>17} {:>11} {:>16} {:>20} {:>21} {:>22} {:>21} {:>11} {:>11} {:>17} {:>15} {:>18} {:>23} {:>20} {:>10} {:>13}\n",
-        "Model",
-        "Model points",
-        "|Q|",
-        "Interior Q",
-        "Convexes",
-        "Connectivity (ms)",
-        "GBC (ms)",
-        "Total (ms)",
-        "GBC first (ms)",
-        "Deform (ms)",
-        "Deform+normals (ms)",
-        "Drag start (ms)",
-        "Drag deform (ms)",
-        "Drag normals (ms)",
-        "Upload (ms)",
-        "Drag frame (ms)",
-        "Transform start (ms)",
-        "Transform deform (ms)",
-        "Transform normals (ms)",
-        "Transform frame (ms)",
-        "Render (ms)",
-        "Insert (ms)",
-        "Insert first (ms)",
-        "GBC smooth (ms)",
-        "Insert smooth (ms)",
-        "Drag deform smooth (ms)",
-        "Animate 10 keys (ms)",
-        "Coords MiB",
-        "Hull kernel"
-    );
-    for r in rows {
-        text.push_str(&format!(
-            "{:<24} {:>12} {:>4} {:>10} {:>8} {:>17.3} {:>9.2} {:>10.2} {:>15.2} {:>11.2} {:>20.2} {:>15.2} {:>16.2} {:>17.2} {:>11} {:>16} {:>20.2} {:>21.2} {:>22.2} {:>21} {:>11} {:>11.2} {:>17.2} {:>15.2} {:>18.2} {:>23.2} {:>20.1} {:>10.1} {:>13}\n",
-            r.model,
-            r.model_points,
-            r.q,
-            r.interior_q,
-            r.convexes,
-            r.connectivity_ms,
-            r.gbc_ms,
-            r.total_ms,
-            r.gbc_first_ms,
-            r.deform_ms,
-            r.deform_normals_ms,
-            r.drag_start_ms,
-            r.drag_deform_ms,
-            r.drag_normals_ms,
-            optional_ms(r.upload_ms),
-            optional_ms(r.drag_frame_ms),
-            r.transform_start_ms,
-            r.transform_deform_ms,
-            r.transform_normals_ms,
-            optional_ms(r.transform_frame_ms),
-            optional_ms(r.render_ms),
-            r.insert_ms,
-            r.insert_first_ms,
-            r.gbc_smooth_ms,
-            r.insert_smooth_ms,
-            r.drag_deform_smooth_ms,
-            r.animate_10_keys_ms,
-            r.coordinates_mib,
-            r.hull_kernel
-        ));
-    }
-    text
-}
-
 pub fn run(args: &BenchArgs) -> anyhow::Result<String> {
     // The upload goes to the adapter the editor would pick; without one the other figures stand.
     let mut gpu = HeadlessRenderer::new(AdapterChoice::Fastest)
@@ -583,6 +334,6 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<String> {
     Ok(if args.json {
         serde_json::to_string_pretty(&rows)?
     } else {
-        table(&rows)
+        table::table(&rows)
     })
 }
