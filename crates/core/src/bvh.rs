@@ -13,6 +13,7 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
+use crate::morton::{MORTON_BITS_PER_AXIS, morton_code};
 use crate::ray::{Hit, Ray, intersect_triangle};
 
 /// Most triangles in a leaf: small leaves keep the number of triangle tests per ray low.
@@ -59,30 +60,6 @@ fn triangle_bounds(positions: &[DVec3], triangle: [u32; 3]) -> (DVec3, DVec3) {
         Some([a, b, c]) => (a.min(b).min(c), a.max(b).max(c)),
         None => (DVec3::INFINITY, DVec3::NEG_INFINITY),
     }
-}
-
-/// Bits per axis of a Morton code: 30 bits with the triangle index fit one `u64` sort key, and
-/// a 1024^3 grid separates the triangles of a million-triangle mesh well enough for picking.
-pub(crate) const MORTON_BITS_PER_AXIS: u32 = 10;
-
-/// Spreads the low 10 bits of `value` to every third bit, so that three of them interleave.
-fn spread_bits(value: u32) -> u32 {
-    let mut v = value & 0x3ff;
-    v = (v | (v << 16)) & 0x0300_00ff;
-    v = (v | (v << 8)) & 0x0300_f00f;
-    v = (v | (v << 4)) & 0x030c_30c3;
-    (v | (v << 2)) & 0x0924_9249
-}
-
-/// The Morton code of `point` on a grid over the box from `min` with `cells_per_unit` cells
-/// per unit along each axis. A non-finite point (a triangle with a dangling index) still gets a
-/// cell: `min` drops a NaN and `as` saturates.
-pub(crate) fn morton_code(point: DVec3, min: DVec3, cells_per_unit: DVec3) -> u32 {
-    let last_cell = f64::from((1u32 << MORTON_BITS_PER_AXIS) - 1);
-    let cell = ((point - min) * cells_per_unit).min(DVec3::splat(last_cell));
-    (spread_bits(cell.x as u32) << 2)
-        | (spread_bits(cell.y as u32) << 1)
-        | spread_bits(cell.z as u32)
 }
 
 /// Subtrees with fewer triangles than this are built or refitted on one thread.

@@ -24,6 +24,7 @@ pub mod io;
 mod lanes;
 pub mod mesh;
 pub mod mesh_coordinates;
+mod morton;
 pub mod mvc;
 pub mod mvc_batch;
 pub mod normalized_frame;

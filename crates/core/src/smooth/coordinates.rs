@@ -11,8 +11,8 @@
 
 use crate::block::block_points;
 use crate::block::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
-use crate::bvh::{MORTON_BITS_PER_AXIS, morton_code};
 use crate::hull::ConvexHull;
+use crate::morton::{MORTON_BITS_PER_AXIS, morton_code};
 use crate::mvc::{HullMvc, MvcScratch};
 use crate::mvc_batch::BatchScratch;
 use crate::smooth::error::SmoothError;
