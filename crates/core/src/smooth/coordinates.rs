@@ -18,7 +18,7 @@ use crate::mvc_batch::BatchScratch;
 use crate::smooth::error::SmoothError;
 use crate::smooth::handles::SmoothHandles;
 use crate::smooth::lme::{LmeScratch, LocalMaxEntropy};
-use crate::smooth::lme_batch::{Kernel, LmeBatchScratch, every_kernel};
+use crate::smooth::lme_batch::{Kernel, LmeBatchScratch};
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -302,7 +302,7 @@ impl SmoothCoordinates {
         radix_sort_codes(&mut order, &mut scratch.sorted);
         let mut solved = vec![BlockRow::splat(T::default()); m];
         let mut points = [DVec3::ZERO; BLOCK];
-        let kernel = every_kernel().next().map(|(_, kernel)| kernel);
+        let kernel = scratch.lme_batch.kernel();
         scratch.restart();
         for block in order.chunks(BLOCK) {
             for (p, &key) in points.iter_mut().zip(block) {
