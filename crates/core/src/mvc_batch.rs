@@ -224,9 +224,9 @@ impl HullMvc {
 /// features of its token and entered with the token.
 macro_rules! kernel {
     ($(#[$doc:meta])* $name:ident, $token:ident, $element:ty, $lanes:ty) => {
+        #[cfg(target_arch = "x86_64")]
         token_function! {
             $(#[$doc])*
-            #[cfg(target_arch = "x86_64")]
             fn $name(
                 token: $token,
                 mvc: &HullMvc,

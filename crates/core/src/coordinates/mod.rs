@@ -169,11 +169,6 @@ impl Coordinates {
             + self.outside.capacity()
             + self.render_weights.capacity() * 4 * BLOCK
     }
-
-    /// The pool these coordinates give their buffers back to, for the next ones computed.
-    pub fn buffers(&self) -> &Arc<CoordinateBuffers> {
-        &self.buffers
-    }
 }
 
 #[cfg(test)]
