@@ -8,6 +8,7 @@
 use crate::coordinate_mode::CoordinateMode;
 use crate::coordinates::{Coordinates, NO_CELL, OutputPrecision};
 use crate::error::{CageError, ContractError};
+use crate::first_where::first_where;
 use crate::handles::HandleMode;
 use crate::hull::{ConvexHull, validate_points};
 use crate::mesh_coordinates::{MeshCoordinateBuffers, MeshCoordinates};
@@ -112,7 +113,7 @@ fn normalized_vertices(
         let squared = (*v - centre).length_squared();
         squared.is_nan() || squared > limit * limit
     };
-    if let Some(index) = normalized.par_iter().position_first(too_far) {
+    if let Some(index) = first_where(&normalized, too_far) {
         let (centre, diagonal) = centre_and_diagonal(points);
         return Err(CageError::VertexTooFar {
             index,
@@ -566,7 +567,7 @@ impl Deformer {
     pub fn deform(&self, targets: &[DVec3], mode: HandleMode) -> Result<Vec<DVec3>, CageError> {
         let mut out = vec![DVec3::ZERO; self.coordinates.vertex_count()];
         self.deform_into(targets, mode, &mut out)?;
-        match out.par_iter().position_first(|p| !p.is_finite()) {
+        match first_where(&out, |p| !p.is_finite()) {
             Some(vertex) => Err(CageError::PoseOverflow { vertex }),
             None => Ok(out),
         }

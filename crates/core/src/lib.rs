@@ -16,6 +16,7 @@ pub mod coordinate_mode;
 pub mod coordinates;
 pub mod deformer;
 pub mod error;
+mod first_where;
 pub mod handles;
 pub mod hull;
 mod incidence;

@@ -22,6 +22,7 @@ use rayon::prelude::*;
 use super::write::{FloatUse, GlbBuilder, write_container};
 use crate::Mesh;
 use crate::animation::KeyShape;
+use crate::first_where::first_where;
 use crate::io::MeshIoError;
 use crate::normals::VertexNormals;
 use crate::packed_normal::{PACKED_Z, PackedNormal, unpack_normal};
@@ -185,7 +186,7 @@ fn check_f32(
     index: usize,
     key: &KeyShape,
 ) -> Result<(), MeshIoError> {
-    match positions.par_iter().position_first(|p| !p.is_finite()) {
+    match first_where(positions, |p| !p.is_finite()) {
         None => Ok(()),
         Some(vertex) => Err(MeshIoError::KeyOutsideF32 {
             file: file.to_owned(),
