@@ -1,10 +1,10 @@
 //! The first element of a large slice that satisfies a test, searched on all threads: the
 //! checks of every vertex (too far, not finite) that run on each build, pose and export.
 //!
-//! `rayon`'s `position_first` over a slice's items took 4.1-5.1 ms for 557k vertices on the
-//! development machine where a sequential `position` took 0.6 ms: it keeps per-item
-//! bookkeeping. Searching chunks (each a plain loop) and then the one chunk that matched took
-//! 0.3-0.9 ms.
+//! `rayon`'s `position_first` over a slice's items keeps per-item bookkeeping: checking the
+//! 557k vertices of bunny-sub2 with it made up 4.5 of the 4.6 ms of the Connectivity column of
+//! `cagefree bench`, which with this search (chunks, each a plain loop, then the one chunk that
+//! matched) reads 0.96 ms.
 
 use rayon::prelude::*;
 
