@@ -1,19 +1,27 @@
-//! The first element of a large slice that satisfies a test, searched on all threads: the
-//! checks of every vertex (too far, not finite) that run on each build, pose and export.
+//! The first element of a large slice that satisfies a test: the checks of every vertex (too
+//! far, not finite) that run on each build, pose and export.
 //!
 //! `rayon`'s `position_first` over a slice's items keeps per-item bookkeeping: checking the
 //! 557k vertices of bunny-sub2 with it made up 4.5 of the 4.6 ms of the Connectivity column of
-//! `cagefree bench`, which with this search (chunks, each a plain loop, then the one chunk that
-//! matched) reads 0.96 ms.
+//! `cagefree bench`. A plain loop takes about 1 ns per vertex; waking the thread pool costs
+//! about as much as 300k of them on the development machine (bunny.obj's 35k vertices took
+//! 0.3 ms in parallel), so shorter slices are searched on one thread and longer ones in chunks
+//! (each a plain loop), then in the one chunk that matched.
 
 use rayon::prelude::*;
 
-/// Elements per chunk: enough for a plain loop to pay for a task, few enough to split a mesh
-/// over the threads.
+/// Slices up to this long are searched on one thread.
+const SEQUENTIAL_LEN: usize = 1 << 17;
+
+/// Elements per chunk of a longer slice: enough for a plain loop to pay for a task, few enough
+/// to share the slice out evenly over the threads.
 const CHUNK: usize = 1 << 14;
 
 /// The index of the first element of `items` for which `test` holds.
 pub fn first_where<T: Sync>(items: &[T], test: impl Fn(&T) -> bool + Sync) -> Option<usize> {
+    if items.len() <= SEQUENTIAL_LEN {
+        return items.iter().position(test);
+    }
     let chunk = items
         .par_chunks(CHUNK)
         .position_first(|chunk| chunk.iter().any(&test))?;
@@ -30,9 +38,9 @@ mod tests {
 
     #[test]
     fn finds_the_first_match_in_any_chunk_or_none() {
-        let len = 3 * CHUNK + 5;
+        let len = SEQUENTIAL_LEN + 3 * CHUNK + 5;
         let items: Vec<usize> = (0..len).collect();
-        for first in [0, 1, CHUNK - 1, CHUNK, 2 * CHUNK + 7, len - 1] {
+        for first in [0, 1, CHUNK - 1, CHUNK, SEQUENTIAL_LEN + 7, len - 1] {
             assert_eq!(first_where(&items, |&i| i >= first), Some(first));
             assert_eq!(
                 first_where(&items, |&i| i == first || i == len - 1),
@@ -40,6 +48,9 @@ mod tests {
             );
         }
         assert_eq!(first_where(&items, |&i| i >= len), None);
+        let short = &items[..10];
+        assert_eq!(first_where(short, |&i| i >= 3), Some(3));
+        assert_eq!(first_where(short, |&i| i >= 10), None);
         assert_eq!(first_where(&[] as &[usize], |_| true), None);
     }
 }
