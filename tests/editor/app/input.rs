@@ -63,3 +63,18 @@ pub fn keys(harness: &mut Harness<'_, EditorApp>, keys: &[Key]) {
     }
     harness.run_steps(2);
 }
+
+/// A modal transform with a typed amount, as a user types `G X 0.25 Enter`: the `command`
+/// keys, then the keys of `amount` (digits, `.` and `-`), then Enter.
+pub fn typed_transform(harness: &mut Harness<'_, EditorApp>, command: &[Key], amount: &str) {
+    let typed = amount
+        .chars()
+        .map(|c| Key::from_name(&c.to_string()).expect("an amount is digits, '.' and '-'"));
+    let sequence: Vec<Key> = command
+        .iter()
+        .copied()
+        .chain(typed)
+        .chain([Key::Enter])
+        .collect();
+    keys(harness, &sequence);
+}

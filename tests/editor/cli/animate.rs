@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{SCENE_POINTS, cagefree, run_ok, stderr_line, teapot_path, write_command};
+use super::{SCENE_POINTS, cagefree, run_ok, stderr_line, teapot_path, write_args, write_command};
 
 /// A key of the teapot scene: its time, and the two points it moves with their targets.
 type Key = (f64, [(usize, [f64; 3]); 2]);
@@ -64,13 +64,7 @@ fn animate_writes_each_keys_shape_as_deform_gives_it_at_the_key_times() {
             true,
         );
         let glb = dir.path().join(format!("anim-{handles}.glb"));
-        run_ok(&[
-            "animate",
-            "--scene",
-            scene.to_str().unwrap(),
-            "--out",
-            glb.to_str().unwrap(),
-        ]);
+        run_ok(&write_args("animate", &scene, &glb));
 
         // Our reader gives the rest mesh; the morph targets are read from the same document.
         let rest = cagefree_core::io::read_mesh(&glb).unwrap();
@@ -110,13 +104,7 @@ fn animate_writes_each_keys_shape_as_deform_gives_it_at_the_key_times() {
                 false,
             );
             let deformed_path = dir.path().join(format!("key{k}-{handles}.ply"));
-            run_ok(&[
-                "deform",
-                "--scene",
-                posed.to_str().unwrap(),
-                "--out",
-                deformed_path.to_str().unwrap(),
-            ]);
+            run_ok(&write_args("deform", &posed, &deformed_path));
             let deformed = cagefree_core::io::read_mesh(&deformed_path).unwrap();
             let worst = rest
                 .positions
@@ -148,15 +136,8 @@ fn render_at_a_time_is_the_pose_at_that_time() {
     );
     let render = |scene: &Path, time: Option<&str>, out: &str| -> Vec<u8> {
         let out = dir.path().join(out);
-        let mut args = vec![
-            "render",
-            "--scene",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--size",
-            "160x120",
-        ];
+        let mut args = write_args("render", scene, &out);
+        args.extend(["--size", "160x120"]);
         if let Some(time) = time {
             args.extend(["--time", time]);
         }
@@ -213,15 +194,9 @@ fn animate_and_render_time_refuse_a_scene_without_keys_in_one_line() {
     );
     assert!(!out.exists());
     let png = dir.path().join("shot.png");
-    let output = cagefree(&[
-        "render",
-        "--scene",
-        still.to_str().unwrap(),
-        "--out",
-        png.to_str().unwrap(),
-        "--time",
-        "1",
-    ]);
+    let mut args = write_args("render", &still, &png);
+    args.extend(["--time", "1"]);
+    let output = cagefree(&args);
     assert!(stderr_line(&output).contains("no \"animation\""));
     let animated = write_posed_scene(
         &dir.path().join("animated.json"),
@@ -229,22 +204,10 @@ fn animate_and_render_time_refuse_a_scene_without_keys_in_one_line() {
         &SCENE_POINTS,
         true,
     );
-    let output = cagefree(&[
-        "animate",
-        "--scene",
-        animated.to_str().unwrap(),
-        "--out",
-        "anim.ply",
-    ]);
+    let output = write_command("animate", &animated, Path::new("anim.ply"));
     assert!(stderr_line(&output).contains(".glb"));
-    let output = cagefree(&[
-        "render",
-        "--scene",
-        animated.to_str().unwrap(),
-        "--out",
-        png.to_str().unwrap(),
-        "--time",
-        "nan",
-    ]);
+    let mut args = write_args("render", &animated, &png);
+    args.extend(["--time", "nan"]);
+    let output = cagefree(&args);
     assert!(!output.status.success());
 }

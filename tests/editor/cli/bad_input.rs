@@ -1,6 +1,8 @@
 //! Bad scene files: one line naming the file, the problem and the fix.
 
-use super::{SCENE_POINTS, cagefree, stderr_line, write_scaled_scene, write_scene};
+use std::path::Path;
+
+use super::{SCENE_POINTS, cagefree, stderr_line, write_command, write_scaled_scene, write_scene};
 
 #[test]
 fn bad_input_gives_one_line_naming_the_file_and_the_problem() {
@@ -16,13 +18,7 @@ fn bad_input_gives_one_line_naming_the_file_and_the_problem() {
         r#"{"version": 1, "mesh": "a.obj", "control_points": [{"rest": [0, 0]}]}"#,
     )
     .unwrap();
-    let output = cagefree(&[
-        "coords",
-        "--scene",
-        scene.to_str().unwrap(),
-        "--out",
-        "x.npy",
-    ]);
+    let output = write_command("coords", &scene, Path::new("x.npy"));
     let line = stderr_line(&output);
     assert!(
         line.contains("broken.json") && line.contains("line 1"),

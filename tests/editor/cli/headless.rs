@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
-use super::{stderr_line, write_scene};
+use super::{stderr_line, write_args, write_scene};
 
 /// `cagefree` with the environment of a headless machine (CI, ssh, a container): no
 /// `XDG_RUNTIME_DIR`, and temporary files in `tmp`, to see what the run leaves there.
@@ -23,18 +23,9 @@ fn without_xdg_runtime_dir_a_render_prints_nothing_on_stderr_and_leaves_nothing(
     let out = dir.path().join("shot.png");
     let tmp = dir.path().join("tmp");
     std::fs::create_dir(&tmp).unwrap();
-    let output = cagefree_headless(
-        &[
-            "render",
-            "--scene",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--size",
-            "160x120",
-        ],
-        &tmp,
-    );
+    let mut args = write_args("render", &scene, &out);
+    args.extend(["--size", "160x120"]);
+    let output = cagefree_headless(&args, &tmp);
     assert!(output.status.success(), "{output:?}");
     assert_eq!(String::from_utf8_lossy(&output.stderr), "");
     assert!(image::open(&out).is_ok());

@@ -32,15 +32,20 @@ pub fn run_ok(args: &[&str]) {
     assert!(output.status.success(), "{args:?}: {output:?}");
 }
 
-/// Runs `cagefree <command> --scene <scene> --out <out>`.
-pub fn write_command(command: &str, scene: &Path, out: &Path) -> Output {
-    cagefree(&[
+/// The arguments `<command> --scene <scene> --out <out>`, which a caller may extend.
+pub fn write_args<'a>(command: &'a str, scene: &'a Path, out: &'a Path) -> Vec<&'a str> {
+    vec![
         command,
         "--scene",
         scene.to_str().expect("a UTF-8 path"),
         "--out",
         out.to_str().expect("a UTF-8 path"),
-    ])
+    ]
+}
+
+/// Runs `cagefree <command> --scene <scene> --out <out>`.
+pub fn write_command(command: &str, scene: &Path, out: &Path) -> Output {
+    cagefree(&write_args(command, scene, out))
 }
 
 /// The single line a command printed on stderr (its error, say), failing if it printed more.

@@ -1,21 +1,15 @@
 //! `cagefree render`: the image formats.
 
-use super::{cagefree, stderr_line, write_command, write_scene};
+use super::{cagefree, stderr_line, write_args, write_command, write_scene};
 
 #[test]
 fn render_writes_jpeg_for_jpg_and_refuses_other_extensions() {
     let dir = tempfile::tempdir().unwrap();
     let scene = write_scene(dir.path(), "paper");
     let out = dir.path().join("shot.jpg");
-    let output = cagefree(&[
-        "render",
-        "--scene",
-        scene.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--size",
-        "64x48",
-    ]);
+    let mut args = write_args("render", &scene, &out);
+    args.extend(["--size", "64x48"]);
+    let output = cagefree(&args);
     assert!(output.status.success(), "{output:?}");
     let bytes = std::fs::read(&out).unwrap();
     assert_eq!(

@@ -2,15 +2,14 @@
 
 use std::path::Path;
 
-use super::{cagefree, run_ok, stderr_line, write_scene, write_scene_with};
+use super::{cagefree, run_ok, stderr_line, write_args, write_scene, write_scene_with};
 
 const SMOOTH: &str = r#""coordinates": "smooth", "locality": 3,"#;
 
 /// `cagefree coords` of `scene` into `dir`, as a dense row-major matrix of 10 columns.
 fn coords_of(dir: &Path, scene: &Path) -> Vec<f64> {
     let out = dir.join("alpha.npy");
-    let text = |path: &Path| path.to_str().expect("temporary paths are UTF-8").to_owned();
-    run_ok(&["coords", "--scene", &text(scene), "--out", &text(&out)]);
+    run_ok(&write_args("coords", scene, &out));
     let bytes = std::fs::read(&out).expect("coords wrote its output");
     let npy = npyz::NpyFile::new(&bytes[..]).expect("coords writes .npy");
     assert_eq!(npy.shape(), &[529, 10]);
@@ -39,26 +38,14 @@ fn info_coords_deform_and_render_honour_the_smooth_mode() {
     }
     let deformed = |scene: &Path, name: &str| {
         let out = dir.path().join(name);
-        run_ok(&[
-            "deform",
-            "--scene",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        run_ok(&write_args("deform", scene, &out));
         cagefree_core::io::read_mesh(&out).unwrap().positions
     };
     let rendered = |scene: &Path, name: &str| {
         let out = dir.path().join(name);
-        run_ok(&[
-            "render",
-            "--scene",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--size",
-            "160x120",
-        ]);
+        let mut args = write_args("render", scene, &out);
+        args.extend(["--size", "160x120"]);
+        run_ok(&args);
         std::fs::read(out).unwrap()
     };
     let (smooth_mesh, smooth_image) = (

@@ -3,6 +3,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use super::write_args;
+
 /// A scene on a generated grid mesh big enough that writing its coordinates takes a while.
 fn large_scene(dir: &Path, side: u32) -> PathBuf {
     let vertex =
@@ -72,13 +74,7 @@ fn a_stop_signal_during_the_write_leaves_the_old_file_and_no_temporary() {
             let scene = large_scene(dir.path(), side);
             std::fs::write(&out, "old coordinates").unwrap();
             let mut child = Command::new(env!("CARGO_BIN_EXE_cagefree"))
-                .args([
-                    "coords",
-                    "--scene",
-                    scene.to_str().unwrap(),
-                    "--out",
-                    out.to_str().unwrap(),
-                ])
+                .args(write_args("coords", &scene, &out))
                 .spawn()
                 .unwrap();
             let temporary_seen = loop {

@@ -5,7 +5,7 @@ use egui_kittest::kittest::Queryable as _;
 use glam::DVec3;
 
 use super::super::assert_shape_is_eq2;
-use super::{click, harness, keys, select};
+use super::{click, harness, select, typed_transform};
 
 #[test]
 fn the_mirror_inserts_pairs_and_moves_partners_by_the_mirrored_transform() {
@@ -41,17 +41,7 @@ fn the_mirror_inserts_pairs_and_moves_partners_by_the_mirrored_transform() {
 
     // G X 0.1 on the new point alone: its partner moves -0.1 in X, the same in Y and Z.
     select(&mut harness, &[count]);
-    keys(
-        &mut harness,
-        &[
-            Key::G,
-            Key::X,
-            Key::Num0,
-            Key::Period,
-            Key::Num1,
-            Key::Enter,
-        ],
-    );
+    typed_transform(&mut harness, &[Key::G, Key::X], "0.1");
     let moved = harness.state().editor().document().clone();
     let diagonal = lo.distance(hi);
     assert_eq!(moved.points[count].deformed, a + DVec3::new(0.1, 0.0, 0.0));
@@ -68,10 +58,7 @@ fn the_mirror_inserts_pairs_and_moves_partners_by_the_mirrored_transform() {
         tools.cursor = cursor;
         tools.pivot = cagefree_editor::app::Pivot::Cursor;
     }
-    keys(
-        &mut harness,
-        &[Key::R, Key::Y, Key::Num9, Key::Num0, Key::Enter],
-    );
+    typed_transform(&mut harness, &[Key::R, Key::Y], "90");
     let turned = harness.state().editor().document().clone();
     let w = moved.points[count].deformed - cursor;
     // +90 about Y takes Z to X and X to -Z.

@@ -13,7 +13,7 @@ use egui::{Key, Modifiers, Pos2};
 use egui_kittest::Harness;
 use glam::DVec3;
 
-pub use super::input::{click, click_with, drag, keys};
+pub use super::input::{click, click_with, drag, keys, typed_transform};
 
 /// The editor after its first frames, the teapot framed in the view.
 pub fn harness() -> Harness<'static, EditorApp> {

@@ -7,7 +7,7 @@ use egui_kittest::kittest::Queryable as _;
 use glam::DVec3;
 
 use super::super::{assert_shape_is_eq2, eq2};
-use super::{click, drag, harness, keys, select};
+use super::{click, drag, harness, keys, select, typed_transform};
 
 /// Where time `time_s` is on the timeline strip, which shows 0 to `end_s` seconds.
 fn on_strip(harness: &Harness<'_, EditorApp>, time_s: f64, end_s: f64) -> Pos2 {
@@ -34,17 +34,7 @@ fn keys_are_set_scrubbed_moved_and_deleted_on_the_timeline() {
     let mut harness = harness();
     let interior = 8;
     select(&mut harness, &[interior]);
-    keys(
-        &mut harness,
-        &[
-            Key::G,
-            Key::Y,
-            Key::Num0,
-            Key::Period,
-            Key::Num1,
-            Key::Enter,
-        ],
-    );
+    typed_transform(&mut harness, &[Key::G, Key::Y], "0.1");
     let posed = harness.state().editor().document().deformed_points();
     keys(&mut harness, &[Key::I]);
     assert_eq!(key_times(&harness), [0.0]);
@@ -143,17 +133,7 @@ fn file_export_animation_writes_one_morph_target_per_key_at_the_key_times() {
     keys(&mut harness, &[Key::I]);
     harness.state_mut().go_to_time(1.0);
     select(&mut harness, &[8]);
-    keys(
-        &mut harness,
-        &[
-            Key::G,
-            Key::Y,
-            Key::Num0,
-            Key::Period,
-            Key::Num2,
-            Key::Enter,
-        ],
-    );
+    typed_transform(&mut harness, &[Key::G, Key::Y], "0.2");
     keys(&mut harness, &[Key::I]);
     assert_eq!(key_times(&harness), [0.0, 1.0]);
     let key_1 = harness.state().editor().document().clone();

@@ -8,7 +8,9 @@ use egui_kittest::kittest::Queryable as _;
 use glam::DVec3;
 
 use super::super::assert_shape_is_eq2;
-use super::{click, click_with, harness, keys, lone_marker, mean, select, selected};
+use super::{
+    click, click_with, harness, keys, lone_marker, mean, select, selected, typed_transform,
+};
 
 #[test]
 fn grab_rotate_and_scale_with_axes_and_typed_numbers_land_exactly_one_undo_step_each() {
@@ -21,18 +23,7 @@ fn grab_rotate_and_scale_with_axes_and_typed_numbers_land_exactly_one_undo_step_
     let positions = |h: &Harness<'_, EditorApp>| h.state().editor().document().deformed_points();
 
     // G X 0.25 Enter.
-    keys(
-        &mut harness,
-        &[
-            Key::G,
-            Key::X,
-            Key::Num0,
-            Key::Period,
-            Key::Num2,
-            Key::Num5,
-            Key::Enter,
-        ],
-    );
+    typed_transform(&mut harness, &[Key::G, Key::X], "0.25");
     let grabbed = harness.state().editor().document().clone();
     for (i, (before, after)) in start.points.iter().zip(&grabbed.points).enumerate() {
         let expected = if moving.contains(&i) {
@@ -56,10 +47,7 @@ fn grab_rotate_and_scale_with_axes_and_typed_numbers_land_exactly_one_undo_step_
             .map(|&i| positions(&harness)[i])
             .collect::<Vec<_>>(),
     );
-    keys(
-        &mut harness,
-        &[Key::R, Key::Z, Key::Num9, Key::Num0, Key::Enter],
-    );
+    typed_transform(&mut harness, &[Key::R, Key::Z], "90");
     let rotated = harness.state().editor().document().clone();
     for &i in &moving {
         let w = grabbed.points[i].deformed - pivot;
@@ -98,18 +86,7 @@ fn grab_rotate_and_scale_with_axes_and_typed_numbers_land_exactly_one_undo_step_
     assert_shape_is_eq2(harness.state());
 
     // The axis pressed twice is free again: G X X 0.5 moves along X (the first field).
-    keys(
-        &mut harness,
-        &[
-            Key::G,
-            Key::Y,
-            Key::Y,
-            Key::Num0,
-            Key::Period,
-            Key::Num5,
-            Key::Enter,
-        ],
-    );
+    typed_transform(&mut harness, &[Key::G, Key::Y, Key::Y], "0.5");
     let freed = harness.state().editor().document().clone();
     for &i in &moving {
         assert_eq!(
