@@ -7,10 +7,8 @@
 //! target per key with linearly interpolated weights reproduces every frame exactly.
 
 use crate::error::{CageError, ContractError};
-use crate::handles::HandleMode;
 use crate::point_insertion::PointInsertion;
-use crate::posing::PosedMesh;
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 /// The control points' targets at one time.
 #[derive(Clone, Debug, PartialEq)]
@@ -19,15 +17,6 @@ pub struct PoseKey {
     pub time_s: f64,
     /// One target per control point, in insertion order.
     pub targets: Vec<DVec3>,
-}
-
-/// The mesh's shape at one key: what an export writes as one morph target.
-#[derive(Clone, Debug, PartialEq)]
-pub struct KeyShape {
-    pub time_s: f64,
-    /// Eq. 2 of the key's targets, one position per mesh vertex in file order, in `f32` as the
-    /// editor draws it (and as glTF stores it).
-    pub positions: Vec<Vec3>,
 }
 
 /// What makes a list of keys unusable. Each message says which key and how to fix it; a scene
@@ -156,28 +145,6 @@ impl Animation {
             .iter()
             .zip(&after.targets)
             .map(|(&a, &b)| a.lerp(b, t))
-            .collect()
-    }
-
-    /// The mesh's shape at every key, in file order: eq. 2 of the key's targets under
-    /// `handles`, by the `f32` kernel the editor draws with (within the bound the README states
-    /// of the `f64` shape).
-    pub fn shapes(
-        &self,
-        engine: &PosedMesh,
-        handles: HandleMode,
-    ) -> Result<Vec<KeyShape>, CageError> {
-        let deformer = engine.deformer();
-        let mut positions = vec![Vec3::ZERO; deformer.rest_vertices().len()];
-        self.keys
-            .iter()
-            .map(|key| {
-                deformer.deform_into(&key.targets, handles, &mut positions)?;
-                Ok(KeyShape {
-                    time_s: key.time_s,
-                    positions: engine.in_file_order(&positions),
-                })
-            })
             .collect()
     }
 

@@ -2,9 +2,8 @@
 //! take from the posing engine and lend to the renderer as a [`SceneGeometry`] (the renderer
 //! itself sees geometry only).
 
-use cagefree_core::packed_normal::PackedNormal;
-use cagefree_core::posing::{Frame, PosedMesh, Summation};
-use cagefree_core::{CageError, HandleMode, PointKind};
+use cagefree_core::posing::{Frame, PackedNormal, PointKind, PosedMesh, Summation};
+use cagefree_core::{CageError, HandleMode};
 use glam::{DVec3, Vec3};
 
 use crate::render::colormap::zero_to_max;
@@ -26,10 +25,7 @@ impl HeatmapValues {
             return None;
         }
         let mut values = Vec::new();
-        engine
-            .deformer()
-            .coordinates()
-            .column_f32_into(point, &mut values);
+        engine.column_f32_into(point, &mut values);
         Some(Self {
             value_range: zero_to_max(values.iter().copied()),
             values,
@@ -70,13 +66,12 @@ impl PosedScene {
         let mut frame = Frame::default();
         engine.pose(targets, mode, Summation::Full, &mut frame)?;
         let (positions, normals) = frame.into_parts();
-        let deformer = engine.deformer();
         let markers = targets
             .iter()
             .enumerate()
             .map(|(index, target)| Marker {
                 position: target.as_vec3(),
-                kind: match deformer.point_kind(index) {
+                kind: match engine.point_kind(index) {
                     PointKind::Hull => MarkerKind::Hull,
                     PointKind::Interior => MarkerKind::Interior,
                 },
@@ -88,8 +83,8 @@ impl PosedScene {
             normals,
             triangles: engine.triangles().to_vec(),
             markers,
-            hull_triangles: deformer.hull_triangles().to_vec(),
-            partition_edges: deformer.partition_edges(),
+            hull_triangles: engine.hull_triangles().to_vec(),
+            partition_edges: engine.partition_edges(),
             heatmap: None,
         })
     }

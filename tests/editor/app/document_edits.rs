@@ -27,7 +27,7 @@ fn bad_edits_are_refused_with_a_message_and_change_nothing() {
     for _ in 0..before.points.len() {
         editor.delete_point(0);
     }
-    assert_eq!(editor.document().points.len(), 4);
+    assert_eq!(editor.document().control_points.len(), 4);
     assert!(editor.error().is_some());
     // Opening a file that is not there keeps the document.
     let document = editor.document().clone();
@@ -71,7 +71,7 @@ fn the_outside_vertices_fix_adds_only_the_missing_corners() {
     let mut editor = Editor::with_default_scene(None, true).unwrap();
     editor.add_surrounding_points();
     assert_eq!(
-        editor.document().points.len(),
+        editor.document().control_points.len(),
         9,
         "all 8 corners are there already"
     );
@@ -88,7 +88,7 @@ fn the_outside_vertices_fix_adds_only_the_missing_corners() {
     );
     editor.add_surrounding_points();
     assert_eq!(editor.error(), None);
-    assert_eq!(editor.document().points.len(), 9);
+    assert_eq!(editor.document().control_points.len(), 9);
     let deformer = editor
         .solver()
         .engine(editor.document())
@@ -119,7 +119,7 @@ fn full_sum(editor: &Editor) -> Vec<glam::Vec3> {
     let deformer = editor.solver().engine(document).unwrap().deformer();
     let mut out = vec![glam::Vec3::ZERO; document.mesh.vertex_count()];
     deformer
-        .deform_into(&document.deformed_points(), document.mode, &mut out)
+        .deform_into(&document.deformed_points(), document.handles, &mut out)
         .unwrap();
     out
 }
@@ -127,7 +127,7 @@ fn full_sum(editor: &Editor) -> Vec<glam::Vec3> {
 #[test]
 fn a_drag_follows_eq2_and_its_last_frame_is_redrawn_with_the_full_sum() {
     let mut editor = Editor::with_default_scene(None, true).unwrap();
-    let start = editor.document().points[0].deformed;
+    let start = editor.document().control_points[0].deformed;
     // The button goes down on the point: the drag is readied, nothing is redrawn yet.
     editor.prepare_drag(&[0]);
     editor.poll();

@@ -139,8 +139,8 @@ fn shift_click_inserts_inside_the_model() {
     let target = rect.center() + vec2(-30.0, 20.0);
     click(&mut harness, target, Modifiers::SHIFT);
     let document = harness.state().editor().document().clone();
-    assert_eq!(document.points.len(), 10);
-    let inside = document.points[9].rest;
+    assert_eq!(document.control_points.len(), 10);
+    let inside = document.control_points[9].rest;
     // Between the first two hits: the ray enters the model before this point and leaves after.
     let app = harness.state_mut();
     let camera = app.viewport().camera;
@@ -159,7 +159,7 @@ fn side_panel_lists_points_and_table_1_and_switches_handles() {
     harness.get_by_label("interpolating").click();
     harness.run_steps(2);
     assert_eq!(
-        harness.state().editor().document().mode,
+        harness.state().editor().document().handles,
         cagefree_core::HandleMode::Interpolating
     );
     harness.key_press(Key::F1);
@@ -188,11 +188,11 @@ fn side_panel_buttons_delete_reorder_and_refuse_a_flat_hull() {
     for expected in (4..9).rev() {
         harness.get_all_by_label("Delete").next().unwrap().click();
         harness.run_steps(2);
-        assert_eq!(harness.state().editor().document().points.len(), expected);
+        assert_eq!(harness.state().editor().document().control_points.len(), expected);
     }
     harness.get_all_by_label("Delete").next().unwrap().click();
     harness.run_steps(2);
-    assert_eq!(harness.state().editor().document().points.len(), 4);
+    assert_eq!(harness.state().editor().document().control_points.len(), 4);
     let error = harness.state().editor().error().unwrap().to_owned();
     assert!(error.contains("at least 4 points"), "{error}");
     harness.get_by_label(&format!("Error: {error}"));
@@ -204,8 +204,8 @@ fn the_coordinate_switch_rebuilds_in_smooth_mode_undoably_and_the_shape_follows(
     let mut harness = harness();
     harness.run_steps(3);
     // A pose, so that the two modes draw different shapes.
-    let point = harness.state().editor().document().points.len() - 1;
-    let lifted = harness.state().editor().document().points[point].rest + DVec3::new(0.0, 4.0, 0.0);
+    let point = harness.state().editor().document().control_points.len() - 1;
+    let lifted = harness.state().editor().document().control_points[point].rest + DVec3::new(0.0, 4.0, 0.0);
     harness.state_mut().editor_mut().set_deformed(point, lifted);
     harness.state_mut().editor_mut().end_gesture();
     harness.run_steps(2);
@@ -229,7 +229,7 @@ fn the_coordinate_switch_rebuilds_in_smooth_mode_undoably_and_the_shape_follows(
         CoordinateMode::SMOOTH,
     )
     .unwrap()
-    .deform(&document.deformed_points(), document.mode)
+    .deform(&document.deformed_points(), document.handles)
     .unwrap();
     let shown = editor.solver().shape().positions_in_file_order();
     for (shown, expected) in shown.iter().zip(&expected) {

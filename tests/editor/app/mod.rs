@@ -36,7 +36,7 @@ pub fn harness() -> Harness<'static, EditorApp> {
 pub fn eq2(document: &Document) -> Vec<DVec3> {
     Deformer::new(&document.mesh.positions, &document.rest_points())
         .unwrap()
-        .deform(&document.deformed_points(), document.mode)
+        .deform(&document.deformed_points(), document.handles)
         .unwrap()
 }
 

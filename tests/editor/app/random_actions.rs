@@ -41,7 +41,7 @@ fn check_invariants(editor: &Editor, full: bool) {
     assert_eq!(fresh.interior_count(), deformer.interior_count());
     assert_eq!(fresh.convex_count(), deformer.convex_count());
     let expected = fresh
-        .deform(&document.deformed_points(), document.mode)
+        .deform(&document.deformed_points(), document.handles)
         .unwrap();
     let (lo, hi) = document.mesh.bounds().unwrap();
     let scale = lo.distance(hi)
@@ -56,7 +56,7 @@ fn check_invariants(editor: &Editor, full: bool) {
             "the shape on screen is eq. 2 of the document: {shown} vs {expected}"
         );
     }
-    let mut row = vec![0.0; document.points.len()];
+    let mut row = vec![0.0; document.control_points.len()];
     for vertex in (0..document.mesh.vertex_count()).step_by(37) {
         deformer.coordinates().row(vertex, &mut row);
         let sum: f64 = row.iter().sum();
@@ -104,7 +104,7 @@ fn random_actions_keep_invariants_and_undo_is_exact() {
                 let position = random_point_in(&mut rng, &before, 1.4);
                 editor.insert_point(position);
                 // Inserting bakes the pose: the shape does not jump.
-                if editor.document().points.len() == before.points.len() + 1 {
+                if editor.document().control_points.len() == before.points.len() + 1 {
                     let (lo, hi) = before.mesh.bounds().unwrap();
                     let tolerance = 1e-4 * lo.distance(hi);
                     let after = editor.solver().shape().positions_in_file_order();
@@ -133,7 +133,7 @@ fn random_actions_keep_invariants_and_undo_is_exact() {
                     .unwrap();
                 // A drag is many frames but one undo step.
                 for _ in 0..rng.usize(1..5) {
-                    let current = editor.document().points[index].deformed;
+                    let current = editor.document().control_points[index].deformed;
                     let offset = DVec3::new(rng.f64(), rng.f64(), rng.f64()) - 0.5;
                     editor.set_deformed(index, current + offset * 0.2 * size);
                     editor.poll();
@@ -193,7 +193,7 @@ fn random_actions_keep_invariants_and_undo_is_exact() {
                 editor.open(octahedron_path.clone());
                 assert_eq!(editor.document().mesh.vertex_count(), 6);
                 assert_eq!(
-                    editor.document().points.len(),
+                    editor.document().control_points.len(),
                     8,
                     "a new mesh gets 8 points"
                 );

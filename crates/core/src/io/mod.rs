@@ -20,7 +20,7 @@ mod lines;
 mod obj;
 mod off;
 mod ply;
-pub mod scene;
+mod scene;
 mod scene_animation;
 mod stl;
 mod validate;
@@ -30,10 +30,11 @@ use std::path::{Path, PathBuf};
 
 pub use error::{MeshIoError, Place};
 pub use format::MeshFormat;
+pub use scene::{SCENE_VERSION, SceneError, SceneRead, read_scene, write_scene};
+pub use crate::atomic_file::{remove_unfinished, write_atomically};
 
 use crate::Mesh;
-use crate::animation::KeyShape;
-use crate::atomic_file::write_atomically;
+use crate::posing::AnimationShapes;
 use input_file::{OpenError, open_regular_file};
 use validate::{validate_f32_range, validate_mesh};
 
@@ -149,17 +150,18 @@ pub fn write_mesh(
     }
 }
 
-/// Writes an animation as one GLB: the `rest` mesh, one morph target per key with the key's
-/// shape, and an animation that blends them linearly at the key times (see
-/// `gltf/animation.rs`). Written atomically, as [`write_mesh`] writes.
+/// Writes an animation as one GLB: the `rest` mesh with its normals, one morph target per key
+/// with the key's shape, and an animation that blends them linearly at the key times (see
+/// `gltf/animation.rs`); `shapes` from [`PosedMesh::animation_shapes`](crate::PosedMesh::animation_shapes).
+/// Written atomically, as [`write_mesh`] writes.
 pub fn write_shape_animation(
     path: &Path,
     rest: &Mesh,
-    keys: &[KeyShape],
+    shapes: &AnimationShapes,
 ) -> Result<(), MeshIoError> {
     validate_mesh(rest, path)?;
     validate_f32_range(rest, MeshFormat::Glb, path)?;
-    write_file(path, |out| gltf::write_animation(out, rest, keys, path))
+    write_file(path, |out| gltf::write_animation(out, rest, shapes, path))
 }
 
 /// Runs a format writer inside [`write_atomically`], whose own failures (temporary file, sync,

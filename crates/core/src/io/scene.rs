@@ -1,4 +1,4 @@
-//! The scene file: a mesh, its control points in insertion order and the handle mode, as JSON.
+//! The scene file: a [`Scene`] as JSON, its mesh named by a path.
 //!
 //! ```json
 //! {"version": 1, "mesh": "bunny.obj", "handles": "paper",
@@ -16,11 +16,15 @@ use crate::animation::{Animation, AnimationError};
 use crate::atomic_file::write_atomically;
 use crate::coordinate_mode::CoordinateMode;
 use crate::handles::HandleMode;
+use crate::io::{MeshIoError, read_mesh_and_inputs};
+use crate::mesh::Mesh;
+use crate::scene::{ControlPoint, Scene};
 use crate::smooth::{Locality, SmoothError};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use super::input_file::{OpenError, open_regular_file};
 
@@ -29,30 +33,44 @@ pub const SCENE_VERSION: u32 = 1;
 /// The UTF-8 byte-order mark some Windows editors (Notepad) put at the start of a text file.
 const BYTE_ORDER_MARK: &str = "\u{feff}";
 
-/// One control point: where it was placed and where it has been dragged.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ControlPoint {
-    pub rest: DVec3,
-    pub deformed: DVec3,
+/// A scene file read, with its mesh: the [`Scene`], where its mesh came from, and every file
+/// the mesh was read from (the mesh file, then a glTF's buffers and images), which a command
+/// that writes refuses as its output.
+#[derive(Clone, Debug)]
+pub struct SceneRead {
+    pub scene: Scene,
+    pub mesh_path: PathBuf,
+    pub mesh_inputs: Vec<PathBuf>,
 }
 
-impl ControlPoint {
-    pub fn at_rest(rest: DVec3) -> Self {
-        Self {
-            rest,
-            deformed: rest,
+/// What a scene file says before its mesh is read: everything of a [`Scene`] but the mesh,
+/// which it names (resolved against the scene file's folder).
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Description {
+    pub(super) mesh_path: PathBuf,
+    pub(super) handles: HandleMode,
+    pub(super) coordinates: CoordinateMode,
+    pub(super) control_points: Vec<ControlPoint>,
+    pub(super) animation: Option<Animation>,
+}
+
+impl Description {
+    /// Writes what it describes, for the tests of reading and writing.
+    #[cfg(test)]
+    pub(super) fn save(&self, path: &Path) -> Result<(), SceneError> {
+        let scene = self.clone().with_mesh(Arc::default());
+        write_scene(path, &scene, &self.mesh_path)
+    }
+
+    fn with_mesh(self, mesh: Arc<Mesh>) -> Scene {
+        Scene {
+            mesh,
+            control_points: self.control_points,
+            handles: self.handles,
+            coordinates: self.coordinates,
+            animation: self.animation,
         }
     }
-}
-
-/// A loaded scene; `mesh_path` is resolved against the scene file's folder.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Scene {
-    pub mesh_path: PathBuf,
-    pub handles: HandleMode,
-    pub coordinates: CoordinateMode,
-    pub control_points: Vec<ControlPoint>,
-    pub animation: Option<Animation>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -108,6 +126,9 @@ pub enum SceneError {
         file.display()
     )]
     LocalityWithoutSmooth { file: PathBuf },
+    /// The mesh the scene names could not be read; the message names the mesh file.
+    #[error(transparent)]
+    Mesh(#[from] MeshIoError),
     #[error("scene {}: \"animation\": {problem}", file.display())]
     Animation {
         file: PathBuf,
@@ -156,10 +177,60 @@ struct PointFile {
     deformed: Option<[f64; 3]>,
 }
 
-impl Scene {
-    /// Reads a scene file. Only a regular file is read (a FIFO or device is refused), and only
-    /// up to the end of its JSON: trailing white space is fine, anything else an error there.
-    pub fn load(path: &Path) -> Result<Self, SceneError> {
+/// Reads a scene file and the mesh it names. Only a regular file is read (a FIFO or device is
+/// refused), and only up to the end of its JSON: trailing white space is fine, anything else an
+/// error there.
+pub fn read_scene(path: &Path) -> Result<SceneRead, SceneError> {
+    let description = Description::load(path)?;
+    let (mesh, mesh_inputs) = read_mesh_and_inputs(&description.mesh_path)?;
+    Ok(SceneRead {
+        mesh_path: description.mesh_path.clone(),
+        scene: description.with_mesh(Arc::new(mesh)),
+        mesh_inputs,
+    })
+}
+
+/// Writes `scene` atomically, naming `mesh_path` as its mesh: relative to the scene's folder
+/// when it lies below it. The mesh itself is not written.
+pub fn write_scene(path: &Path, scene: &Scene, mesh_path: &Path) -> Result<(), SceneError> {
+    if let Some(animation) = &scene.animation {
+        animation
+            .check_point_count(scene.control_points.len())
+            .map_err(|problem| SceneError::Animation {
+                file: path.to_owned(),
+                problem,
+            })?;
+    }
+    let folder = path.parent().unwrap_or(Path::new(""));
+    let raw = SceneFile {
+        version: SCENE_VERSION,
+        mesh: relative_to(mesh_path, folder),
+        handles: scene.handles,
+        coordinates: match scene.coordinates {
+            CoordinateMode::Paper => CoordinatesFile::Paper,
+            CoordinateMode::Smooth { .. } => CoordinatesFile::Smooth,
+        },
+        locality: scene.coordinates.locality().map(Locality::get),
+        control_points: scene
+            .control_points
+            .iter()
+            .map(|p| PointFile {
+                rest: p.rest.to_array(),
+                deformed: (p.deformed != p.rest).then(|| p.deformed.to_array()),
+            })
+            .collect(),
+        animation: scene.animation.as_ref().map(AnimationFile::new),
+    };
+    let write_failed = |source| SceneError::Write {
+        file: path.to_owned(),
+        source,
+    };
+    let json = serde_json::to_string_pretty(&raw).map_err(|e| write_failed(e.into()))?;
+    write_atomically(path, |out| out.write_all(json.as_bytes())).map_err(write_failed)
+}
+
+impl Description {
+    pub(super) fn load(path: &Path) -> Result<Self, SceneError> {
         let (file, _) = open_regular_file(path).map_err(|error| match error {
             OpenError::Io(source) => SceneError::Read {
                 file: path.to_owned(),
@@ -186,7 +257,8 @@ impl Scene {
     }
 
     /// Parses scene JSON as if read from `path` (which resolves the mesh path).
-    pub fn parse(text: &str, path: &Path) -> Result<Self, SceneError> {
+    #[cfg(test)]
+    pub(super) fn parse(text: &str, path: &Path) -> Result<Self, SceneError> {
         let text = text.strip_prefix(BYTE_ORDER_MARK).unwrap_or(text);
         let raw = serde_json::from_str(text).map_err(syntax_error(path))?;
         Self::from_file(raw, path)
@@ -247,54 +319,6 @@ impl Scene {
             animation,
         })
     }
-
-    /// Writes the scene atomically; the mesh path is stored relative to the scene's folder
-    /// when it lies below it.
-    pub fn save(&self, path: &Path) -> Result<(), SceneError> {
-        if let Some(animation) = &self.animation {
-            animation
-                .check_point_count(self.control_points.len())
-                .map_err(|problem| SceneError::Animation {
-                    file: path.to_owned(),
-                    problem,
-                })?;
-        }
-        let folder = path.parent().unwrap_or(Path::new(""));
-        let mesh = relative_to(&self.mesh_path, folder);
-        let raw = SceneFile {
-            version: SCENE_VERSION,
-            mesh,
-            handles: self.handles,
-            coordinates: match self.coordinates {
-                CoordinateMode::Paper => CoordinatesFile::Paper,
-                CoordinateMode::Smooth { .. } => CoordinatesFile::Smooth,
-            },
-            locality: self.coordinates.locality().map(Locality::get),
-            control_points: self
-                .control_points
-                .iter()
-                .map(|p| PointFile {
-                    rest: p.rest.to_array(),
-                    deformed: (p.deformed != p.rest).then(|| p.deformed.to_array()),
-                })
-                .collect(),
-            animation: self.animation.as_ref().map(AnimationFile::new),
-        };
-        let write_failed = |source| SceneError::Write {
-            file: path.to_owned(),
-            source,
-        };
-        let json = serde_json::to_string_pretty(&raw).map_err(|e| write_failed(e.into()))?;
-        write_atomically(path, |out| out.write_all(json.as_bytes())).map_err(write_failed)
-    }
-
-    pub fn rest_points(&self) -> Vec<DVec3> {
-        self.control_points.iter().map(|p| p.rest).collect()
-    }
-
-    pub fn deformed_points(&self) -> Vec<DVec3> {
-        self.control_points.iter().map(|p| p.deformed).collect()
-    }
 }
 
 /// Turns a serde_json error into one that names the scene and the place in it.
@@ -331,13 +355,13 @@ mod tests {
         let path = dir.path().join("s.json");
         let text = r#"{"version": 1, "mesh": "m/teapot.obj", "handles": "interpolating",
             "control_points": [{"rest": [1, 2, 3]}, {"rest": [0, 0, 0], "deformed": [0, 1, 0]}]}"#;
-        let scene = Scene::parse(text, &path).unwrap();
+        let scene = Description::parse(text, &path).unwrap();
         assert_eq!(scene.mesh_path, dir.path().join("m/teapot.obj"));
         assert_eq!(scene.handles, HandleMode::Interpolating);
         assert_eq!(scene.control_points[0].deformed, DVec3::new(1.0, 2.0, 3.0));
         assert_eq!(scene.control_points[1].deformed, DVec3::Y);
         scene.save(&path).unwrap();
-        assert_eq!(Scene::load(&path).unwrap(), scene);
+        assert_eq!(Description::load(&path).unwrap(), scene);
         let saved = std::fs::read_to_string(&path).unwrap();
         assert!(saved.contains("\"m/teapot.obj\""), "{saved}");
     }
@@ -346,7 +370,7 @@ mod tests {
     fn the_coordinate_mode_defaults_to_paper_and_round_trips_with_its_locality() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("s.json");
-        let old = Scene::parse(r#"{"version": 1, "mesh": "a.obj"}"#, &path).unwrap();
+        let old = Description::parse(r#"{"version": 1, "mesh": "a.obj"}"#, &path).unwrap();
         assert_eq!(old.coordinates, CoordinateMode::Paper);
         old.save(&path).unwrap();
         let saved = std::fs::read_to_string(&path).unwrap();
@@ -354,18 +378,18 @@ mod tests {
             !saved.contains("coordinates") && !saved.contains("locality"),
             "a paper scene is written as before: {saved}"
         );
-        let smooth = Scene::parse(
+        let smooth = Description::parse(
             r#"{"version": 1, "mesh": "a.obj", "coordinates": "smooth"}"#,
             &path,
         )
         .unwrap();
         assert_eq!(smooth.coordinates, CoordinateMode::SMOOTH);
         let text = r#"{"version": 1, "mesh": "a.obj", "coordinates": "smooth", "locality": 3.5}"#;
-        let scene = Scene::parse(text, &path).unwrap();
+        let scene = Description::parse(text, &path).unwrap();
         let locality = Locality::new(3.5).unwrap();
         assert_eq!(scene.coordinates, CoordinateMode::Smooth { locality });
         scene.save(&path).unwrap();
-        assert_eq!(Scene::load(&path).unwrap(), scene);
+        assert_eq!(Description::load(&path).unwrap(), scene);
         let saved = std::fs::read_to_string(&path).unwrap();
         assert!(saved.contains("\"locality\": 3.5"), "{saved}");
     }
@@ -399,7 +423,7 @@ mod tests {
 
     /// The message of the error that parsing `text` gives.
     fn parse_error(text: &str) -> String {
-        Scene::parse(text, Path::new("bad.json"))
+        Description::parse(text, Path::new("bad.json"))
             .unwrap_err()
             .to_string()
     }
@@ -418,7 +442,7 @@ mod tests {
             mode.contains("paper") && mode.contains("interpolating"),
             "{mode}"
         );
-        let version = Scene::parse(r#"{"version": 2, "mesh": "a.obj"}"#, Path::new("bad.json"));
+        let version = Description::parse(r#"{"version": 2, "mesh": "a.obj"}"#, Path::new("bad.json"));
         assert!(matches!(version, Err(SceneError::Version { found: 2, .. })));
         let short =
             parse_error(r#"{"version": 1, "mesh": "a.obj", "control_points": [{"rest": [1, 2]}]}"#);
@@ -435,9 +459,9 @@ mod tests {
         let path = dir.path().join("notepad.json");
         let text = "\u{feff}{\"version\": 1, \"mesh\": \"a.obj\"}";
         std::fs::write(&path, text).unwrap();
-        let scene = Scene::load(&path).unwrap();
+        let scene = Description::load(&path).unwrap();
         assert_eq!(scene.mesh_path, dir.path().join("a.obj"));
-        assert_eq!(Scene::parse(text, &path).unwrap(), scene);
+        assert_eq!(Description::parse(text, &path).unwrap(), scene);
     }
 
     #[test]
@@ -456,12 +480,12 @@ mod tests {
         std::fs::write(&path, "{\"version\": 1, \"mesh\": \"a.obj\"}\n\0\0\0").unwrap();
         let file = std::fs::OpenOptions::new().write(true).open(&path).unwrap();
         file.set_len(1 << 40).unwrap();
-        let error = Scene::load(&path).unwrap_err();
+        let error = Description::load(&path).unwrap_err();
         assert!(
             matches!(error, SceneError::Syntax { line: 2, .. }),
             "{error}"
         );
-        let error = Scene::load(dir.path()).unwrap_err();
+        let error = Description::load(dir.path()).unwrap_err();
         assert!(matches!(error, SceneError::NotAFile { .. }), "{error}");
         assert!(error.to_string().contains("a directory"), "{error}");
     }

@@ -54,7 +54,7 @@ impl AnimationFile {
 
 #[cfg(test)]
 mod tests {
-    use crate::io::scene::Scene;
+    use crate::io::scene::Description;
     use std::path::Path;
 
     const POINTS: &str = r#""control_points": [{"rest": [0, 0, 0]}, {"rest": [1, 0, 0]}]"#;
@@ -64,7 +64,7 @@ mod tests {
     }
 
     fn error(animation: &str) -> String {
-        Scene::parse(&scene(animation), Path::new("anim.json"))
+        Description::parse(&scene(animation), Path::new("anim.json"))
             .unwrap_err()
             .to_string()
     }
@@ -77,14 +77,14 @@ mod tests {
             r#", "animation": {"keys": [{"time": 0, "deformed": [[0, 0, 0], [1, 0, 0]]},
                 {"time": 1.25, "deformed": [[0, 0.5, 0], [1, 0, 2]]}]}"#,
         );
-        let loaded = Scene::parse(&text, &path).unwrap();
+        let loaded = Description::parse(&text, &path).unwrap();
         let animation = loaded.animation.as_ref().unwrap();
         assert_eq!(animation.keys()[1].time_s, 1.25);
         assert_eq!(animation.keys()[1].targets[1].z, 2.0);
         loaded.save(&path).unwrap();
-        assert_eq!(Scene::load(&path).unwrap(), loaded);
+        assert_eq!(Description::load(&path).unwrap(), loaded);
 
-        let still = Scene::parse(&scene(""), &path).unwrap();
+        let still = Description::parse(&scene(""), &path).unwrap();
         assert_eq!(still.animation, None);
         still.save(&path).unwrap();
         let saved = std::fs::read_to_string(&path).unwrap();
@@ -132,7 +132,7 @@ mod tests {
         let path = dir.path().join("s.json");
         let text =
             scene(r#", "animation": {"keys": [{"time": 0, "deformed": [[0, 0, 0], [1, 0, 0]]}]}"#);
-        let mut loaded = Scene::parse(&text, &path).unwrap();
+        let mut loaded = Description::parse(&text, &path).unwrap();
         loaded.control_points.pop();
         let refused = loaded.save(&path).unwrap_err().to_string();
         assert!(

@@ -3,8 +3,9 @@
 //!
 //! - [`PosedMesh`] (`posed_mesh`) owns what is derived from the rest state (vertex order,
 //!   coordinates, normals' patches, drag, picking) and its operations: build, [`Edit`], pose,
-//!   pick, read back in file order. The [`CoordinateMode`](crate::CoordinateMode) is chosen in
-//!   its [`BuildParams`].
+//!   pick, read back in file order. Built from a [`Scene`](crate::Scene) with
+//!   [`PosedMesh::for_scene`], in the scene's coordinate mode.
+//! - `shapes`: whole shapes in file order ([`AnimationShapes`]), what an animation export writes.
 //! - [`Edit`] (`edit`): the edits of a rest state, found between two states, and what each
 //!   changed ([`Edited`]).
 //! - [`Frame`] (`frame`): the caller's positions and normals, and which pose they show.
@@ -17,11 +18,17 @@ mod edit;
 mod frame;
 mod picking;
 mod posed_mesh;
+mod shapes;
 
+pub use crate::deformer::{PointKind, Timings};
+pub use crate::packed_normal::{PackedNormal, unpack_normal};
+pub use crate::partition::POOR_QUALITY as POOR_CELL_QUALITY;
+pub use crate::ray::{Hit, Ray};
 pub use drag::MAX_DRAG_POINTS;
 pub use edit::{Edit, Edited};
 pub use frame::Frame;
-pub use posed_mesh::{BuildParams, Drawn, Posed, PosedMesh, Summation};
+pub use posed_mesh::{BuildOptions, Drawn, Posed, PosedMesh, Summation};
+pub use shapes::{AnimationShapes, KeyShape, Shape};
 
 #[cfg(test)]
 mod tests;

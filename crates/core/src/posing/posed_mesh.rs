@@ -9,7 +9,14 @@ use crate::deformer::{Change, ChangedVertices, Deformer, PointKind};
 use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::mesh::Mesh;
-use crate::mesh_coordinates::MeshCoordinateBuffers;
+use crate::mesh_coordinates::MeshCoordinateBuffers as CoordinateBuffers;
+use crate::scene::Scene;
+use super::shapes::{AnimationShapes, KeyShape, Shape};
+use crate::animation::Animation;
+use crate::deformer::Timings;
+use crate::packed_normal::{PACKED_Z, unpack_normal};
+use glam::Vec3;
+use rayon::prelude::*;
 use crate::normals::VertexNormals;
 use crate::partition::CellChange;
 use crate::ray::{Hit, Ray};
@@ -18,13 +25,22 @@ use glam::DVec3;
 use std::sync::Arc;
 use std::time::Instant;
 
-/// What an engine is built with, kept across its edits.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct BuildParams {
-    pub coordinates: CoordinateMode,
+/// How an engine is built, besides its scene.
+#[derive(Clone, Debug, Default)]
+pub struct BuildOptions {
     /// Build the picking hierarchy with the engine, so that the first ray does not wait for it
     /// (an editor); otherwise the first [`PosedMesh::pick`] builds it (one-off renders never do).
     pub picking_ahead: bool,
+    /// Where the coordinates are computed into: the memory of engines dropped before, for
+    /// callers that build again and again (the bench). Cloning shares the pools.
+    pub buffers: CoordinateBuffers,
+}
+
+/// What an engine was built with, kept across its edits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct BuildParams {
+    coordinates: CoordinateMode,
+    picking_ahead: bool,
 }
 
 /// How a pose may be drawn.
@@ -89,23 +105,27 @@ pub struct PosedMesh {
 }
 
 impl PosedMesh {
-    /// Builds everything for `mesh` (whose triangles index its vertices: mesh readers check)
-    /// and control points `points` (in insertion order).
-    pub fn build(
-        mesh: Arc<Mesh>,
-        points: &[DVec3],
-        params: BuildParams,
-    ) -> Result<Self, CageError> {
-        Self::build_with_buffers(mesh, points, params, &MeshCoordinateBuffers::default())
+    /// Builds everything to pose `scene`'s rest state: its mesh (whose triangles index its
+    /// vertices: mesh readers check) and its control points at rest, in its coordinate mode.
+    /// The engine follows the scene's later edits through [`PosedMesh::apply`].
+    pub fn for_scene(scene: &Scene, options: &BuildOptions) -> Result<Self, CageError> {
+        let params = BuildParams {
+            coordinates: scene.coordinates,
+            picking_ahead: options.picking_ahead,
+        };
+        Self::build_with_buffers(
+            Arc::clone(&scene.mesh),
+            &scene.rest_points(),
+            params,
+            &options.buffers,
+        )
     }
 
-    /// [`PosedMesh::build`] computing the coordinates into the memory `buffers` keeps (see
-    /// [`MeshCoordinateBuffers`]): for callers that build engines again and again, as the bench.
-    pub fn build_with_buffers(
+    fn build_with_buffers(
         mesh: Arc<Mesh>,
         points: &[DVec3],
         params: BuildParams,
-        buffers: &MeshCoordinateBuffers,
+        buffers: &CoordinateBuffers,
     ) -> Result<Self, CageError> {
         let order = VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count());
         let local = order.mesh(&mesh);
@@ -135,8 +155,20 @@ impl PosedMesh {
         })
     }
 
-    pub fn params(&self) -> BuildParams {
-        self.params
+    /// The coordinates the engine computes.
+    pub fn coordinate_mode(&self) -> CoordinateMode {
+        self.params.coordinates
+    }
+
+    /// Whether the engine is for `scene`'s rest state: its very mesh (not a copy), its points
+    /// at rest and its coordinate mode.
+    pub fn is_for_scene(&self, scene: &Scene) -> bool {
+        self.params.coordinates == scene.coordinates
+            && Arc::ptr_eq(&self.mesh, &scene.mesh)
+            && self
+                .points()
+                .iter()
+                .eq(scene.control_points.iter().map(|p| &p.rest))
     }
 
     /// The rest mesh, in file order.
@@ -154,9 +186,65 @@ impl PosedMesh {
         Arc::ptr_eq(&self.mesh, mesh) && self.points() == points
     }
 
-    /// Hull, partitions and coordinates, on the vertices in the engine's order.
-    pub fn deformer(&self) -> &Deformer {
+    /// Hull, partitions and coordinates, on the vertices in the engine's order: the insides,
+    /// for the crate's own tests and exports.
+    #[cfg(test)]
+    pub(crate) fn deformer(&self) -> &Deformer {
         &self.deformer
+    }
+
+    /// Whether control point `index` is a hull vertex or inside the hull.
+    pub fn point_kind(&self, index: usize) -> PointKind {
+        self.deformer.point_kind(index)
+    }
+
+    /// Control points inside the hull (those that split partition 1).
+    pub fn interior_count(&self) -> usize {
+        self.deformer.interior_count()
+    }
+
+    /// Convexes in both partitions (Table 1's column): the hull plus partition 1's cells.
+    pub fn convex_count(&self) -> usize {
+        self.deformer.convex_count()
+    }
+
+    /// Mesh vertices outside the hull, which get the hull's mean value coordinates alone.
+    pub fn outside_count(&self) -> usize {
+        self.deformer.outside_count()
+    }
+
+    /// The lowest shape quality of partition 1's cells (1 for a regular tetrahedron, 0 for a
+    /// flat one), `None` while partition 1 is the hull. Below
+    /// [`POOR_CELL_QUALITY`](super::POOR_CELL_QUALITY) a
+    /// coordinate ramps steeply across that cell.
+    pub fn worst_cell_quality(&self) -> Option<f64> {
+        self.deformer.worst_cell_quality()
+    }
+
+    /// Hull triangles as control-point indices, counter-clockwise from outside, for drawing.
+    pub fn hull_triangles(&self) -> &[[u32; 3]] {
+        self.deformer.hull_triangles()
+    }
+
+    /// Edges of partition 1's cells (the hull's edges when it has none), for drawing.
+    pub fn partition_edges(&self) -> Vec<[u32; 2]> {
+        self.deformer.partition_edges()
+    }
+
+    /// What the last build of the hull, partitions and coordinates took.
+    pub fn timings(&self) -> Timings {
+        self.deformer.timings()
+    }
+
+    /// Bytes the stored coordinates take.
+    pub fn coordinates_memory_bytes(&self) -> usize {
+        self.deformer.coordinates().memory_bytes()
+    }
+
+    /// Each vertex's `f32` coordinate for control point `point`, in the frames' vertex order,
+    /// into `column` (a heatmap, or a column a GPU keeps).
+    pub fn column_f32_into(&self, point: usize, column: &mut Vec<f32>) {
+        self.deformer.coordinates().column_f32_into(point, column);
     }
 
     /// How the frames number the vertices of the rest mesh.
@@ -365,6 +453,55 @@ impl PosedMesh {
         self.picking.hits(&self.triangles, positions, ray)
     }
 
+    /// The rest mesh deformed by eq. 2 in full precision for `targets` under `handles`, in file
+    /// order: what `cagefree deform` writes.
+    pub fn deformed_mesh(&self, targets: &[DVec3], handles: HandleMode) -> Result<Mesh, CageError> {
+        Ok(Mesh {
+            positions: self.deformed_vertices(targets, handles)?,
+            triangles: self.mesh.triangles.clone(),
+        })
+    }
+
+    /// The rest shape and the shape at every key of `animation` under `handles`, with their
+    /// unit normals, in file order: what an animation export writes. Eq. 2 by the `f32` kernel
+    /// the editor draws with, normals as the editor shades them.
+    pub fn animation_shapes(
+        &self,
+        animation: &Animation,
+        handles: HandleMode,
+    ) -> Result<AnimationShapes, CageError> {
+        let count = self.vertex_count();
+        // Patches of their own, so that an export does not disturb the frames' drag sums.
+        let mut patches = VertexNormals::new(&self.triangles, count);
+        let mut packed = vec![PACKED_Z; count];
+        let mut shape = |positions: &[Vec3]| -> Result<Shape, CageError> {
+            patches.compute(positions, &mut packed)?;
+            let normals: Vec<Vec3> = packed.par_iter().map(|&n| unpack_normal(n)).collect();
+            Ok(Shape {
+                positions: self.order.restore(positions),
+                normals: self.order.restore(&normals),
+            })
+        };
+        let rest: Vec<Vec3> = self
+            .deformer
+            .rest_vertices()
+            .par_iter()
+            .map(|p| p.as_vec3())
+            .collect();
+        let rest = shape(&rest)?;
+        let mut positions = vec![Vec3::ZERO; count];
+        let mut keys = Vec::with_capacity(animation.keys().len());
+        for key in animation.keys() {
+            self.deformer
+                .deform_into(&key.targets, handles, &mut positions)?;
+            keys.push(KeyShape {
+                time_s: key.time_s,
+                shape: shape(&positions)?,
+            });
+        }
+        Ok(AnimationShapes { rest, keys })
+    }
+
     /// Eq. 2 in full precision for `targets` under `handles`, in file order: the mesh a bake or
     /// an export gets.
     pub fn deformed_vertices(
@@ -401,7 +538,7 @@ fn new_deformer(
     mode: CoordinateMode,
     rest_vertices: &[DVec3],
     points: &[DVec3],
-    buffers: &MeshCoordinateBuffers,
+    buffers: &CoordinateBuffers,
 ) -> Result<Deformer, CageError> {
     Deformer::with_mode_and_buffers(rest_vertices, points, mode, buffers)
 }
@@ -421,3 +558,4 @@ fn rebuilt(removed: Vec<u32>, deformer: &Deformer) -> Change {
 fn elapsed_ms(start: Instant) -> f64 {
     start.elapsed().as_secs_f64() * 1e3
 }
+

@@ -126,7 +126,7 @@ mod tests {
             }),
             MeshOrigin::Unsaved { name: "t".into() },
         );
-        document.points.push(ControlPoint::at_rest(DVec3::splat(x)));
+        document.control_points.push(ControlPoint::at_rest(DVec3::splat(x)));
         document
     }
 

@@ -55,7 +55,7 @@ fn with_keys(document: &Document, mut keys: Vec<PoseKey>) -> Result<Document, An
     next.animation = if keys.is_empty() {
         None
     } else {
-        Some(Animation::new(keys, document.points.len())?)
+        Some(Animation::new(keys, document.control_points.len())?)
     };
     Ok(next)
 }
@@ -87,7 +87,7 @@ mod tests {
     fn keys_are_set_replaced_moved_and_deleted_in_time_order() {
         let mut document = document();
         document = with_key_set(&document, 1.0).unwrap();
-        document.points[0].deformed += DVec3::X;
+        document.control_points[0].deformed += DVec3::X;
         document = with_key_set(&document, 0.5).unwrap();
         let times = |d: &Document| -> Vec<f64> {
             d.animation

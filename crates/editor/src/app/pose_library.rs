@@ -39,7 +39,7 @@ impl PoseLibrary {
         let Some(pose) = self.poses.get(index) else {
             return;
         };
-        let count = editor.document().points.len();
+        let count = editor.document().control_points.len();
         if pose.targets.len() != count {
             editor.fail(format!(
                 "pose \"{}\" was stored with {} control points and the scene has {count} now; store it again for these points",

@@ -11,7 +11,7 @@ pub fn posing_panel_ui(ui: &mut egui::Ui, editor: &mut Editor) {
     ui.label(format!(
         "{} of {} points selected",
         editor.selected().len(),
-        editor.document().points.len()
+        editor.document().control_points.len()
     ));
     ui.horizontal(|ui| {
         ui.label("Pivot:");

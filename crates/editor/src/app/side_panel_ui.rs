@@ -1,8 +1,8 @@
 //! The side panel: handle mode, the paper's Table 1 columns live, warnings, the control points in
 //! insertion order with numeric editing, and numeric insertion.
 
-use cagefree_core::partition::POOR_QUALITY;
-use cagefree_core::{HandleMode, PointKind};
+use cagefree_core::HandleMode;
+use cagefree_core::posing::{POOR_CELL_QUALITY, PointKind};
 use egui::{DragValue, RichText};
 use glam::DVec3;
 
@@ -65,7 +65,7 @@ fn document_ui(ui: &mut egui::Ui, editor: &mut Editor) {
     }
     ui.horizontal(|ui| {
         ui.label("Handles:");
-        let current = editor.document().mode;
+        let current = editor.document().handles;
         for mode in HandleMode::ALL {
             if ui.selectable_label(current == mode, mode.name()).clicked() && current != mode {
                 editor.set_mode(mode);
@@ -82,24 +82,20 @@ fn document_ui(ui: &mut egui::Ui, editor: &mut Editor) {
 
 fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {
     let vertex_count = editor.document().mesh.vertex_count();
-    let point_count = editor.document().points.len();
-    let Some(deformer) = editor
-        .solver()
-        .engine(editor.document())
-        .map(|engine| engine.deformer())
-    else {
+    let point_count = editor.document().control_points.len();
+    let Some(engine) = editor.solver().engine(editor.document()) else {
         ui.label(format!(
             "{vertex_count} model points, {point_count} control points"
         ));
         ui.weak("Coordinates are being computed…");
         return;
     };
-    let timings = deformer.timings();
-    let interior = deformer.interior_count();
-    let convexes = deformer.convex_count();
-    let outside = deformer.outside_count();
-    let quality = deformer.worst_cell_quality();
-    let memory_mib = deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0);
+    let timings = engine.timings();
+    let interior = engine.interior_count();
+    let convexes = engine.convex_count();
+    let outside = engine.outside_count();
+    let quality = engine.worst_cell_quality();
+    let memory_mib = engine.coordinates_memory_bytes() as f64 / (1024.0 * 1024.0);
     egui::Grid::new("table 1")
         .num_columns(2)
         .striped(true)
@@ -127,7 +123,7 @@ fn statistics_ui(ui: &mut egui::Ui, editor: &mut Editor, times: FrameTimes) {
             row("Eq. 2 + normals (ms)", format!("{:.1}", times.pose_ms));
             row("Upload (ms)", format!("{:.1}", times.upload_ms));
         });
-    if quality.is_some_and(|q| q < POOR_QUALITY) {
+    if quality.is_some_and(|q| q < POOR_CELL_QUALITY) {
         ui.colored_label(
             ui.visuals().warn_fg_color,
             "Warning: a cell of partition 1 is poorly shaped: the coordinates ramp steeply across \
@@ -169,18 +165,15 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
         ui.weak("(insertion order = partition order)");
     });
     let kinds: Vec<Option<PointKind>> = {
-        let deformer = editor
-            .solver()
-            .engine(editor.document())
-            .map(|engine| engine.deformer());
-        (0..editor.document().points.len())
-            .map(|i| deformer.map(|d| d.point_kind(i)))
+        let engine = editor.solver().engine(editor.document());
+        (0..editor.document().control_points.len())
+            .map(|i| engine.map(|engine| engine.point_kind(i)))
             .collect()
     };
     let count = kinds.len();
     let mut action = None;
     for (index, kind) in kinds.into_iter().enumerate() {
-        let point = editor.document().points[index];
+        let point = editor.document().control_points[index];
         let moved = point.deformed != point.rest;
         ui.horizontal(|ui| {
             let kind_name = match kind {
@@ -264,10 +257,10 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
 
 /// Numeric editing of the selected point's position (one undo step per edit).
 fn selected_point_ui(ui: &mut egui::Ui, editor: &mut Editor, index: usize) {
-    let point = editor.document().points[index];
+    let point = editor.document().control_points[index];
     // Scaled by the control points' extent, which encloses the mesh: the mesh's own bounds would
     // be a pass over every vertex in every frame that shows this.
-    let points = &editor.document().points;
+    let points = &editor.document().control_points;
     let (lo, hi) = points.iter().fold((point.rest, point.rest), |(lo, hi), p| {
         (lo.min(p.rest), hi.max(p.rest))
     });

@@ -15,28 +15,25 @@
 
 use std::sync::Arc;
 
-use cagefree_core::posing::{BuildParams, Drawn, Edit, Frame, PosedMesh, Summation};
-use cagefree_core::ray::{Hit, Ray};
+use cagefree_core::posing::{
+    BuildOptions, Drawn, Edit, Frame, Hit, PackedNormal, PosedMesh, Ray, Summation,
+};
 use cagefree_core::vertex_order::VertexOrder;
-use cagefree_core::{CageError, CoordinateMode, Mesh};
+use cagefree_core::{CageError, CoordinateMode, Mesh, Scene};
 use glam::{DVec3, Vec3};
 
 use super::background::{Poll, Task, Waker};
 use super::document::Document;
 
-/// The engine for a document's rest state, built from scratch (opening a file, another
+/// The engine for a scene's rest state, built from scratch (opening a file, another
 /// coordinate mode).
-pub fn build_engine(
-    mesh: Arc<Mesh>,
-    rest: &[DVec3],
-    coordinates: CoordinateMode,
-) -> Result<PosedMesh, CageError> {
-    let params = BuildParams {
-        coordinates,
+pub fn build_engine(scene: &Scene) -> Result<PosedMesh, CageError> {
+    let options = BuildOptions {
         // The first click on a freshly opened mesh should not wait for the hierarchy.
         picking_ahead: true,
+        ..BuildOptions::default()
     };
-    PosedMesh::build(mesh, rest, params)
+    PosedMesh::for_scene(scene, &options)
 }
 
 /// A failed solve hands its starting point back, so the state before the edit stays usable.
@@ -50,8 +47,12 @@ fn solve(
     rest: &[DVec3],
     coordinates: CoordinateMode,
 ) -> Result<PosedMesh, SolveFailure> {
-    let Some(mut engine) = base.filter(|base| base.params().coordinates == coordinates) else {
-        return build_engine(mesh, rest, coordinates).map_err(|e| (e, None));
+    let Some(mut engine) = base.filter(|base| base.coordinate_mode() == coordinates) else {
+        let scene = Scene {
+            coordinates,
+            ..Scene::new(mesh, rest)
+        };
+        return build_engine(&scene).map_err(|e| (e, None));
     };
     let Some(edit) = Edit::between((engine.mesh(), engine.points()), (&mesh, rest)) else {
         return Ok(engine);
@@ -80,7 +81,7 @@ impl Shape {
         self.frame.positions()
     }
 
-    pub fn normals(&self) -> &[cagefree_core::packed_normal::PackedNormal] {
+    pub fn normals(&self) -> &[PackedNormal] {
         self.frame.normals()
     }
 
@@ -256,7 +257,7 @@ impl Solver {
     fn start(&mut self, document: &Document, waker: &Waker) -> Option<SolveError> {
         let rest = document.rest_points();
         if let Some(engine) = &mut self.engine
-            && engine.params().coordinates == document.coordinates
+            && engine.coordinate_mode() == document.coordinates
             && let Some(edit) =
                 Edit::between((engine.mesh(), engine.points()), (&document.mesh, &rest))
             && engine.edits_locally(&edit)
@@ -309,7 +310,7 @@ impl Solver {
         // leaves the frame as it was.
         let posed = engine.pose(
             &document.deformed_points(),
-            document.mode,
+            document.handles,
             summation,
             &mut shape.frame,
         )?;
@@ -344,7 +345,7 @@ impl Solver {
             return;
         };
         let start = std::time::Instant::now();
-        if engine.prepare_drag(points, document.mode, &self.shape.frame) {
+        if engine.prepare_drag(points, document.handles, &self.shape.frame) {
             // The work of this frame for the shape, though nothing moved yet.
             self.last_pose_ms = start.elapsed().as_secs_f64() * 1e3;
         }
@@ -360,7 +361,7 @@ impl Solver {
     /// export gets.
     pub fn deformed_vertices(&self, document: &Document) -> Option<Vec<DVec3>> {
         self.engine(document)?
-            .deformed_vertices(&document.deformed_points(), document.mode)
+            .deformed_vertices(&document.deformed_points(), document.handles)
             .ok()
     }
 
@@ -380,6 +381,6 @@ impl Solver {
 
 /// Whether `engine` is for `document`'s rest state, in its coordinate mode.
 fn is_for(engine: &PosedMesh, document: &Document) -> bool {
-    engine.params().coordinates == document.coordinates
+    engine.coordinate_mode() == document.coordinates
         && engine.is_for(&document.mesh, &document.rest_points())
 }

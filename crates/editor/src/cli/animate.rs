@@ -4,9 +4,8 @@
 use super::loaded_scene::LoadedScene;
 use super::output_file::require_extension;
 use anyhow::Context as _;
-use cagefree_core::animation::Animation;
-use cagefree_core::io::scene::Scene;
 use cagefree_core::io::write_shape_animation;
+use cagefree_core::{Animation, Scene};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, clap::Args)]
@@ -23,10 +22,11 @@ pub fn run(args: &AnimateArgs) -> anyhow::Result<()> {
     require_extension(&args.out, &["glb"], "an animation")?;
     let loaded = LoadedScene::open_to_write(&args.scene, &args.out)?;
     let animation = animation_of(&loaded.scene, &args.scene)?;
-    let keys = animation
-        .shapes(&loaded.engine, loaded.scene.handles)
+    let shapes = loaded
+        .engine
+        .animation_shapes(animation, loaded.scene.handles)
         .with_context(|| format!("scene {}: \"animation\"", args.scene.display()))?;
-    write_shape_animation(&args.out, loaded.engine.mesh(), &keys)?;
+    write_shape_animation(&args.out, loaded.engine.mesh(), &shapes)?;
     Ok(())
 }
 
@@ -34,7 +34,7 @@ pub fn run(args: &AnimateArgs) -> anyhow::Result<()> {
 pub fn animation_of<'s>(scene: &'s Scene, scene_path: &Path) -> anyhow::Result<&'s Animation> {
     scene.animation.as_ref().with_context(|| {
         format!(
-            "scene {} has no \"animation\"; add one, \"animation\": {{\"keys\": [{{\"time\": 0, \"deformed\": [[x, y, z], ...]}}, ...]}} with one position per control point (see Scene files in the README)",
+            "scene {} has no \"animation\"; add one, \"animation\": {{\"keys\": [{{\"time\": 0, \"deformed\": [[x, y, z], ...]}}, ...]}} with one position per control point (see docs/scene-file.md)",
             scene_path.display()
         )
     })

@@ -1,8 +1,7 @@
 //! `cagefree info`: the structure of a scene's partitions.
 
 use super::loaded_scene::LoadedScene;
-use cagefree_core::PointKind;
-use cagefree_core::partition::POOR_QUALITY;
+use cagefree_core::posing::{POOR_CELL_QUALITY, PointKind};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -40,27 +39,30 @@ pub struct SceneInfo {
 
 impl SceneInfo {
     pub fn of(loaded: &LoadedScene) -> Self {
-        let deformer = loaded.engine.deformer();
-        let points = 0..deformer.points().len();
+        let engine = &loaded.engine;
+        let points = 0..engine.points().len();
         let of_kind = |kind| {
             points
                 .clone()
-                .filter(|&i| deformer.point_kind(i) == kind)
+                .filter(|&i| engine.point_kind(i) == kind)
                 .collect()
         };
         Self {
-            mesh: loaded.scene.mesh_path.display().to_string(),
-            mesh_vertices: loaded.engine.vertex_count(),
-            control_points: deformer.points().len(),
+            mesh: loaded.mesh_path.display().to_string(),
+            mesh_vertices: engine.vertex_count(),
+            control_points: engine.points().len(),
             hull_points: of_kind(PointKind::Hull),
             interior_points: of_kind(PointKind::Interior),
-            convexes_per_partition: [1, deformer.partition().convex_count()],
-            vertices_outside_hull: deformer.outside_count(),
-            worst_cell_quality: deformer.worst_cell_quality(),
-            coordinates_bytes: deformer.coordinates().memory_bytes(),
+            convexes_per_partition: [1, engine.convex_count() - 1],
+            vertices_outside_hull: engine.outside_count(),
+            worst_cell_quality: engine.worst_cell_quality(),
+            coordinates_bytes: engine.coordinates_memory_bytes(),
             handles: loaded.scene.handles.name(),
-            coordinates: deformer.mode().name(),
-            locality: deformer.mode().locality().map(|locality| locality.get()),
+            coordinates: engine.coordinate_mode().name(),
+            locality: engine
+                .coordinate_mode()
+                .locality()
+                .map(|locality| locality.get()),
         }
     }
 
@@ -96,8 +98,8 @@ impl SceneInfo {
             self.handles,
         );
         // The smooth coordinates do not read the cells.
-        if self.locality.is_none() && self.worst_cell_quality.is_some_and(|q| q < POOR_QUALITY) {
-            text.push_str(&format!("\nwarning: a cell of partition 1 is poorly shaped (quality below {POOR_QUALITY}): coordinates ramp steeply across it; move interior points away from the hull's faces and from each other"));
+        if self.locality.is_none() && self.worst_cell_quality.is_some_and(|q| q < POOR_CELL_QUALITY) {
+            text.push_str(&format!("\nwarning: a cell of partition 1 is poorly shaped (quality below {POOR_CELL_QUALITY}): coordinates ramp steeply across it; move interior points away from the hull's faces and from each other"));
         }
         if self.vertices_outside_hull > 0 {
             text.push_str(match self.coordinates {

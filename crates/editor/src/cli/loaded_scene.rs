@@ -3,16 +3,16 @@
 
 use super::output_file::refuse_input;
 use anyhow::Context as _;
-use cagefree_core::io::read_mesh_and_inputs;
-use cagefree_core::io::scene::Scene;
-use cagefree_core::posing::{BuildParams, PosedMesh};
-use cagefree_core::{CageError, Mesh};
-use std::path::Path;
-use std::sync::Arc;
+use cagefree_core::io::read_scene;
+use cagefree_core::posing::{BuildOptions, PosedMesh};
+use cagefree_core::{Mesh, Scene};
+use std::path::{Path, PathBuf};
 
 #[derive(Debug)]
 pub struct LoadedScene {
     pub scene: Scene,
+    /// The mesh file the scene names.
+    pub mesh_path: PathBuf,
     pub engine: PosedMesh,
 }
 
@@ -22,54 +22,37 @@ impl LoadedScene {
     }
 
     /// Opens the scene for a command that writes `output`, refusing before the coordinates are
-    /// computed when `output` is one of the files read.
+    /// computed when `output` is one of the files read: the scene (checked before it is read),
+    /// its mesh, or one of the mesh's files (glTF buffers and images).
     pub fn open_to_write(scene_path: &Path, output: &Path) -> anyhow::Result<Self> {
         Self::open_for(scene_path, Some(output))
     }
 
     fn open_for(scene_path: &Path, output: Option<&Path>) -> anyhow::Result<Self> {
-        let (scene, mesh) = read_scene_and_mesh(scene_path, output)?;
-        let engine = build_engine(&scene, mesh)
+        let refuse = |input: &Path, role: &str| match output {
+            Some(output) => refuse_input(output, input, role),
+            None => Ok(()),
+        };
+        refuse(scene_path, "the scene")?;
+        let read = read_scene(scene_path)?;
+        refuse(&read.mesh_path, "the scene's mesh")?;
+        for input in &read.mesh_inputs {
+            refuse(input, "a file of the scene's mesh")?;
+        }
+        let engine = PosedMesh::for_scene(&read.scene, &BuildOptions::default())
             .with_context(|| format!("scene {}: control_points", scene_path.display()))?;
-        Ok(Self { scene, engine })
+        Ok(Self {
+            scene: read.scene,
+            mesh_path: read.mesh_path,
+            engine,
+        })
     }
 
     /// The mesh in the scene's deformed pose (eq. 2 under the scene's handle mode), in file
     /// order.
     pub fn deformed_mesh(&self) -> anyhow::Result<Mesh> {
-        let positions = self
+        Ok(self
             .engine
-            .deformed_vertices(&self.scene.deformed_points(), self.scene.handles)?;
-        Ok(Mesh {
-            positions,
-            triangles: self.engine.mesh().triangles.clone(),
-        })
+            .deformed_mesh(&self.scene.deformed_points(), self.scene.handles)?)
     }
-}
-
-/// The posing engine of `scene`'s rest state on `mesh`, in the scene's coordinate mode.
-pub fn build_engine(scene: &Scene, mesh: Mesh) -> Result<PosedMesh, CageError> {
-    let params = BuildParams {
-        coordinates: scene.coordinates,
-        ..BuildParams::default()
-    };
-    PosedMesh::build(Arc::new(mesh), &scene.rest_points(), params)
-}
-
-/// Reads the scene and its mesh. With an `output`, refuses it when it is the scene, the mesh or
-/// one of the mesh's files (glTF buffers and images): the scene is checked before it is read,
-/// the mesh files as soon as the mesh names them.
-fn read_scene_and_mesh(scene_path: &Path, output: Option<&Path>) -> anyhow::Result<(Scene, Mesh)> {
-    let refuse = |input: &Path, role: &str| match output {
-        Some(output) => refuse_input(output, input, role),
-        None => Ok(()),
-    };
-    refuse(scene_path, "the scene")?;
-    let scene = Scene::load(scene_path)?;
-    refuse(&scene.mesh_path, "the scene's mesh")?;
-    let (mesh, inputs) = read_mesh_and_inputs(&scene.mesh_path)?;
-    for input in &inputs {
-        refuse(input, "a file of the scene's mesh")?;
-    }
-    Ok((scene, mesh))
 }

@@ -56,7 +56,9 @@ pub struct CameraPlacement {
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     let format = image_format(&args.out)?;
-    let LoadedScene { scene, mut engine } = LoadedScene::open_to_write(&args.scene, &args.out)?;
+    let LoadedScene {
+        scene, mut engine, ..
+    } = LoadedScene::open_to_write(&args.scene, &args.out)?;
     let targets = match args.time {
         None => scene.deformed_points(),
         Some(time_s) => animation_of(&scene, &args.scene)?.sample(time_s),

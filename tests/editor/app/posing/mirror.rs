@@ -15,7 +15,7 @@ fn the_mirror_inserts_pairs_and_moves_partners_by_the_mirrored_transform() {
     // The teapot's 8 corners pair across the X plane; the interior point has no partner.
     harness.get_by_label("1 point has no mirror partner (drawn magenta)");
 
-    let count = harness.state().editor().document().points.len();
+    let count = harness.state().editor().document().control_points.len();
     let rect = harness.state().viewport().rect();
     click(
         &mut harness,

@@ -24,7 +24,7 @@ pub fn harness() -> Harness<'static, EditorApp> {
 
 pub fn screen_of(harness: &Harness<'_, EditorApp>, index: usize) -> Pos2 {
     let app = harness.state();
-    let point = app.editor().document().points[index].deformed;
+    let point = app.editor().document().control_points[index].deformed;
     app.viewport().screen_position(point.as_vec3()).unwrap()
 }
 
@@ -35,7 +35,7 @@ pub fn selected(harness: &Harness<'_, EditorApp>) -> Vec<usize> {
 /// A point whose marker is inside the view and well apart from every other marker, so a click
 /// on it is a click on it alone.
 pub fn lone_marker(harness: &Harness<'_, EditorApp>, not: usize) -> usize {
-    let count = harness.state().editor().document().points.len();
+    let count = harness.state().editor().document().control_points.len();
     let view = harness.state().viewport().rect().shrink(20.0);
     (0..count)
         .filter(|&i| i != not)

@@ -20,7 +20,7 @@ fn row_toggled(harness: &Harness<'_, EditorApp>, label: &str) -> Option<Toggled>
 #[test]
 fn click_shift_click_box_all_none_invert_and_the_side_panel_follow() {
     let mut harness = harness();
-    let count = harness.state().editor().document().points.len();
+    let count = harness.state().editor().document().control_points.len();
     let interior = 8;
     let at = screen_of(&harness, interior);
     click(&mut harness, at, Modifiers::NONE);
@@ -43,7 +43,7 @@ fn click_shift_click_box_all_none_invert_and_the_side_panel_follow() {
         "the last clicked is active"
     );
     assert_eq!(
-        harness.state().editor().document().points.len(),
+        harness.state().editor().document().control_points.len(),
         count,
         "Shift+click on a point selects, it does not insert"
     );
@@ -80,7 +80,7 @@ fn click_shift_click_box_all_none_invert_and_the_side_panel_follow() {
     );
     assert_eq!(selected(&harness), [interior]);
     assert_eq!(
-        harness.state().editor().document().points.len(),
+        harness.state().editor().document().control_points.len(),
         count,
         "a box select inserts nothing"
     );

@@ -21,24 +21,30 @@ use rayon::prelude::*;
 
 use super::write::{FloatUse, GlbBuilder, write_container};
 use crate::Mesh;
-use crate::animation::KeyShape;
 use crate::first_where::first_where;
 use crate::io::MeshIoError;
-use crate::normals::VertexNormals;
-use crate::packed_normal::{PACKED_Z, PackedNormal, unpack_normal};
+use crate::posing::{AnimationShapes, KeyShape};
 
-/// Writes `rest` with `keys` as one GLB (see the module documentation). `rest` has passed the
-/// mesh checks, `f32` range included; the keys are checked here.
+/// Writes `rest` with the shapes of `animation` as one GLB (see the module documentation).
+/// `rest` has passed the mesh checks, `f32` range included; the keys are checked here.
 pub(in crate::io) fn write(
     out: &mut dyn Write,
     rest: &Mesh,
-    keys: &[KeyShape],
+    animation: &AnimationShapes,
     file: &Path,
 ) -> Result<(), MeshIoError> {
+    let keys = &animation.keys[..];
     check_times(keys, file)?;
     let rest_f32: Vec<Vec3> = rest.positions.par_iter().map(|p| p.as_vec3()).collect();
-    let mut normals = UnitNormals::new(rest);
-    let rest_normals = normals.of(&rest_f32);
+    let rest_normals = &animation.rest.normals;
+    if rest_normals.len() != rest_f32.len() {
+        return Err(MeshIoError::KeyVertexCount {
+            file: file.to_owned(),
+            key: 0,
+            positions: rest_normals.len(),
+            vertices: rest_f32.len(),
+        });
+    }
 
     let mut document = GlbBuilder::default();
     // Positions and normals of the rest mesh and of every key, the indices, the times and the
@@ -58,32 +64,36 @@ pub(in crate::io) fn write(
         ),
         (
             Semantic::Normals,
-            document.push_floats(components(&rest_normals), Type::Vec3, FloatUse::Attribute),
+            document.push_floats(components(rest_normals), Type::Vec3, FloatUse::Attribute),
         ),
     ];
     let indices = document.push_indices(rest.triangles.iter().flatten().copied());
     let mut targets = Vec::with_capacity(keys.len());
     for (index, key) in keys.iter().enumerate() {
-        if key.positions.len() != rest_f32.len() {
+        let shape = &key.shape;
+        let wrong_count = [shape.positions.len(), shape.normals.len()]
+            .into_iter()
+            .find(|&count| count != rest_f32.len());
+        if let Some(positions) = wrong_count {
             return Err(MeshIoError::KeyVertexCount {
                 file: file.to_owned(),
                 key: index,
-                positions: key.positions.len(),
+                positions,
                 vertices: rest_f32.len(),
             });
         }
-        check_f32(&key.positions, file, index, key)?;
-        let displacements: Vec<Vec3> = key
+        check_f32(&shape.positions, file, index, key)?;
+        let displacements: Vec<Vec3> = shape
             .positions
             .par_iter()
             .zip(&rest_f32)
             .map(|(&p, &r)| p - r)
             .collect();
         check_f32(&displacements, file, index, key)?;
-        let normal_displacements: Vec<Vec3> = normals
-            .of(&key.positions)
+        let normal_displacements: Vec<Vec3> = shape
+            .normals
             .par_iter()
-            .zip(&rest_normals)
+            .zip(rest_normals)
             .map(|(&n, &r)| n - r)
             .collect();
         targets.push(json::mesh::MorphTarget {
@@ -194,28 +204,6 @@ fn check_f32(
             time_s: key.time_s,
             vertex,
         }),
-    }
-}
-
-/// Unit vertex normals (glTF requires unit NORMAL vectors), as the editor shades them.
-struct UnitNormals {
-    normals: VertexNormals,
-    packed: Vec<PackedNormal>,
-}
-
-impl UnitNormals {
-    fn new(mesh: &Mesh) -> Self {
-        Self {
-            normals: VertexNormals::new(&mesh.triangles, mesh.positions.len()),
-            packed: vec![PACKED_Z; mesh.positions.len()],
-        }
-    }
-
-    fn of(&mut self, positions: &[Vec3]) -> Vec<Vec3> {
-        self.normals
-            .compute(positions, &mut self.packed)
-            .expect("one position and one normal per vertex of the mesh the normals are for");
-        self.packed.par_iter().map(|&n| unpack_normal(n)).collect()
     }
 }
 

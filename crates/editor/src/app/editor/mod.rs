@@ -11,8 +11,8 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::Context as _;
-use cagefree_core::Mesh;
-use cagefree_core::io::scene::ControlPoint;
+use cagefree_core::posing::{Hit, Ray};
+use cagefree_core::{ControlPoint, Mesh};
 use cagefree_core::posing::PosedMesh;
 use glam::DVec3;
 
@@ -95,8 +95,8 @@ impl Editor {
             .context("the embedded teapot has no vertices")?;
         // Inside the spout's end of the body, so that it has a visible influence.
         let interior = lo + (hi - lo) * DVec3::new(0.62, 0.55, 0.5);
-        document.points.push(ControlPoint::at_rest(interior));
-        let engine = build_engine(mesh, &document.rest_points(), document.coordinates)?;
+        document.control_points.push(ControlPoint::at_rest(interior));
+        let engine = build_engine(&document.scene)?;
         let mut solver = Solver::default();
         solver.install(engine);
         let mut editor = Self {
@@ -159,7 +159,7 @@ impl Editor {
     }
 
     pub fn set_selection(&mut self, mut selection: Selection) {
-        selection.clamp(self.document.points.len());
+        selection.clamp(self.document.control_points.len());
         self.selection = selection;
     }
 
@@ -322,10 +322,10 @@ impl Editor {
     /// Shows the points at `targets` (a time of the animation): like a frame change in
     /// Blender, not an edit, so no undo step. Ignored unless there is one target per point.
     pub fn show_pose(&mut self, targets: &[DVec3]) {
-        if targets.len() != self.document.points.len() || self.gesture.is_some() {
+        if targets.len() != self.document.control_points.len() || self.gesture.is_some() {
             return;
         }
-        for (point, &target) in self.document.points.iter_mut().zip(targets) {
+        for (point, &target) in self.document.control_points.iter_mut().zip(targets) {
             point.deformed = target;
         }
         self.poll();
@@ -348,20 +348,20 @@ impl Editor {
     }
 
     fn clamp_selection(&mut self) {
-        self.selection.clamp(self.document.points.len());
+        self.selection.clamp(self.document.control_points.len());
     }
 
     /// Every hit of `ray` with the shape on screen, nearest first.
-    pub fn hits(&mut self, ray: &cagefree_core::ray::Ray) -> Vec<cagefree_core::ray::Hit> {
+    pub fn hits(&mut self, ray: &Ray) -> Vec<Hit> {
         self.solver.hits(&self.document, ray)
     }
 
     /// The shape on screen in full precision (eq. 2 of the current pose), e.g. for export.
     pub fn deformed_mesh(&self) -> Option<Mesh> {
-        Some(Mesh {
-            positions: self.solver.deformed_vertices(&self.document)?,
-            triangles: self.document.mesh.triangles.clone(),
-        })
+        self.solver
+            .engine(&self.document)?
+            .deformed_mesh(&self.document.deformed_points(), self.document.handles)
+            .ok()
     }
 }
 
@@ -377,7 +377,7 @@ mod tests {
         // A second interior point 1e-7 diagonals from the first (coinciding only below 1e-9):
         // their smooth coordinates are all but equal, a singular system for interpolating
         // handles (condition ~1e12), though the paper's handles pose it.
-        let first = editor.document().points[8].rest;
+        let first = editor.document().control_points[8].rest;
         let (lo, hi) = editor.document().mesh.bounds().unwrap();
         editor.insert_point(first + DVec3::new(1.0, 0.3, 0.2).normalize() * 1e-7 * lo.distance(hi));
         assert_eq!(editor.error(), None);
@@ -392,7 +392,7 @@ mod tests {
             ),
             "{error}"
         );
-        assert_eq!(editor.document().mode, HandleMode::Paper);
+        assert_eq!(editor.document().handles, HandleMode::Paper);
         assert_eq!(editor.history().undo_label(), Some("Insert point 9"));
         assert_eq!(editor.history().redo_label(), None);
         assert_eq!(editor.solver().shape().positions(), &shown[..]);

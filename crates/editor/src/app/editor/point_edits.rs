@@ -78,7 +78,7 @@ impl Editor {
 
     /// Deletes control point `index`; later points move down by one. Bakes like an insertion.
     pub fn delete_point(&mut self, index: usize) {
-        if index >= self.document.points.len() {
+        if index >= self.document.control_points.len() {
             return;
         }
         let Some(mut next) = self.baked() else {
@@ -124,7 +124,7 @@ impl Editor {
     /// Moves control point `from` to position `to` of the insertion order (which rebuilds
     /// partition 1 in the new order). Bakes like an insertion.
     pub fn reorder_point(&mut self, from: usize, to: usize) {
-        let count = self.document.points.len();
+        let count = self.document.control_points.len();
         if from >= count || to >= count || from == to {
             return;
         }
@@ -143,7 +143,7 @@ impl Editor {
     /// move). Successive calls form one undo step, closed by [`Self::end_gesture`]; the shape
     /// follows at the next [`Self::poll`].
     pub fn set_deformed(&mut self, index: usize, deformed: DVec3) {
-        let Some(current) = self.document.points.get(index).map(|p| p.deformed) else {
+        let Some(current) = self.document.control_points.get(index).map(|p| p.deformed) else {
             return;
         };
         if self.gesture.is_none() {
@@ -155,7 +155,7 @@ impl Editor {
                 reflection.partners(&self.document.rest_points())[index]
         {
             let moved = reflection.reflect(deformed) - reflection.reflect(current);
-            targets.push((partner, self.document.points[partner].deformed + moved));
+            targets.push((partner, self.document.control_points[partner].deformed + moved));
         }
         self.set_targets(&targets);
     }
@@ -176,7 +176,7 @@ impl Editor {
             return;
         }
         for &(index, deformed) in targets {
-            if let Some(point) = self.document.points.get_mut(index)
+            if let Some(point) = self.document.control_points.get_mut(index)
                 && deformed.is_finite()
             {
                 point.deformed = deformed;

@@ -3,8 +3,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use cagefree_core::io::read_mesh;
-use cagefree_core::io::scene::Scene;
+use cagefree_core::io::{read_mesh, read_scene, write_scene};
 
 use super::{Editor, Loaded};
 use crate::app::document::{Document, MeshOrigin};
@@ -39,14 +38,7 @@ impl Editor {
                 mesh_path
             }
         };
-        let scene = Scene {
-            mesh_path: mesh_path.clone(),
-            handles: self.document.mode,
-            coordinates: self.document.coordinates,
-            control_points: self.document.points.clone(),
-            animation: self.document.animation.clone(),
-        };
-        scene.save(path)?;
+        write_scene(path, &self.document.scene, &mesh_path)?;
         // The rest mesh is now that file; not an edit, so no undo step.
         self.document.mesh_origin = MeshOrigin::File(mesh_path);
         self.scene_path = Some(path.to_owned());
@@ -59,15 +51,10 @@ impl Editor {
 /// needs, off the UI thread.
 pub(super) fn load(path: &Path) -> anyhow::Result<Loaded> {
     let (document, scene_path) = if is_scene(path) {
-        let scene = Scene::load(path)?;
-        let mesh = Arc::new(read_mesh(&scene.mesh_path)?);
+        let read = read_scene(path)?;
         let document = Document {
-            mesh,
-            mesh_origin: MeshOrigin::File(scene.mesh_path),
-            points: scene.control_points,
-            mode: scene.handles,
-            coordinates: scene.coordinates,
-            animation: scene.animation,
+            scene: read.scene,
+            mesh_origin: MeshOrigin::File(read.mesh_path),
         };
         (document, Some(path.to_owned()))
     } else {
@@ -75,8 +62,7 @@ pub(super) fn load(path: &Path) -> anyhow::Result<Loaded> {
         let origin = MeshOrigin::File(path.to_owned());
         (Document::with_surrounding_points(mesh, origin), None)
     };
-    let mesh = Arc::clone(&document.mesh);
-    let engine = build_engine(mesh, &document.rest_points(), document.coordinates)?;
+    let engine = build_engine(&document.scene)?;
     Ok(Loaded {
         document,
         engine,

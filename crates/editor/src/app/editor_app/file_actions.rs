@@ -108,8 +108,8 @@ impl EditorApp {
             .solver()
             .engine(document)
             .ok_or_else(|| anyhow::anyhow!("the coordinates are still being computed"))?;
-        let keys = animation.shapes(engine, document.mode)?;
-        cagefree_core::io::write_shape_animation(path, engine.mesh(), &keys)?;
+        let shapes = engine.animation_shapes(animation, document.handles)?;
+        cagefree_core::io::write_shape_animation(path, engine.mesh(), &shapes)?;
         Ok(())
     }
 

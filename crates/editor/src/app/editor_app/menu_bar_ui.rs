@@ -114,7 +114,7 @@ impl EditorApp {
                 }
             });
             ui.menu_button("Handles", |ui| {
-                let current = self.editor.document().mode;
+                let current = self.editor.document().handles;
                 for mode in HandleMode::ALL {
                     if ui.radio(current == mode, mode.name()).clicked() && current != mode {
                         self.editor.set_mode(mode);

@@ -191,13 +191,13 @@ impl EditorApp {
             Command::DeleteSelected => self.editor.delete_selected(),
             Command::SelectAll => {
                 let mut selection = self.editor.selected().clone();
-                selection.all(self.editor.document().points.len());
+                selection.all(self.editor.document().control_points.len());
                 self.editor.set_selection(selection);
             }
             Command::Deselect => self.editor.set_selection(Selection::default()),
             Command::InvertSelection => {
                 let mut selection = self.editor.selected().clone();
-                selection.invert(self.editor.document().points.len());
+                selection.invert(self.editor.document().control_points.len());
                 self.editor.set_selection(selection);
             }
             Command::BoxSelect => self.viewport.box_select.armed = true,
@@ -225,7 +225,7 @@ impl EditorApp {
             Command::ToggleHeatmap => self.settings.heatmap ^= true,
             Command::ToggleLabels => self.settings.labels ^= true,
             Command::ToggleHandleMode => {
-                let next = match self.editor.document().mode {
+                let next = match self.editor.document().handles {
                     HandleMode::Paper => HandleMode::Interpolating,
                     HandleMode::Interpolating => HandleMode::Paper,
                 };

@@ -9,7 +9,7 @@ mod pointer_input;
 
 use pointer_input::{PointDrag, handle_input};
 
-use cagefree_core::PointKind;
+use cagefree_core::posing::PointKind;
 use egui::{Rect, Sense};
 use glam::{Vec2, Vec3};
 
@@ -142,10 +142,7 @@ impl Viewport {
 /// Markers for the document's points: kind from the deformer (or unpaired, with the mirror
 /// on), selection and hover on top.
 fn markers(editor: &Editor, hovered: Option<usize>) -> Vec<Marker> {
-    let deformer = editor
-        .solver()
-        .engine(editor.document())
-        .map(|engine| engine.deformer());
+    let engine = editor.solver().engine(editor.document());
     let partners = editor
         .tools()
         .mirror
@@ -165,7 +162,7 @@ fn markers(editor: &Editor, hovered: Option<usize>) -> Vec<Marker> {
             } else if partners.as_ref().map(|p| p[index]) == Some(Partner::Unpaired) {
                 MarkerKind::Unpaired
             } else {
-                match deformer.map(|d| d.point_kind(index)) {
+                match engine.map(|engine| engine.point_kind(index)) {
                     Some(PointKind::Interior) => MarkerKind::Interior,
                     _ => MarkerKind::Hull,
                 }
@@ -206,12 +203,11 @@ pub fn viewport_ui(
         .flatten();
     viewport.refresh_heatmap(editor, heatmap_point);
     let markers = markers(editor, viewport.hovered);
-    let deformer = editor
-        .solver()
-        .engine(editor.document())
-        .map(|engine| engine.deformer());
-    let (hull_triangles, partition_edges) = match deformer {
-        Some(d) if settings.partitions => (d.hull_triangles().to_vec(), d.partition_edges()),
+    let engine = editor.solver().engine(editor.document());
+    let (hull_triangles, partition_edges) = match engine {
+        Some(engine) if settings.partitions => {
+            (engine.hull_triangles().to_vec(), engine.partition_edges())
+        }
         _ => (Vec::new(), Vec::new()),
     };
     let shape = editor.solver().shape();

@@ -87,7 +87,7 @@ pub(super) fn handle_input(
         None
     };
     if let Some((origin, index)) = grabbed {
-        let position = editor.document().points[index].deformed.as_vec3();
+        let position = editor.document().control_points[index].deformed.as_vec3();
         let on_plane = drag_plane_hit(&viewport.camera, size_pt, origin, position);
         viewport.drag = Some(PointDrag {
             index,
@@ -184,7 +184,7 @@ fn drag_point(
     delta: Vec2,
     along_view: bool,
 ) {
-    let Some(current) = editor.document().points.get(drag.index).map(|p| p.deformed) else {
+    let Some(current) = editor.document().control_points.get(drag.index).map(|p| p.deformed) else {
         return;
     };
     let camera = &viewport.camera;
@@ -208,7 +208,7 @@ fn drag_point(
 fn context_menu_ui(ui: &mut egui::Ui, editor: &mut Editor, viewport: &mut Viewport) {
     if let Some(index) = viewport
         .context_point
-        .filter(|&i| i < editor.document().points.len())
+        .filter(|&i| i < editor.document().control_points.len())
     {
         ui.label(format!("Point {index}"));
         if ui.button("Select").clicked() {

@@ -21,10 +21,9 @@ use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, RenderOptions}
 use cagefree_core::animation::{Animation, PoseKey};
 use cagefree_core::control_point_layouts::benchmark_points;
 use cagefree_core::io::{read_mesh, write_shape_animation};
-use cagefree_core::mesh_coordinates::MeshCoordinateBuffers;
 use cagefree_core::mvc_batch::single_precision_kernel;
-use cagefree_core::posing::{BuildParams, Edit, PosedMesh};
-use cagefree_core::{CoordinateMode, HandleMode, Mesh, Timings};
+use cagefree_core::posing::{BuildOptions, Edit, PosedMesh, Timings};
+use cagefree_core::{CoordinateMode, HandleMode, Mesh, Scene};
 use glam::DVec3;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -136,8 +135,8 @@ pub fn measure(
         .bounds()
         .ok_or_else(|| anyhow::anyhow!("{model}: the mesh has no vertices"))?;
     let points = benchmark_points(lo, hi, LAYOUT_SEED);
-    let params = BuildParams::default();
-    let (builds, mut engine) = timed_builds(mesh, &points, params, runs)?;
+    let scene = Scene::new(Arc::clone(mesh), &points);
+    let (builds, mut engine) = timed_builds(&scene, runs)?;
     let gbc_first_ms = builds[0].gbc_ms;
     let connectivity_ms = median(builds.iter().map(|t| t.connectivity_ms).collect());
     let gbc_ms = median(builds.iter().map(|t| t.gbc_ms).collect());
@@ -160,26 +159,28 @@ pub fn measure(
     let inserted = (lo + hi) * 0.5 + (hi - lo) * DVec3::new(0.03, -0.02, 0.01);
     let insert_ms = median_insert_ms(&engine, inserted, runs)?;
     // The layout lists its hull points first.
-    let hull_count = points.len() - engine.deformer().interior_count();
-    let hull_only = PosedMesh::build(Arc::clone(mesh), &points[..hull_count], params)?;
+    let hull_count = points.len() - engine.interior_count();
+    let hull_only = PosedMesh::for_scene(
+        &Scene::new(Arc::clone(mesh), &points[..hull_count]),
+        &BuildOptions::default(),
+    )?;
     let insert_first_ms = median_insert_ms(&hull_only, points[hull_count], runs)?;
     let animate_10_keys_ms = median_animate_ms(&engine, &points, runs)?;
-    let smooth = BuildParams {
+    let smooth = Scene {
         coordinates: CoordinateMode::SMOOTH,
-        ..params
+        ..scene
     };
     drop(hull_only);
-    let (smooth_builds, mut smooth_engine) = timed_builds(mesh, &points, smooth, runs)?;
+    let (smooth_builds, mut smooth_engine) = timed_builds(&smooth, runs)?;
     let gbc_smooth_ms = median(smooth_builds.iter().map(|t| t.gbc_ms).collect());
     let insert_smooth_ms = median_insert_ms(&smooth_engine, inserted, runs)?;
     let smooth_drag = one_point_drag(&mut smooth_engine, &targets, runs)?;
-    let deformer = engine.deformer();
     Ok(BenchRow {
         model,
         model_points: mesh.vertex_count(),
         q: points.len(),
-        interior_q: deformer.interior_count(),
-        convexes: deformer.convex_count(),
+        interior_q: engine.interior_count(),
+        convexes: engine.convex_count(),
         connectivity_ms,
         gbc_ms,
         total_ms,
@@ -202,32 +203,27 @@ pub fn measure(
         insert_smooth_ms,
         drag_deform_smooth_ms: smooth_drag.deform_ms,
         animate_10_keys_ms,
-        coordinates_mib: deformer.coordinates().memory_bytes() as f64 / (1024.0 * 1024.0),
+        coordinates_mib: engine.coordinates_memory_bytes() as f64 / (1024.0 * 1024.0),
         hull_kernel: single_precision_kernel(),
     })
 }
 
-/// `runs` builds of the engine for `mesh` and `points`, and the last one.
+/// `runs` builds of the engine for `scene`, and the last one.
 ///
 /// One build at a time, each dropped before the next, as the editor drops an engine once it has
 /// replaced it. Holding them all made every run write memory new to the process, which this
 /// VM's host backs on first touch (5-30 ms a build, measured here). The first build pays that,
 /// as opening a mesh does, and is reported on its own.
-fn timed_builds(
-    mesh: &Arc<Mesh>,
-    points: &[DVec3],
-    params: BuildParams,
-    runs: u32,
-) -> anyhow::Result<(Vec<Timings>, PosedMesh)> {
+fn timed_builds(scene: &Scene, runs: u32) -> anyhow::Result<(Vec<Timings>, PosedMesh)> {
     // The builds share one pool of coordinate buffers, as the editor's rebuilds of one engine
     // do.
-    let buffers = MeshCoordinateBuffers::default();
+    let options = BuildOptions::default();
     let mut builds = Vec::new();
     let mut engine = None;
     for _ in 0..runs {
         drop(engine.take());
-        let built = PosedMesh::build_with_buffers(Arc::clone(mesh), points, params, &buffers)?;
-        builds.push(built.deformer().timings());
+        let built = PosedMesh::for_scene(scene, &options)?;
+        builds.push(built.timings());
         engine = Some(built);
     }
     let engine = engine.ok_or_else(|| anyhow::anyhow!("no run"))?;
@@ -294,10 +290,10 @@ fn median_animate_ms(engine: &PosedMesh, points: &[DVec3], runs: u32) -> anyhow:
     let mut result = Ok(());
     for _ in 0..runs {
         samples.push(time_ms(|| {
-            result = animation
-                .shapes(engine, HandleMode::Paper)
+            result = engine
+                .animation_shapes(&animation, HandleMode::Paper)
                 .map_err(anyhow::Error::from)
-                .and_then(|keys| Ok(write_shape_animation(&path, mesh, &keys)?));
+                .and_then(|shapes| Ok(write_shape_animation(&path, mesh, &shapes)?));
         }));
         if result.is_err() {
             break;
