@@ -37,6 +37,8 @@ pub mod posing;
 pub mod predicates;
 pub mod ray;
 pub mod smooth;
+#[cfg(test)]
+mod tests;
 pub mod tetrahedron;
 pub mod validation_error;
 pub mod vertex_order;

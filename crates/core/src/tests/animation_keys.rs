@@ -1,16 +1,10 @@
 //! Keys stay consistent when control points are inserted: the new point's keyed targets keep
 //! every key's shape (exactly where the rule says it can), on seeded random scenes.
 
-#[allow(
-    dead_code,
-    reason = "this test uses the scene helpers, not the partition checks"
-)]
-mod common;
-
-use cagefree_core::animation::{Animation, PoseKey};
-use cagefree_core::point_insertion::PointInsertion;
-use cagefree_core::{Deformer, HandleMode};
-use common::{jitter, random_points, random_vertices};
+use super::common::{jitter, random_points, random_vertices};
+use crate::animation::{Animation, PoseKey};
+use crate::point_insertion::PointInsertion;
+use crate::{Deformer, HandleMode};
 use glam::DVec3;
 
 /// Three keys of random poses of `points`.

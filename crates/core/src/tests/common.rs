@@ -1,8 +1,8 @@
 //! Seeded random scenes shared by the core's property tests.
 
-use cagefree_core::Deformer;
-use cagefree_core::partition::{NO_NEIGHBOR, Partition};
-use cagefree_core::predicates::{InTriangle, locate_in_triangle, orient3d};
+use crate::Deformer;
+use crate::partition::{NO_NEIGHBOR, Partition};
+use crate::predicates::{InTriangle, locate_in_triangle, orient3d};
 use glam::DVec3;
 use std::collections::HashMap;
 

@@ -1,13 +1,11 @@
 //! The properties of eq. 6 that the paper proves (section 4.1), checked on seeded random scenes,
 //! and the structure of the nested partitions (Table 1, conformity).
 
-mod common;
-
-use cagefree_core::mvc::FACE_TOLERANCE_RELATIVE;
-use cagefree_core::{Deformer, HandleMode, PointKind};
-use common::{
+use super::common::{
     assert_conforming, face_counts, jitter, max_abs_difference, random_points, random_vertices,
 };
+use crate::mvc::FACE_TOLERANCE_RELATIVE;
+use crate::{Deformer, HandleMode, PointKind};
 use glam::{DMat3, DVec3};
 
 fn dense(deformer: &Deformer) -> Vec<f64> {

@@ -1,13 +1,11 @@
 //! Incremental edits give the same coordinates as a rebuild from scratch, say what they changed,
 //! and keep the state when they fail.
 
-mod common;
-
-use cagefree_core::{CageError, ChangedVertices, ContractError, Deformer};
-use common::{
+use super::common::{
     assert_conforming, assert_neighbors_match_shared_faces, jitter, max_abs_difference,
     random_points, random_vertices,
 };
+use crate::{CageError, ChangedVertices, ContractError, Deformer};
 use glam::DVec3;
 
 fn assert_same_coordinates(edited: &Deformer, context: &str) {

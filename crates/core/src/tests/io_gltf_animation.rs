@@ -5,11 +5,11 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use cagefree_core::animation::{Animation, KeyShape, PoseKey};
-use cagefree_core::control_point_layouts::surrounding_points;
-use cagefree_core::io::{MeshIoError, read_mesh, write_shape_animation};
-use cagefree_core::posing::{BuildParams, PosedMesh};
-use cagefree_core::{HandleMode, Mesh};
+use crate::animation::{Animation, KeyShape, PoseKey};
+use crate::control_point_layouts::surrounding_points;
+use crate::io::{MeshIoError, read_mesh, write_shape_animation};
+use crate::posing::{BuildParams, PosedMesh};
+use crate::{HandleMode, Mesh};
 use glam::{DVec3, Vec3};
 use gltf::json;
 use json::validation::Checked::Valid;

@@ -2,16 +2,14 @@
 //! conforming tiling without slivers, the coordinates stay continuous, incremental edits equal
 //! rebuilds, and points in general position keep Algorithm 2's cells and coordinates.
 
-mod common;
-
-use cagefree_core::mvc::{HullMvc, MvcScratch};
-use cagefree_core::partition::SLIVER_VOLUME_RATIO;
-use cagefree_core::predicates::orient3d;
-use cagefree_core::tetrahedron::{quality, volume};
-use cagefree_core::{ChangedVertices, Deformer};
-use common::{
+use super::common::{
     assert_conforming, face_counts, jitter, max_abs_difference, random_points, random_vertices,
 };
+use crate::mvc::{HullMvc, MvcScratch};
+use crate::partition::SLIVER_VOLUME_RATIO;
+use crate::predicates::orient3d;
+use crate::tetrahedron::{quality, volume};
+use crate::{ChangedVertices, Deformer};
 use glam::{DMat3, DVec3};
 
 /// The relative distances to a face or an edge the insertions are tried at, in diagonals of the

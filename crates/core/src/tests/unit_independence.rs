@@ -2,10 +2,8 @@
 //! between 1e-200 and 1e200, or moved far from the origin, gets the same partitions and the same
 //! coordinates as at scale 1, and refusals speak in the scene's units.
 
-mod common;
-
-use cagefree_core::{CageError, Deformer, HandleMode};
-use common::{assert_conforming, max_abs_difference, random_points, random_vertices};
+use super::common::{assert_conforming, max_abs_difference, random_points, random_vertices};
+use crate::{CageError, Deformer, HandleMode};
 use glam::DVec3;
 
 fn sorted_cells(deformer: &Deformer) -> Vec<[u32; 4]> {

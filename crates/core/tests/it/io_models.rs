@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use cagefree_core::Mesh;
 use cagefree_core::io::{MeshFormat, read_mesh, read_mesh_bytes};
 
-#[path = "../../../tests/common/large_mesh.rs"]
+#[path = "../../../../tests/common/large_mesh.rs"]
 mod large_mesh;
 
 fn repo_root() -> PathBuf {
