@@ -38,6 +38,8 @@ pub mod predicates;
 pub mod ray;
 pub mod scene;
 pub mod smooth;
+#[cfg(test)]
+mod tests;
 pub mod tetrahedron;
 pub mod validation_error;
 pub mod vertex_order;
