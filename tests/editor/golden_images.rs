@@ -5,8 +5,8 @@
 use cagefree_core::control_point_layouts::surrounding_points;
 use cagefree_core::io::read_mesh;
 use cagefree_core::normals::vertex_normals;
-use cagefree_core::posing::{BuildParams, PosedMesh};
-use cagefree_core::{CoordinateMode, HandleMode, Mesh};
+use cagefree_core::posing::{BuildOptions, PosedMesh};
+use cagefree_core::{CoordinateMode, HandleMode, Mesh, Scene};
 use cagefree_editor::default_model::teapot;
 use cagefree_editor::posed_scene::PosedScene;
 use cagefree_editor::render::{
@@ -60,11 +60,11 @@ fn teapot_cage_in(coordinates: CoordinateMode) -> (PosedMesh, Vec<DVec3>) {
         extreme_vertex(&mesh, DVec3::Y),
     ];
     let points = cage_points(&mesh, &interior);
-    let params = BuildParams {
+    let scene = Scene {
         coordinates,
-        ..BuildParams::default()
+        ..Scene::new(Arc::new(mesh), &points)
     };
-    let engine = PosedMesh::build(Arc::new(mesh), &points, params).unwrap();
+    let engine = PosedMesh::for_scene(&scene, &BuildOptions::default()).unwrap();
     (engine, points)
 }
 
@@ -163,7 +163,8 @@ fn bunny_deformed() {
     let mesh = read_mesh(&repo_root().join("tests/data/bunny.ply")).unwrap();
     let ear = extreme_vertex(&mesh, DVec3::Y);
     let points = cage_points(&mesh, &[ear]);
-    let mut engine = PosedMesh::build(Arc::new(mesh), &points, BuildParams::default()).unwrap();
+    let scene = Scene::new(Arc::new(mesh), &points);
+    let mut engine = PosedMesh::for_scene(&scene, &BuildOptions::default()).unwrap();
     // The ear pulled up and back, the top of the cage sheared forwards.
     let targets: Vec<DVec3> = points
         .iter()

@@ -9,7 +9,7 @@
 use crate::animation::Animation;
 use crate::control_point_layouts::surrounding_points;
 use crate::coordinate_mode::CoordinateMode;
-use crate::error::{ContractError, CageError};
+use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::mesh::Mesh;
 use crate::point_insertion::PointInsertion;

@@ -3,7 +3,7 @@
 //! sum, animation keys through edits and save, and saving over the rest mesh.
 
 use cagefree_core::normals::vertex_normals;
-use cagefree_core::packed_normal::unpack_normal;
+use cagefree_core::posing::{Frame, Summation, unpack_normal};
 use cagefree_editor::app::Editor;
 use glam::DVec3;
 use std::path::PathBuf;
@@ -15,7 +15,7 @@ fn bad_edits_are_refused_with_a_message_and_change_nothing() {
     let mut editor = Editor::with_default_scene(None, true).unwrap();
     let before = editor.document().clone();
     // A point on top of an existing one.
-    editor.insert_point(before.points[0].rest);
+    editor.insert_point(before.control_points[0].rest);
     assert!(
         editor.error().unwrap().contains("coincide"),
         "{:?}",
@@ -24,7 +24,7 @@ fn bad_edits_are_refused_with_a_message_and_change_nothing() {
     assert_eq!(*editor.document(), before);
     editor.dismiss_error();
     // Deleting down to three points leaves no volume.
-    for _ in 0..before.points.len() {
+    for _ in 0..before.control_points.len() {
         editor.delete_point(0);
     }
     assert_eq!(editor.document().control_points.len(), 4);
@@ -40,7 +40,7 @@ fn bad_edits_are_refused_with_a_message_and_change_nothing() {
 fn inserting_while_deformed_bakes_the_pose_and_undo_restores_it() {
     let mut editor = Editor::with_default_scene(None, true).unwrap();
     let rest = editor.document().clone();
-    let corner = rest.points[7].rest;
+    let corner = rest.control_points[7].rest;
     editor.set_deformed(7, corner + DVec3::new(0.3, 0.4, -0.2));
     editor.end_gesture();
     editor.poll();
@@ -50,7 +50,10 @@ fn inserting_while_deformed_bakes_the_pose_and_undo_restores_it() {
     editor.insert_point(0.5 * (lo + hi));
     let baked = editor.document();
     assert!(!baked.is_deformed(), "the pose became the rest pose");
-    assert_eq!(baked.points[7].rest, posed.points[7].deformed);
+    assert_eq!(
+        baked.control_points[7].rest,
+        posed.control_points[7].deformed
+    );
     for (a, b) in editor
         .solver()
         .shape()
@@ -77,24 +80,16 @@ fn the_outside_vertices_fix_adds_only_the_missing_corners() {
     );
     editor.delete_point(0);
     editor.delete_point(0);
-    let deformer = editor
-        .solver()
-        .engine(editor.document())
-        .unwrap()
-        .deformer();
+    let engine = editor.solver().engine(editor.document()).unwrap();
     assert!(
-        deformer.outside_count() > 0,
+        engine.outside_count() > 0,
         "two corners gone: vertices stick out"
     );
     editor.add_surrounding_points();
     assert_eq!(editor.error(), None);
     assert_eq!(editor.document().control_points.len(), 9);
-    let deformer = editor
-        .solver()
-        .engine(editor.document())
-        .unwrap()
-        .deformer();
-    assert_eq!(deformer.outside_count(), 0);
+    let engine = editor.solver().engine(editor.document()).unwrap();
+    assert_eq!(engine.outside_count(), 0);
 }
 
 #[test]
@@ -116,12 +111,17 @@ fn an_open_is_announced_with_its_time_once_its_first_frame_is_done() {
 /// Eq. 2 for the document's pose as the editor's full sum draws it, in the solver's order.
 fn full_sum(editor: &Editor) -> Vec<glam::Vec3> {
     let document = editor.document();
-    let deformer = editor.solver().engine(document).unwrap().deformer();
-    let mut out = vec![glam::Vec3::ZERO; document.mesh.vertex_count()];
-    deformer
-        .deform_into(&document.deformed_points(), document.handles, &mut out)
+    let mut engine = editor.solver().engine(document).unwrap().clone();
+    let mut frame = Frame::default();
+    engine
+        .pose(
+            &document.deformed_points(),
+            document.handles,
+            Summation::Full,
+            &mut frame,
+        )
         .unwrap();
-    out
+    frame.positions().to_vec()
 }
 
 #[test]
@@ -239,7 +239,7 @@ fn an_animated_scene_keeps_its_keys_through_edits_undo_and_save() {
 
     let saved = folder.path().join("saved.json");
     editor.save_scene(&saved).unwrap();
-    let reloaded = cagefree_core::io::scene::Scene::load(&saved).unwrap();
+    let reloaded = cagefree_core::io::read_scene(&saved).unwrap().scene;
     assert_eq!(reloaded.animation, posed.animation);
     for _ in 0..5 {
         editor.undo();

@@ -1,7 +1,7 @@
 //! The real editor app driven through egui_kittest like a user: click the mesh to insert a
 //! point, drag it and check the mesh moved as eq. 2 says, delete it, undo and redo.
 
-use cagefree_core::Deformer;
+use cagefree_core::posing::{BuildOptions, PosedMesh};
 use cagefree_editor::app::{insertion_point, ray_through};
 use egui::{Key, Modifiers, PointerButton, Vec2, vec2};
 use egui_kittest::kittest::Queryable as _;
@@ -16,7 +16,7 @@ fn click_inserts_drag_deforms_delete_and_undo_redo_restore_exact_states() {
     harness.run_steps(3);
     let start = harness.state().editor().document().clone();
     assert_eq!(
-        start.points.len(),
+        start.control_points.len(),
         9,
         "the teapot starts with 8 surrounding points and 1 inside"
     );
@@ -36,12 +36,12 @@ fn click_inserts_drag_deforms_delete_and_undo_redo_restore_exact_states() {
     click(&mut harness, target, Modifiers::NONE);
     let inserted = harness.state().editor().document().clone();
     assert_eq!(
-        inserted.points.len(),
+        inserted.control_points.len(),
         10,
         "{:?}",
         harness.state().editor().error()
     );
-    let new_point = inserted.points[9];
+    let new_point = inserted.control_points[9];
     assert!(
         new_point.rest.distance(expected_point) < 1e-4,
         "inserted at the surface hit"
@@ -71,7 +71,7 @@ fn click_inserts_drag_deforms_delete_and_undo_redo_restore_exact_states() {
     );
     harness.run_steps(2);
     let dragged = harness.state().editor().document().clone();
-    let moved = dragged.points[9];
+    let moved = dragged.control_points[9];
     assert_eq!(moved.rest, new_point.rest);
     assert!(
         moved.deformed.distance(new_point.deformed) > 1e-3,
@@ -105,7 +105,7 @@ fn click_inserts_drag_deforms_delete_and_undo_redo_restore_exact_states() {
     harness.key_press(Key::Delete);
     harness.run_steps(2);
     let deleted = harness.state().editor().document().clone();
-    assert_eq!(deleted.points.len(), 9);
+    assert_eq!(deleted.control_points.len(), 9);
 
     // Undo three times: delete, drag (one step), insert; each exact.
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
@@ -182,13 +182,16 @@ fn side_panel_buttons_delete_reorder_and_refuse_a_flat_hull() {
         .click_accesskit();
     harness.run_steps(2);
     let reordered = harness.state().editor().document().clone();
-    assert_eq!(reordered.points[7], start.points[8]);
-    assert_eq!(reordered.points[8], start.points[7]);
+    assert_eq!(reordered.control_points[7], start.control_points[8]);
+    assert_eq!(reordered.control_points[8], start.control_points[7]);
     // Delete the first row until only 4 points are left; the next delete is refused.
     for expected in (4..9).rev() {
         harness.get_all_by_label("Delete").next().unwrap().click();
         harness.run_steps(2);
-        assert_eq!(harness.state().editor().document().control_points.len(), expected);
+        assert_eq!(
+            harness.state().editor().document().control_points.len(),
+            expected
+        );
     }
     harness.get_all_by_label("Delete").next().unwrap().click();
     harness.run_steps(2);
@@ -205,7 +208,8 @@ fn the_coordinate_switch_rebuilds_in_smooth_mode_undoably_and_the_shape_follows(
     harness.run_steps(3);
     // A pose, so that the two modes draw different shapes.
     let point = harness.state().editor().document().control_points.len() - 1;
-    let lifted = harness.state().editor().document().control_points[point].rest + DVec3::new(0.0, 4.0, 0.0);
+    let lifted =
+        harness.state().editor().document().control_points[point].rest + DVec3::new(0.0, 4.0, 0.0);
     harness.state_mut().editor_mut().set_deformed(point, lifted);
     harness.state_mut().editor_mut().end_gesture();
     harness.run_steps(2);
@@ -220,17 +224,13 @@ fn the_coordinate_switch_rebuilds_in_smooth_mode_undoably_and_the_shape_follows(
     let editor = harness.state().editor();
     assert_eq!(editor.document().coordinates, CoordinateMode::SMOOTH);
     let engine = editor.solver().engine(editor.document()).unwrap();
-    assert_eq!(engine.deformer().mode(), CoordinateMode::SMOOTH);
+    assert_eq!(engine.coordinate_mode(), CoordinateMode::SMOOTH);
     // The shape on screen is eq. 2 of the smooth coordinates, not the paper's.
     let document = editor.document();
-    let expected = Deformer::with_mode(
-        &document.mesh.positions,
-        &document.rest_points(),
-        CoordinateMode::SMOOTH,
-    )
-    .unwrap()
-    .deform(&document.deformed_points(), document.handles)
-    .unwrap();
+    let expected = PosedMesh::for_scene(&document.scene, &BuildOptions::default())
+        .unwrap()
+        .deformed_vertices(&document.deformed_points(), document.handles)
+        .unwrap();
     let shown = editor.solver().shape().positions_in_file_order();
     for (shown, expected) in shown.iter().zip(&expected) {
         assert!(

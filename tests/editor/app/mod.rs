@@ -9,8 +9,9 @@ mod posing;
 mod random_actions;
 mod snapshots;
 
+use cagefree_core::Mesh;
 use cagefree_core::io::write_mesh;
-use cagefree_core::{Deformer, Mesh};
+use cagefree_core::posing::{BuildOptions, PosedMesh};
 use cagefree_editor::app::{AppOptions, Document, EditorApp};
 use egui::vec2;
 use egui_kittest::wgpu::WgpuTestRenderer;
@@ -34,9 +35,9 @@ pub fn harness() -> Harness<'static, EditorApp> {
 
 /// Eq. 2 from scratch for the document, to compare with what the editor shows.
 pub fn eq2(document: &Document) -> Vec<DVec3> {
-    Deformer::new(&document.mesh.positions, &document.rest_points())
+    PosedMesh::for_scene(&document.scene, &BuildOptions::default())
         .unwrap()
-        .deform(&document.deformed_points(), document.handles)
+        .deformed_vertices(&document.deformed_points(), document.handles)
         .unwrap()
 }
 

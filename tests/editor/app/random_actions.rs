@@ -2,7 +2,8 @@
 //! reorder, reset, mode switch, open) against a model of the undo history: the editor never
 //! panics, keeps the core's invariants, and undo/redo give back exact states.
 
-use cagefree_core::{Deformer, HandleMode};
+use cagefree_core::HandleMode;
+use cagefree_core::posing::{BuildOptions, PosedMesh};
 use cagefree_editor::app::{Document, Editor};
 use glam::DVec3;
 
@@ -21,32 +22,27 @@ fn random_point_in(rng: &mut fastrand::Rng, document: &Document, spread: f64) ->
 /// The core invariants, checked against a deformer built from scratch for the document.
 fn check_invariants(editor: &Editor, full: bool) {
     let document = editor.document();
-    let deformer = editor
+    let engine = editor
         .solver()
         .engine(document)
-        .expect("a settled editor has the engine of its document")
-        .deformer();
-    assert_eq!(deformer.points(), document.rest_points().as_slice());
-    let order = editor.solver().shape().vertex_order().unwrap();
-    assert_eq!(
-        order.restore(deformer.rest_vertices()),
-        document.mesh.positions
-    );
+        .expect("a settled editor has the engine of its document");
+    assert_eq!(engine.points(), document.rest_points().as_slice());
+    assert_eq!(engine.mesh().positions, document.mesh.positions);
     let shape = editor.solver().shape().positions_in_file_order();
     assert_eq!(shape.len(), document.mesh.vertex_count());
     if !full {
         return;
     }
-    let fresh = Deformer::new(&document.mesh.positions, &document.rest_points()).unwrap();
-    assert_eq!(fresh.interior_count(), deformer.interior_count());
-    assert_eq!(fresh.convex_count(), deformer.convex_count());
+    let fresh = PosedMesh::for_scene(&document.scene, &BuildOptions::default()).unwrap();
+    assert_eq!(fresh.interior_count(), engine.interior_count());
+    assert_eq!(fresh.convex_count(), engine.convex_count());
     let expected = fresh
-        .deform(&document.deformed_points(), document.handles)
+        .deformed_vertices(&document.deformed_points(), document.handles)
         .unwrap();
     let (lo, hi) = document.mesh.bounds().unwrap();
     let scale = lo.distance(hi)
         + document
-            .points
+            .control_points
             .iter()
             .map(|p| p.deformed.distance(p.rest))
             .sum::<f64>();
@@ -56,9 +52,12 @@ fn check_invariants(editor: &Editor, full: bool) {
             "the shape on screen is eq. 2 of the document: {shown} vs {expected}"
         );
     }
-    let mut row = vec![0.0; document.control_points.len()];
-    for vertex in (0..document.mesh.vertex_count()).step_by(37) {
-        deformer.coordinates().row(vertex, &mut row);
+    let rows = engine.dense_coordinates_in_file_order();
+    for (vertex, row) in rows
+        .chunks(document.control_points.len())
+        .enumerate()
+        .step_by(37)
+    {
         let sum: f64 = row.iter().sum();
         assert!(
             (sum - 1.0).abs() < 1e-9,
@@ -104,7 +103,7 @@ fn random_actions_keep_invariants_and_undo_is_exact() {
                 let position = random_point_in(&mut rng, &before, 1.4);
                 editor.insert_point(position);
                 // Inserting bakes the pose: the shape does not jump.
-                if editor.document().control_points.len() == before.points.len() + 1 {
+                if editor.document().control_points.len() == before.control_points.len() + 1 {
                     let (lo, hi) = before.mesh.bounds().unwrap();
                     let tolerance = 1e-4 * lo.distance(hi);
                     let after = editor.solver().shape().positions_in_file_order();
@@ -118,14 +117,14 @@ fn random_actions_keep_invariants_and_undo_is_exact() {
             }
             20..=29 => {
                 counts[1] += 1;
-                if !before.points.is_empty() {
-                    editor.delete_point(rng.usize(0..before.points.len()));
+                if !before.control_points.is_empty() {
+                    editor.delete_point(rng.usize(0..before.control_points.len()));
                 }
                 model.edited(before, editor.document());
             }
             30..=49 => {
                 counts[2] += 1;
-                let index = rng.usize(0..before.points.len());
+                let index = rng.usize(0..before.control_points.len());
                 let size = before
                     .mesh
                     .bounds()
@@ -165,7 +164,7 @@ fn random_actions_keep_invariants_and_undo_is_exact() {
             }
             75..=81 => {
                 counts[5] += 1;
-                let mode = if before.mode == HandleMode::Paper {
+                let mode = if before.handles == HandleMode::Paper {
                     HandleMode::Interpolating
                 } else {
                     HandleMode::Paper
@@ -178,13 +177,13 @@ fn random_actions_keep_invariants_and_undo_is_exact() {
                 if rng.bool() {
                     editor.reset_all();
                 } else {
-                    editor.reset_point(rng.usize(0..before.points.len()));
+                    editor.reset_point(rng.usize(0..before.control_points.len()));
                 }
                 model.edited(before, editor.document());
             }
             90..=96 => {
                 counts[7] += 1;
-                let count = before.points.len();
+                let count = before.control_points.len();
                 editor.reorder_point(rng.usize(0..count), rng.usize(0..count));
                 model.edited(before, editor.document());
             }

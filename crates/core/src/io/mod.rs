@@ -28,10 +28,10 @@ mod validate;
 use std::io::{self, BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
+pub use crate::atomic_file::{remove_unfinished, write_atomically};
 pub use error::{MeshIoError, Place};
 pub use format::MeshFormat;
 pub use scene::{SCENE_VERSION, SceneError, SceneRead, read_scene, write_scene};
-pub use crate::atomic_file::{remove_unfinished, write_atomically};
 
 use crate::Mesh;
 use crate::posing::AnimationShapes;

@@ -442,7 +442,8 @@ mod tests {
             mode.contains("paper") && mode.contains("interpolating"),
             "{mode}"
         );
-        let version = Description::parse(r#"{"version": 2, "mesh": "a.obj"}"#, Path::new("bad.json"));
+        let version =
+            Description::parse(r#"{"version": 2, "mesh": "a.obj"}"#, Path::new("bad.json"));
         assert!(matches!(version, Err(SceneError::Version { found: 2, .. })));
         let short =
             parse_error(r#"{"version": 1, "mesh": "a.obj", "control_points": [{"rest": [1, 2]}]}"#);

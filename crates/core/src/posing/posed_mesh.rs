@@ -4,24 +4,24 @@ use super::drag::{Drag, MAX_DRAG_POINTS};
 use super::edit::{Edit, Edited};
 use super::frame::{Frame, Shown, next_serial};
 use super::picking::Picking;
+use super::shapes::{AnimationShapes, KeyShape, Shape};
+use crate::animation::Animation;
 use crate::coordinate_mode::CoordinateMode;
+use crate::deformer::Timings;
 use crate::deformer::{Change, ChangedVertices, Deformer, PointKind};
 use crate::error::{CageError, ContractError};
 use crate::handles::HandleMode;
 use crate::mesh::Mesh;
 use crate::mesh_coordinates::MeshCoordinateBuffers as CoordinateBuffers;
-use crate::scene::Scene;
-use super::shapes::{AnimationShapes, KeyShape, Shape};
-use crate::animation::Animation;
-use crate::deformer::Timings;
-use crate::packed_normal::{PACKED_Z, unpack_normal};
-use glam::Vec3;
-use rayon::prelude::*;
 use crate::normals::VertexNormals;
+use crate::packed_normal::{PACKED_Z, unpack_normal};
 use crate::partition::CellChange;
 use crate::ray::{Hit, Ray};
+use crate::scene::Scene;
 use crate::vertex_order::VertexOrder;
 use glam::DVec3;
+use glam::Vec3;
+use rayon::prelude::*;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -558,4 +558,3 @@ fn rebuilt(removed: Vec<u32>, deformer: &Deformer) -> Change {
 fn elapsed_ms(start: Instant) -> f64 {
     start.elapsed().as_secs_f64() * 1e3
 }
-

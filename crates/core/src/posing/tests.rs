@@ -6,7 +6,7 @@ use crate::control_point_layouts::benchmark_points;
 use crate::normals::vertex_normals;
 use crate::packed_normal::unpack_normal;
 use crate::ray::Ray;
-use crate::{ChangedVertices, CoordinateMode, Deformer, HandleMode, Mesh, PointKind};
+use crate::{ChangedVertices, CoordinateMode, Deformer, HandleMode, Mesh, PointKind, Scene};
 use glam::{DVec3, Vec3};
 use std::sync::Arc;
 
@@ -51,11 +51,11 @@ fn scene(seed: u64) -> (Arc<Mesh>, Vec<DVec3>) {
 
 fn engine(seed: u64, coordinates: CoordinateMode) -> (PosedMesh, Vec<DVec3>) {
     let (mesh, points) = scene(seed);
-    let params = BuildParams {
+    let scene = Scene {
         coordinates,
-        ..BuildParams::default()
+        ..Scene::new(mesh, &points)
     };
-    let engine = PosedMesh::build(mesh, &points, params).unwrap();
+    let engine = PosedMesh::for_scene(&scene, &BuildOptions::default()).unwrap();
     assert_eq!(engine.deformer().mode(), coordinates);
     assert!(
         engine.deformer().outside_count() > 0,

@@ -5,11 +5,11 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use crate::animation::{Animation, KeyShape, PoseKey};
+use crate::animation::{Animation, PoseKey};
 use crate::control_point_layouts::surrounding_points;
 use crate::io::{MeshIoError, read_mesh, write_shape_animation};
-use crate::posing::{BuildParams, PosedMesh};
-use crate::{HandleMode, Mesh};
+use crate::posing::{AnimationShapes, BuildOptions, PosedMesh};
+use crate::{HandleMode, Mesh, Scene};
 use glam::{DVec3, Vec3};
 use gltf::json;
 use json::validation::Checked::Valid;
@@ -20,7 +20,7 @@ fn teapot() -> Mesh {
 }
 
 /// The teapot's 8 surrounding points plus one interior point, and three keys that bend it.
-fn teapot_keys(mesh: &Mesh, mode: HandleMode) -> Vec<KeyShape> {
+fn teapot_keys(mesh: &Mesh, mode: HandleMode) -> AnimationShapes {
     let (lo, hi) = mesh.bounds().expect("the teapot has vertices");
     let mut points = surrounding_points(lo, hi);
     points.push((lo + hi) * 0.5);
@@ -38,10 +38,11 @@ fn teapot_keys(mesh: &Mesh, mode: HandleMode) -> Vec<KeyShape> {
         })
         .collect();
     let animation = Animation::new(keys, points.len()).expect("keys in ascending time");
-    let engine = PosedMesh::build(Arc::new(mesh.clone()), &points, BuildParams::default())
-        .expect("points enclosing a volume");
-    animation
-        .shapes(&engine, mode)
+    let scene = Scene::new(Arc::new(mesh.clone()), &points);
+    let engine =
+        PosedMesh::for_scene(&scene, &BuildOptions::default()).expect("points enclosing a volume");
+    engine
+        .animation_shapes(&animation, mode)
         .expect("one target per point")
 }
 
@@ -192,10 +193,11 @@ fn vec3s(values: &[f32]) -> Vec<Vec3> {
 #[test]
 fn the_export_follows_the_gltf_rules_and_gives_back_every_key() {
     let mesh = teapot();
-    let keys = teapot_keys(&mesh, HandleMode::Paper);
+    let shapes = teapot_keys(&mesh, HandleMode::Paper);
+    let keys = &shapes.keys;
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("anim.glb");
-    write_shape_animation(&path, &mesh, &keys).unwrap();
+    write_shape_animation(&path, &mesh, &shapes).unwrap();
     let bytes = std::fs::read(&path).unwrap();
     // The gltf crate's own validation of the whole document (indices, required fields,
     // POSITION bounds).
@@ -247,7 +249,7 @@ fn the_export_follows_the_gltf_rules_and_gives_back_every_key() {
     let targets = primitive.targets.as_ref().unwrap();
     assert_eq!(targets.len(), keys.len());
     let diagonal = mesh.bounds().map(|(lo, hi)| lo.distance(hi)).unwrap() as f32;
-    for (target, key) in targets.iter().zip(&keys) {
+    for (target, key) in targets.iter().zip(keys) {
         let position = target.positions.unwrap();
         assert!(
             root.accessors[position.value()].min.is_some(),
@@ -257,7 +259,7 @@ fn the_export_follows_the_gltf_rules_and_gives_back_every_key() {
         let normals = vec3s(&floats(&root, bin, target.normals.unwrap()));
         assert_eq!(displacement.len(), rest.len());
         assert_eq!(normals.len(), rest.len());
-        for ((r, d), expected) in rest.iter().zip(&displacement).zip(&key.positions) {
+        for ((r, d), expected) in rest.iter().zip(&displacement).zip(&key.shape.positions) {
             assert!((r + d).distance(*expected) <= 1e-6 * diagonal);
         }
         for (n, dn) in rest_normals.iter().zip(&normals) {
@@ -324,17 +326,17 @@ fn the_export_follows_the_gltf_rules_and_gives_back_every_key() {
 #[test]
 fn keys_glb_cannot_hold_are_refused_and_leave_no_file() {
     let mesh = teapot();
-    let keys = teapot_keys(&mesh, HandleMode::Interpolating);
+    let shapes = teapot_keys(&mesh, HandleMode::Interpolating);
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("anim.glb");
-    let refused = |keys: &[KeyShape]| {
-        let error = write_shape_animation(&path, &mesh, keys).unwrap_err();
+    let refused = |shapes: &AnimationShapes| {
+        let error = write_shape_animation(&path, &mesh, shapes).unwrap_err();
         assert!(!path.exists());
         error
     };
     // Two times that round to the same 32-bit float.
-    let mut close = keys.clone();
-    close[2].time_s = close[1].time_s + 1e-12;
+    let mut close = shapes.clone();
+    close.keys[2].time_s = close.keys[1].time_s + 1e-12;
     let message = refused(&close).to_string();
     assert!(
         message.contains("key 2 is at")
@@ -342,17 +344,27 @@ fn keys_glb_cannot_hold_are_refused_and_leave_no_file() {
             && message.contains("further apart"),
         "{message}"
     );
-    let mut huge = keys.clone();
-    huge[1].positions[7] = Vec3::new(0.0, f32::INFINITY, 0.0);
+    let mut huge = shapes.clone();
+    huge.keys[1].shape.positions[7] = Vec3::new(0.0, f32::INFINITY, 0.0);
     assert!(matches!(
         refused(&huge),
         MeshIoError::KeyOutsideF32 { vertex: 7, .. }
     ));
-    let mut short = keys.clone();
-    short[0].positions.pop();
+    let mut short = shapes.clone();
+    short.keys[0].shape.positions.pop();
     assert!(matches!(
         refused(&short),
         MeshIoError::KeyVertexCount { key: 0, .. }
     ));
-    assert!(matches!(refused(&[]), MeshIoError::NoKeys { .. }));
+    let mut no_normals = shapes.clone();
+    no_normals.keys[1].shape.normals.pop();
+    assert!(matches!(
+        refused(&no_normals),
+        MeshIoError::KeyVertexCount { key: 1, .. }
+    ));
+    let none = AnimationShapes {
+        keys: Vec::new(),
+        ..shapes
+    };
+    assert!(matches!(refused(&none), MeshIoError::NoKeys { .. }));
 }

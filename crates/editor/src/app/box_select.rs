@@ -63,7 +63,7 @@ pub fn box_select_ui(
             from,
             editor
                 .document()
-                .points
+                .control_points
                 .iter()
                 .map(|p| p.deformed.as_vec3()),
         );
@@ -107,7 +107,7 @@ pub fn box_select_ui(
     };
     let inside: Vec<usize> = editor
         .document()
-        .points
+        .control_points
         .iter()
         .enumerate()
         .filter_map(|(index, point)| {

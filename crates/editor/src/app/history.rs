@@ -113,8 +113,7 @@ impl History {
 mod tests {
     use super::*;
     use crate::app::document::MeshOrigin;
-    use cagefree_core::Mesh;
-    use cagefree_core::io::scene::ControlPoint;
+    use cagefree_core::{ControlPoint, Mesh};
     use glam::DVec3;
     use std::sync::Arc;
 
@@ -126,7 +125,9 @@ mod tests {
             }),
             MeshOrigin::Unsaved { name: "t".into() },
         );
-        document.control_points.push(ControlPoint::at_rest(DVec3::splat(x)));
+        document
+            .control_points
+            .push(ControlPoint::at_rest(DVec3::splat(x)));
         document
     }
 

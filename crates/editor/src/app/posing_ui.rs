@@ -46,7 +46,7 @@ pub fn posing_input(
             press,
             editor
                 .document()
-                .points
+                .control_points
                 .iter()
                 .map(|p| p.deformed.as_vec3()),
         )

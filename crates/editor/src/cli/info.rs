@@ -98,7 +98,11 @@ impl SceneInfo {
             self.handles,
         );
         // The smooth coordinates do not read the cells.
-        if self.locality.is_none() && self.worst_cell_quality.is_some_and(|q| q < POOR_CELL_QUALITY) {
+        if self.locality.is_none()
+            && self
+                .worst_cell_quality
+                .is_some_and(|q| q < POOR_CELL_QUALITY)
+        {
             text.push_str(&format!("\nwarning: a cell of partition 1 is poorly shaped (quality below {POOR_CELL_QUALITY}): coordinates ramp steeply across it; move interior points away from the hull's faces and from each other"));
         }
         if self.vertices_outside_hull > 0 {

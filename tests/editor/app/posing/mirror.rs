@@ -24,14 +24,17 @@ fn the_mirror_inserts_pairs_and_moves_partners_by_the_mirrored_transform() {
     );
     let inserted = harness.state().editor().document().clone();
     assert_eq!(
-        inserted.points.len(),
+        inserted.control_points.len(),
         count + 2,
         "{:?}",
         harness.state().editor().error()
     );
     let (lo, hi) = inserted.mesh.bounds().unwrap();
     let centre_x = 0.5 * (lo.x + hi.x);
-    let (a, b) = (inserted.points[count].rest, inserted.points[count + 1].rest);
+    let (a, b) = (
+        inserted.control_points[count].rest,
+        inserted.control_points[count + 1].rest,
+    );
     assert_eq!(b, DVec3::new(2.0 * centre_x - a.x, a.y, a.z));
     assert_eq!(
         harness.state().editor().history().undo_label(),
@@ -44,8 +47,11 @@ fn the_mirror_inserts_pairs_and_moves_partners_by_the_mirrored_transform() {
     typed_transform(&mut harness, &[Key::G, Key::X], "0.1");
     let moved = harness.state().editor().document().clone();
     let diagonal = lo.distance(hi);
-    assert_eq!(moved.points[count].deformed, a + DVec3::new(0.1, 0.0, 0.0));
-    let partner = moved.points[count + 1].deformed;
+    assert_eq!(
+        moved.control_points[count].deformed,
+        a + DVec3::new(0.1, 0.0, 0.0)
+    );
+    let partner = moved.control_points[count + 1].deformed;
     assert!(
         partner.distance(b - DVec3::new(0.1, 0.0, 0.0)) < 1e-12 * diagonal,
         "{partner} vs {}",
@@ -60,18 +66,18 @@ fn the_mirror_inserts_pairs_and_moves_partners_by_the_mirrored_transform() {
     }
     typed_transform(&mut harness, &[Key::R, Key::Y], "90");
     let turned = harness.state().editor().document().clone();
-    let w = moved.points[count].deformed - cursor;
+    let w = moved.control_points[count].deformed - cursor;
     // +90 about Y takes Z to X and X to -Z.
     assert_eq!(
-        turned.points[count].deformed,
+        turned.control_points[count].deformed,
         cursor + DVec3::new(w.z, w.y, -w.x)
     );
-    let image = turned.points[count].deformed;
+    let image = turned.control_points[count].deformed;
     let mirrored = DVec3::new(2.0 * centre_x - image.x, image.y, image.z);
     assert!(
-        turned.points[count + 1].deformed.distance(mirrored) < 1e-12 * diagonal,
+        turned.control_points[count + 1].deformed.distance(mirrored) < 1e-12 * diagonal,
         "{} vs {mirrored}",
-        turned.points[count + 1].deformed
+        turned.control_points[count + 1].deformed
     );
     assert_shape_is_eq2(harness.state());
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);

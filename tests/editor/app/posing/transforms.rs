@@ -25,7 +25,12 @@ fn grab_rotate_and_scale_with_axes_and_typed_numbers_land_exactly_one_undo_step_
     // G X 0.25 Enter.
     typed_transform(&mut harness, &[Key::G, Key::X], "0.25");
     let grabbed = harness.state().editor().document().clone();
-    for (i, (before, after)) in start.points.iter().zip(&grabbed.points).enumerate() {
+    for (i, (before, after)) in start
+        .control_points
+        .iter()
+        .zip(&grabbed.control_points)
+        .enumerate()
+    {
         let expected = if moving.contains(&i) {
             before.deformed + DVec3::new(0.25, 0.0, 0.0)
         } else {
@@ -50,9 +55,9 @@ fn grab_rotate_and_scale_with_axes_and_typed_numbers_land_exactly_one_undo_step_
     typed_transform(&mut harness, &[Key::R, Key::Z], "90");
     let rotated = harness.state().editor().document().clone();
     for &i in &moving {
-        let w = grabbed.points[i].deformed - pivot;
+        let w = grabbed.control_points[i].deformed - pivot;
         assert_eq!(
-            rotated.points[i].deformed,
+            rotated.control_points[i].deformed,
             pivot + DVec3::new(-w.y, w.x, w.z),
             "point {i}"
         );
@@ -76,9 +81,9 @@ fn grab_rotate_and_scale_with_axes_and_typed_numbers_land_exactly_one_undo_step_
     keys(&mut harness, &[Key::Num2, Key::Enter]);
     let scaled = harness.state().editor().document().clone();
     for &i in &moving {
-        let w = rotated.points[i].deformed - pivot;
+        let w = rotated.control_points[i].deformed - pivot;
         assert_eq!(
-            scaled.points[i].deformed,
+            scaled.control_points[i].deformed,
             pivot + DVec3::new(2.0 * w.x, 2.0 * w.y, w.z),
             "point {i}"
         );
@@ -90,8 +95,8 @@ fn grab_rotate_and_scale_with_axes_and_typed_numbers_land_exactly_one_undo_step_
     let freed = harness.state().editor().document().clone();
     for &i in &moving {
         assert_eq!(
-            freed.points[i].deformed,
-            scaled.points[i].deformed + DVec3::new(0.5, 0.0, 0.0)
+            freed.control_points[i].deformed,
+            scaled.control_points[i].deformed + DVec3::new(0.5, 0.0, 0.0)
         );
     }
 
@@ -137,7 +142,10 @@ fn mouse_driven_transforms_follow_the_axis_through_the_drag_and_esc_or_right_cli
     }
     let during = harness.state().editor().document().clone();
     for &i in &moving {
-        let (before, now) = (start.points[i].deformed, during.points[i].deformed);
+        let (before, now) = (
+            start.control_points[i].deformed,
+            during.control_points[i].deformed,
+        );
         assert_eq!(
             (now.x, now.y),
             (before.x, before.y),
@@ -185,7 +193,7 @@ fn mouse_driven_transforms_follow_the_axis_through_the_drag_and_esc_or_right_cli
     harness.step();
     click(&mut harness, centre + vec2(80.0, 0.0), Modifiers::NONE);
     let scaled = harness.state().editor().document().clone();
-    assert_eq!(scaled.points.len(), start.points.len());
+    assert_eq!(scaled.control_points.len(), start.control_points.len());
     assert_ne!(scaled, start);
     assert_eq!(
         harness.state().editor().history().undo_label(),

@@ -11,9 +11,9 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::Context as _;
+use cagefree_core::posing::PosedMesh;
 use cagefree_core::posing::{Hit, Ray};
 use cagefree_core::{ControlPoint, Mesh};
-use cagefree_core::posing::PosedMesh;
 use glam::DVec3;
 
 use super::background::{Poll, Task, Waker};
@@ -95,7 +95,9 @@ impl Editor {
             .context("the embedded teapot has no vertices")?;
         // Inside the spout's end of the body, so that it has a visible influence.
         let interior = lo + (hi - lo) * DVec3::new(0.62, 0.55, 0.5);
-        document.control_points.push(ControlPoint::at_rest(interior));
+        document
+            .control_points
+            .push(ControlPoint::at_rest(interior));
         let engine = build_engine(&document.scene)?;
         let mut solver = Solver::default();
         solver.install(engine);

@@ -2,8 +2,8 @@
 //! the next document from the current one and commits it as one undo step, or refuses it with
 //! an error that keeps the current one.
 
+use cagefree_core::ControlPoint;
 use cagefree_core::hull::ConvexHull;
-use cagefree_core::io::scene::ControlPoint;
 use cagefree_core::{CageError, CoordinateMode, HandleMode};
 use glam::DVec3;
 
@@ -66,7 +66,7 @@ impl Editor {
             }
         }
         if self.check_points(&next) {
-            let first = next.points.len() - positions.len();
+            let first = next.control_points.len() - positions.len();
             let label = match positions.len() {
                 1 => format!("Insert point {first}"),
                 _ => format!("Insert points {first} and its mirror {}", first + 1),
@@ -155,7 +155,10 @@ impl Editor {
                 reflection.partners(&self.document.rest_points())[index]
         {
             let moved = reflection.reflect(deformed) - reflection.reflect(current);
-            targets.push((partner, self.document.control_points[partner].deformed + moved));
+            targets.push((
+                partner,
+                self.document.control_points[partner].deformed + moved,
+            ));
         }
         self.set_targets(&targets);
     }
@@ -208,7 +211,7 @@ impl Editor {
     /// Puts point `index` back at its rest position.
     pub fn reset_point(&mut self, index: usize) {
         let mut next = self.document.clone();
-        if let Some(point) = next.points.get_mut(index) {
+        if let Some(point) = next.control_points.get_mut(index) {
             point.deformed = point.rest;
             self.commit(format!("Reset point {index}"), next);
         }
@@ -219,7 +222,7 @@ impl Editor {
         let points = self.selection.points();
         let mut next = self.document.clone();
         for &index in &points {
-            if let Some(point) = next.points.get_mut(index) {
+            if let Some(point) = next.control_points.get_mut(index) {
                 point.deformed = point.rest;
             }
         }
@@ -233,7 +236,7 @@ impl Editor {
     /// Puts every point back at its rest position: the rest mesh again.
     pub fn reset_all(&mut self) {
         let mut next = self.document.clone();
-        for point in &mut next.points {
+        for point in &mut next.control_points {
             point.deformed = point.rest;
         }
         self.commit("Reset all points".to_owned(), next);
@@ -241,7 +244,7 @@ impl Editor {
 
     pub fn set_mode(&mut self, mode: HandleMode) {
         let mut next = self.document.clone();
-        next.mode = mode;
+        next.handles = mode;
         self.commit(format!("Handles: {}", mode.name()), next);
     }
 
@@ -272,7 +275,7 @@ impl Editor {
         let missing: Vec<ControlPoint> = surrounding
             .into_iter()
             .filter(|corner| {
-                next.points
+                next.control_points
                     .iter()
                     .all(|p| p.rest.distance(corner.rest) > 1e-6 * diagonal)
             })

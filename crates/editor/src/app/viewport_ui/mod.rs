@@ -108,7 +108,7 @@ impl Viewport {
     pub fn frame_all(&mut self, editor: &Editor) {
         let points: Vec<Vec3> = editor
             .document()
-            .points
+            .control_points
             .iter()
             .map(|p| p.deformed.as_vec3())
             .collect();
@@ -150,7 +150,7 @@ fn markers(editor: &Editor, hovered: Option<usize>) -> Vec<Marker> {
         .map(|reflection| reflection.partners(&editor.document().rest_points()));
     editor
         .document()
-        .points
+        .control_points
         .iter()
         .enumerate()
         .map(|(index, point)| Marker {

@@ -43,7 +43,7 @@ pub(super) fn handle_input(
         viewport.hovered = pointer.and_then(|pointer| {
             let positions = editor
                 .document()
-                .points
+                .control_points
                 .iter()
                 .map(|p| p.deformed.as_vec3());
             marker_under(&viewport.camera, size_pt, pointer, positions)
@@ -70,7 +70,7 @@ pub(super) fn handle_input(
     let marker_at = |editor: &Editor, at: Vec2| {
         let positions = editor
             .document()
-            .points
+            .control_points
             .iter()
             .map(|p| p.deformed.as_vec3());
         marker_under(&camera, size_pt, at, positions)
@@ -184,7 +184,12 @@ fn drag_point(
     delta: Vec2,
     along_view: bool,
 ) {
-    let Some(current) = editor.document().control_points.get(drag.index).map(|p| p.deformed) else {
+    let Some(current) = editor
+        .document()
+        .control_points
+        .get(drag.index)
+        .map(|p| p.deformed)
+    else {
         return;
     };
     let camera = &viewport.camera;
