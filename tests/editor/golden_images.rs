@@ -2,10 +2,10 @@
 //! driver (lavapipe) so that every machine produces the same pixels; [`crate::golden`] compares
 //! them and says how to update them.
 
-use cagefree_core::control_point_layouts::surrounding_points;
 use cagefree_core::io::read_mesh;
-use cagefree_core::normals::vertex_normals;
+use cagefree_core::posing::vertex_normals;
 use cagefree_core::posing::{BuildOptions, PosedMesh};
+use cagefree_core::scene::surrounding_points;
 use cagefree_core::{CoordinateMode, HandleMode, Mesh, Scene};
 use cagefree_editor::default_model::teapot;
 use cagefree_editor::posed_scene::PosedScene;

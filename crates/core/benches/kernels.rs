@@ -1,14 +1,12 @@
 //! The coordinate kernels, cell location and eq. 2, on a seeded cloud of vertices shaped like a
 //! mesh in file order: what the comments that say "measured" refer to, rerun by
-//! `cargo bench -p cagefree-core --bench kernels`. Figures for whole meshes (build, drag, frame)
+//! `cargo bench -p cagefree-core --bench kernels --features internals`. Figures for whole meshes (build, drag, frame)
 //! come from `cagefree bench`.
 
-use cagefree_core::block::{BLOCK, BlockPoints, BlockRow};
-use cagefree_core::control_point_layouts::benchmark_points;
-use cagefree_core::hull::ConvexHull;
-use cagefree_core::mvc::HullMvc;
-use cagefree_core::mvc_batch::{BatchScratch, single_precision_kernel};
-use cagefree_core::{Coordinates, Deformer};
+use cagefree_core::internals::{
+    BLOCK, BatchScratch, BlockPoints, BlockRow, ConvexHull, Deformer, HullMvc,
+    PaperMeshCoordinates, benchmark_points, single_precision_kernel,
+};
 use divan::Bencher;
 use glam::{DVec3, Vec3};
 
@@ -106,7 +104,7 @@ fn cell_location(bencher: Bencher) {
                 .expect("the bench deformer is in the paper mode")
                 .clone()
         })
-        .bench_local_values(|mut coordinates: Coordinates| {
+        .bench_local_values(|mut coordinates: PaperMeshCoordinates| {
             coordinates.relocate_all(deformer.partition());
             coordinates
         });

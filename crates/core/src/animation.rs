@@ -6,7 +6,7 @@
 //! under either handle mode, so the mesh moves linearly between the keyed shapes too: a morph
 //! target per key with linearly interpolated weights reproduces every frame exactly.
 
-use crate::error::{CageError, ContractError};
+use crate::error::{ContractError, DeformationError};
 use crate::point_insertion::PointInsertion;
 use glam::DVec3;
 
@@ -149,9 +149,9 @@ impl Animation {
     }
 
     /// Appends the point `insertion` describes to every key, where the rule of
-    /// [`PointInsertion`] puts it in that key's pose. Fails, changing nothing, when the keys
+    /// the insertion rule (`PointInsertion`) puts it in that key's pose. Fails, changing nothing, when the keys
     /// are not for the points the insertion was planned on.
-    pub fn insert_point(&mut self, insertion: &PointInsertion) -> Result<(), CageError> {
+    pub fn insert_point(&mut self, insertion: &PointInsertion) -> Result<(), DeformationError> {
         let added: Vec<DVec3> = self
             .keys
             .iter()

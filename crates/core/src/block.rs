@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-/// Points per block: the unit of the blocked weight layouts of [`crate::Coordinates`], and the
+/// Points per block: the unit of the blocked weight layouts of [`crate::PaperMeshCoordinates`], and the
 /// kernel's step on AVX-512 (four registers per value: measured 1.6x faster than one, which left
 /// the kernel waiting on its dependency chains; `hull_weights_*` in benches/kernels.rs). At most
 /// 32, the bits of a lane mask.

@@ -244,6 +244,7 @@ impl Bvh {
     }
 
     /// The nearest hit of `ray` with the mesh, if any.
+    #[cfg(test)]
     pub fn first_hit(&self, positions: &[DVec3], triangles: &[[u32; 3]], ray: &Ray) -> Option<Hit> {
         let mut best: Option<Hit> = None;
         self.traverse(ray, |triangle, max_t| {

@@ -7,7 +7,7 @@ use glam::DVec3;
 /// is strictly inside the hull.
 pub const SURROUNDING_MARGIN: f64 = 0.05;
 
-/// The 8 corners of the mesh's bounding box grown by [`SURROUNDING_MARGIN`], in binary order
+/// The 8 corners of the mesh's bounding box grown by 5% of its diagonal on every side, in binary order
 /// (x fastest). A flat mesh still gets a box with volume; a mesh of one point, a box a
 /// thousandth of its distance from the origin (or of a unit) across. Nothing depends on the
 /// mesh's units.
@@ -36,7 +36,7 @@ pub fn surrounding_points(lo: DVec3, hi: DVec3) -> Vec<DVec3> {
 pub const BENCHMARK_INTERIOR: usize = 6;
 
 /// The benchmark layout for a mesh with bounds `lo..hi`: the surrounding points, each moved by
-/// up to 2% of the box so the hull is in general position, then [`BENCHMARK_INTERIOR`] points
+/// up to 2% of the box so the hull is in general position, then 6 points
 /// in the middle 60% of the box. Seeded: the same bounds give the same layout every time.
 pub fn benchmark_points(lo: DVec3, hi: DVec3, seed: u64) -> Vec<DVec3> {
     let mut rng = fastrand::Rng::with_seed(seed);

@@ -3,19 +3,21 @@
 //!
 //! In the smooth mode ([`CoordinateMode::Smooth`]) the hull and partition 1 are kept the same
 //! way (the view draws them, and they cost little), but the coordinates read neither cells nor
-//! insertion order: every edit of the points recomputes them all ([`SmoothMesh`]).
+//! insertion order: every edit of the points recomputes them all ([`SmoothMeshCoordinates`]).
 
-use crate::coordinate_mode::CoordinateMode;
-use crate::coordinates::{Coordinates, NO_CELL, OutputPrecision};
-use crate::error::{CageError, ContractError};
+use crate::coordinates::CoordinateMode;
+use crate::coordinates::HandleMode;
+use crate::coordinates::mesh::{CoordinateBuffers, MeshCoordinates};
+use crate::coordinates::paper::{NO_CELL, OutputPrecision, PaperMeshCoordinates};
+use crate::error::{ContractError, DeformationError};
 use crate::first_where::first_where;
-use crate::handles::HandleMode;
 use crate::hull::{ConvexHull, validate_points};
-use crate::mesh_coordinates::{MeshCoordinateBuffers, MeshCoordinates};
 use crate::mvc::{HullMvc, MvcScratch};
 use crate::normalized_frame::bounds;
 use crate::partition::{CellChange, Partition, unique_edges};
-use crate::smooth::{SmoothMesh, SmoothScratch};
+use crate::smooth::SmoothMeshCoordinates;
+#[cfg(test)]
+use crate::smooth::SmoothScratch;
 use glam::DVec3;
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -74,7 +76,7 @@ pub struct Deformer {
     partition: Partition,
     coordinates: MeshCoordinates,
     /// Where the coordinates are computed into and give their memory back to.
-    buffers: MeshCoordinateBuffers,
+    buffers: CoordinateBuffers,
     /// Hull weights of each interior point's rest position, for the paper mode's interpolating
     /// handles: `(point, weights per hull column)` (the smooth mode keeps its own).
     interior_hull_weights: Vec<(u32, Vec<f64>)>,
@@ -95,7 +97,7 @@ fn normalized_vertices(
     hull: &ConvexHull,
     points: &[DVec3],
     normalized_points: &[DVec3],
-) -> Result<Arc<[DVec3]>, CageError> {
+) -> Result<Arc<[DVec3]>, DeformationError> {
     let frame = hull.frame();
     let normalized: Arc<[DVec3]> = if frame.is_identity() {
         Arc::clone(rest_vertices)
@@ -115,7 +117,7 @@ fn normalized_vertices(
     };
     if let Some(index) = first_where(&normalized, too_far) {
         let (centre, diagonal) = centre_and_diagonal(points);
-        return Err(CageError::VertexTooFar {
+        return Err(DeformationError::VertexTooFar {
             index,
             distance: length(rest_vertices[index] - centre),
             limit: diagonal * FARTHEST_VERTEX_DIAGONALS,
@@ -147,7 +149,7 @@ fn elapsed_ms(start: Instant) -> f64 {
 impl Deformer {
     /// Builds everything for `rest_vertices` (mesh vertices in file order) and `points`
     /// (control points in insertion order).
-    pub fn new(rest_vertices: &[DVec3], points: &[DVec3]) -> Result<Self, CageError> {
+    pub fn new(rest_vertices: &[DVec3], points: &[DVec3]) -> Result<Self, DeformationError> {
         Self::with_mode(rest_vertices, points, CoordinateMode::Paper)
     }
 
@@ -156,7 +158,7 @@ impl Deformer {
         rest_vertices: &[DVec3],
         points: &[DVec3],
         mode: CoordinateMode,
-    ) -> Result<Self, CageError> {
+    ) -> Result<Self, DeformationError> {
         Self::with_mode_and_buffers(rest_vertices, points, mode, &Default::default())
     }
 
@@ -167,10 +169,10 @@ impl Deformer {
         rest_vertices: &[DVec3],
         points: &[DVec3],
         mode: CoordinateMode,
-        buffers: &MeshCoordinateBuffers,
-    ) -> Result<Self, CageError> {
+        buffers: &CoordinateBuffers,
+    ) -> Result<Self, DeformationError> {
         if let Some(index) = rest_vertices.iter().position(|p| !p.is_finite()) {
-            return Err(CageError::NonFiniteVertex { index });
+            return Err(DeformationError::NonFiniteVertex { index });
         }
         let rest_vertices = rest_vertices.into();
         let start = Instant::now();
@@ -185,8 +187,8 @@ impl Deformer {
         hull: ConvexHull,
         start: Instant,
         mode: CoordinateMode,
-        buffers: &MeshCoordinateBuffers,
-    ) -> Result<Self, CageError> {
+        buffers: &CoordinateBuffers,
+    ) -> Result<Self, DeformationError> {
         let normalized_points = hull.normalized(&points);
         let normalized_vertices =
             normalized_vertices(&rest_vertices, &hull, &points, &normalized_points)?;
@@ -195,20 +197,22 @@ impl Deformer {
         let connectivity_ms = elapsed_ms(start);
         let start = Instant::now();
         let coordinates = match mode {
-            CoordinateMode::Paper => MeshCoordinates::Paper(Coordinates::compute(
+            CoordinateMode::Paper => MeshCoordinates::Paper(PaperMeshCoordinates::compute(
                 normalized_vertices,
                 &normalized_points,
                 &hull_mvc,
                 &partition,
                 buffers.paper(),
             )),
-            CoordinateMode::Smooth { locality } => MeshCoordinates::Smooth(SmoothMesh::compute(
-                normalized_vertices,
-                &normalized_points,
-                &hull,
-                locality,
-                buffers.smooth(),
-            )?),
+            CoordinateMode::Smooth { locality } => {
+                MeshCoordinates::Smooth(SmoothMeshCoordinates::compute(
+                    normalized_vertices,
+                    &normalized_points,
+                    &hull,
+                    locality,
+                    buffers.smooth(),
+                )?)
+            }
         };
         let gbc_ms = elapsed_ms(start);
         let mut deformer = Self {
@@ -245,7 +249,7 @@ impl Deformer {
     }
 
     /// The memory the coordinates are computed into, for another engine of the same mesh.
-    pub fn buffers(&self) -> &MeshCoordinateBuffers {
+    pub fn buffers(&self) -> &CoordinateBuffers {
         &self.buffers
     }
 
@@ -273,7 +277,7 @@ impl Deformer {
     }
 
     /// Rebuilds everything for new `points`; invalid points leave `self` as it was.
-    fn rebuild(&mut self, points: Vec<DVec3>) -> Result<Change, CageError> {
+    fn rebuild(&mut self, points: Vec<DVec3>) -> Result<Change, DeformationError> {
         let start = Instant::now();
         let hull = ConvexHull::new(&points)?;
         let removed = self.partition.cell_ids();
@@ -291,7 +295,7 @@ impl Deformer {
     }
 
     /// Moves control point `index` to a new rest position (a numeric edit): rebuilds all.
-    pub fn move_point(&mut self, index: usize, rest: DVec3) -> Result<Change, CageError> {
+    pub fn move_point(&mut self, index: usize, rest: DVec3) -> Result<Change, DeformationError> {
         ContractError::check_point(index, self.points.len())?;
         let mut points = self.points.clone();
         points[index] = rest;
@@ -302,7 +306,7 @@ impl Deformer {
     /// split and, in the paper's mode, only their vertices recomputed (in the smooth mode every
     /// vertex is: each weight depends on every point); elsewhere the hull changes and all is
     /// rebuilt. The new state is built aside, so that an error keeps `self`.
-    pub fn insert_point(&mut self, p: DVec3) -> Result<Change, CageError> {
+    pub fn insert_point(&mut self, p: DVec3) -> Result<Change, DeformationError> {
         let mut points = self.points.clone();
         points.push(p);
         // A rebuild validates the points as it builds the hull; a point that is not finite is
@@ -377,7 +381,7 @@ impl Deformer {
     /// point rebuilds partition 1 (later insertions depended on it) but keeps the hull weights
     /// in the paper's mode (the smooth mode recomputes every vertex); deleting a hull point
     /// rebuilds everything.
-    pub fn remove_point(&mut self, index: usize) -> Result<Change, CageError> {
+    pub fn remove_point(&mut self, index: usize) -> Result<Change, DeformationError> {
         ContractError::check_point(index, self.points.len())?;
         let mut points = self.points.clone();
         points.remove(index);
@@ -454,6 +458,7 @@ impl Deformer {
     }
 
     /// The control points in the hull's frame, the one every geometric computation runs in.
+    #[cfg(test)]
     pub fn normalized_points(&self) -> &[DVec3] {
         &self.normalized_points
     }
@@ -490,12 +495,13 @@ impl Deformer {
 
     /// The coordinates of an arbitrary point `x` (one per control point), as a mesh vertex at
     /// `x` would get them.
+    #[cfg(test)]
     pub fn coordinates_at(&self, x: DVec3) -> Vec<f64> {
         let x = self.hull.frame().normalized_from_user(x);
         let mut row = vec![0.0; self.points.len()];
         match &self.coordinates {
             MeshCoordinates::Paper(_) => {
-                let single = Coordinates::compute(
+                let single = PaperMeshCoordinates::compute(
                     Arc::new([x]),
                     &self.normalized_points,
                     &self.hull_mvc,
@@ -525,7 +531,7 @@ impl Deformer {
         &self,
         targets: &[DVec3],
         mode: HandleMode,
-    ) -> Result<Vec<DVec3>, CageError> {
+    ) -> Result<Vec<DVec3>, DeformationError> {
         ContractError::check_length(
             "deformed control points (one per control point, in insertion order)",
             self.points.len(),
@@ -557,18 +563,22 @@ impl Deformer {
         targets: &[DVec3],
         mode: HandleMode,
         out: &mut [P],
-    ) -> Result<(), CageError> {
+    ) -> Result<(), DeformationError> {
         let effective = self.effective_points(targets, mode)?;
         Ok(self.coordinates.deform_into(&effective, out)?)
     }
 
     /// Eq. 2, allocating the result; refused where a position overflows `f64` (targets near
     /// the limits of `f64`, extrapolated outside the hull).
-    pub fn deform(&self, targets: &[DVec3], mode: HandleMode) -> Result<Vec<DVec3>, CageError> {
+    pub fn deform(
+        &self,
+        targets: &[DVec3],
+        mode: HandleMode,
+    ) -> Result<Vec<DVec3>, DeformationError> {
         let mut out = vec![DVec3::ZERO; self.coordinates.vertex_count()];
         self.deform_into(targets, mode, &mut out)?;
         match first_where(&out, |p| !p.is_finite()) {
-            Some(vertex) => Err(CageError::PoseOverflow { vertex }),
+            Some(vertex) => Err(DeformationError::PoseOverflow { vertex }),
             None => Ok(out),
         }
     }

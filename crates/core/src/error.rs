@@ -4,10 +4,10 @@ use crate::smooth::SmoothError;
 use thiserror::Error;
 
 /// An edit or a point set the partitions cannot be built from. Every variant but
-/// [`CageError::Contract`] names the points involved and says what the user can do; the state
+/// [`DeformationError::Contract`] names the points involved and says what the user can do; the state
 /// before the failed edit is always kept.
 #[derive(Clone, Debug, Error, PartialEq)]
-pub enum CageError {
+pub enum DeformationError {
     #[error(
         "{count} control point(s) cannot enclose a volume: place at least 4 points that are not all in one plane"
     )]
@@ -60,7 +60,7 @@ pub enum CageError {
 }
 
 /// A call that broke its contract (an index past the end, buffers of the wrong length). These
-/// are bugs of the caller, kept apart from [`CageError`]'s user errors so that an interface never
+/// are bugs of the caller, kept apart from [`DeformationError`]'s user errors so that an interface never
 /// asks a user to fix them; the message is for the developer who reads the bug report.
 #[derive(Clone, Debug, Error, PartialEq, Eq)]
 pub enum ContractError {

@@ -8,7 +8,7 @@
 //! Everything is decided in the [`NormalizedFrame`] of the points, so that no result depends on
 //! their units; the methods take the points in user units and map them.
 
-use crate::error::CageError;
+use crate::error::DeformationError;
 use crate::normalized_frame::NormalizedFrame;
 use crate::predicates::{InTriangle, collinear, locate_in_triangle, orient3d};
 use crate::validation_error::ValidationError;
@@ -33,12 +33,12 @@ pub struct ConvexHull {
 
 /// Rejects point sets that cannot span a volume, naming the offending points (distances in the
 /// points' units).
-pub fn validate_points(points: &[DVec3]) -> Result<(), CageError> {
+pub fn validate_points(points: &[DVec3]) -> Result<(), DeformationError> {
     if let Some(index) = points.iter().position(|p| !p.is_finite()) {
-        return Err(CageError::NonFinitePoint { index });
+        return Err(DeformationError::NonFinitePoint { index });
     }
     if points.len() < 4 {
-        return Err(CageError::TooFewPoints {
+        return Err(DeformationError::TooFewPoints {
             count: points.len(),
         });
     }
@@ -54,7 +54,7 @@ pub fn validate_points(points: &[DVec3]) -> Result<(), CageError> {
             }
             let distance = points[i].distance(points[j]);
             if distance <= tolerance {
-                return Err(CageError::DuplicatePoints {
+                return Err(DeformationError::DuplicatePoints {
                     first: i.min(j),
                     second: i.max(j),
                     distance: frame.user_length(distance),
@@ -73,7 +73,7 @@ fn duplicate_tolerance(points: &[DVec3]) -> f64 {
 
 impl ConvexHull {
     /// The hull of `points`, which must pass [`validate_points`] (checked here too).
-    pub fn new(points: &[DVec3]) -> Result<Self, CageError> {
+    pub fn new(points: &[DVec3]) -> Result<Self, DeformationError> {
         validate_points(points)?;
         let frame = NormalizedFrame::of_points(points);
         let points = &frame.all_normalized_from_user(points);
@@ -163,6 +163,7 @@ impl ConvexHull {
     }
 
     /// Volume enclosed by the hull of `points`, in their units (infinite beyond `f64`).
+    #[cfg(test)]
     pub fn volume(&self, points: &[DVec3]) -> f64 {
         self.frame
             .user_volume(self.normalized_volume(&self.normalized(points)))
@@ -183,6 +184,7 @@ impl ConvexHull {
     /// non-degenerate triangles, each with no point beyond it, `is_vertex` flagging exactly
     /// their corners, and no point on the boundary that is not a corner. Debug builds run it
     /// after every edit.
+    #[cfg(test)]
     pub fn validate(&self, points: &[DVec3]) -> Result<(), ValidationError> {
         self.validate_normalized(&self.normalized(points))
     }
@@ -268,8 +270,8 @@ impl ConvexHull {
 }
 
 /// Four affinely independent points, or the reason there are none.
-fn initial_simplex(points: &[DVec3]) -> Result<[u32; 4], CageError> {
-    let coplanar = CageError::Coplanar {
+fn initial_simplex(points: &[DVec3]) -> Result<[u32; 4], DeformationError> {
+    let coplanar = DeformationError::Coplanar {
         count: points.len(),
     };
     let (a, b) = (0, 1);
@@ -387,23 +389,23 @@ mod tests {
     fn degenerate_sets_are_rejected_with_the_points_named() {
         assert_eq!(
             ConvexHull::new(&cube()[..3]),
-            Err(CageError::TooFewPoints { count: 3 })
+            Err(DeformationError::TooFewPoints { count: 3 })
         );
         let flat: Vec<DVec3> = cube().into_iter().filter(|p| p.z == 0.0).collect();
         assert_eq!(
             ConvexHull::new(&flat),
-            Err(CageError::Coplanar { count: 4 })
+            Err(DeformationError::Coplanar { count: 4 })
         );
         let line: Vec<DVec3> = (0..5).map(|i| DVec3::X * i as f64).collect();
         assert_eq!(
             ConvexHull::new(&line),
-            Err(CageError::Coplanar { count: 5 })
+            Err(DeformationError::Coplanar { count: 5 })
         );
         let mut dup = cube();
         dup.push(dup[3] + DVec3::splat(1e-12));
         assert!(matches!(
             ConvexHull::new(&dup),
-            Err(CageError::DuplicatePoints {
+            Err(DeformationError::DuplicatePoints {
                 first: 3,
                 second: 8,
                 ..
@@ -413,7 +415,7 @@ mod tests {
         nan[5].y = f64::NAN;
         assert_eq!(
             ConvexHull::new(&nan),
-            Err(CageError::NonFinitePoint { index: 5 })
+            Err(DeformationError::NonFinitePoint { index: 5 })
         );
     }
 

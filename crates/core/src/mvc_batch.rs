@@ -49,6 +49,7 @@ pub const SINGLE_PRECISION_FACE_DISTANCE: f64 = 1e-5;
 /// the `k <= h − 1` triangles at a corner, the product by `ρ` (1): `β <= 41.5 + h`. The
 /// normalisation adds `h − 1` for the sum and 2 for its reciprocal and product, on `λ_i <= 1`:
 /// `β / 2 + h + 1 <= 1.5 h + 21.75`.
+#[cfg(test)]
 pub fn single_precision_error_bound(h: usize) -> f64 {
     (1.5 * h as f64 + 22.0) * f64::from(f32::EPSILON) / 2.0
 }

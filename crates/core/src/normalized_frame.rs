@@ -123,6 +123,7 @@ impl NormalizedFrame {
     }
 
     /// A volume measured in the frame, in user units (infinite where it exceeds `f64`).
+    #[cfg(test)]
     pub fn user_volume(&self, normalized_volume: f64) -> f64 {
         times_power_of_two(normalized_volume, -3 * self.exponent)
     }

@@ -25,9 +25,9 @@
 //! neighbours' maps disagree with that one off the face by the point's small distance to it:
 //! each pose's shape moves a little there, and [`PointInsertion::keeps_shapes`] says so.
 
+use crate::coordinates::HandleMode;
 use crate::deformer::Deformer;
-use crate::error::CageError;
-use crate::handles::HandleMode;
+use crate::error::DeformationError;
 use crate::hull::validate_points;
 use crate::mvc::{HullMvc, MvcScratch};
 use glam::DVec3;
@@ -52,7 +52,11 @@ pub struct PointInsertion {
 impl PointInsertion {
     /// Plans appending a point at `rest` to `rest_points` (in insertion order) under `handles`.
     /// Fails when the points with the new one cannot carry a deformation.
-    pub fn new(rest_points: &[DVec3], handles: HandleMode, rest: DVec3) -> Result<Self, CageError> {
+    pub fn new(
+        rest_points: &[DVec3],
+        handles: HandleMode,
+        rest: DVec3,
+    ) -> Result<Self, DeformationError> {
         let mut after = rest_points.to_vec();
         after.push(rest);
         validate_points(&after)?;
@@ -97,7 +101,7 @@ impl PointInsertion {
     }
 
     /// The new point's target in the pose where the points before it have `targets`.
-    pub fn target_in(&self, targets: &[DVec3]) -> Result<DVec3, CageError> {
+    pub fn target_in(&self, targets: &[DVec3]) -> Result<DVec3, DeformationError> {
         let effective = self.before.effective_points(targets, self.handles)?;
         // Hull points are their own targets under both handle modes.
         let hull_image: DVec3 = self

@@ -6,11 +6,12 @@
 //! snapshot costs only the points and keys), [`crate::io`] reads and writes it, and
 //! [`crate::posing::PosedMesh::for_scene`] builds the engine that poses it.
 
-use crate::animation::Animation;
-use crate::control_point_layouts::surrounding_points;
-use crate::coordinate_mode::CoordinateMode;
-use crate::error::{CageError, ContractError};
-use crate::handles::HandleMode;
+pub use crate::animation::{Animation, AnimationError, PoseKey};
+pub use crate::control_point_layouts::{benchmark_points, surrounding_points};
+use crate::coordinates::CoordinateMode;
+use crate::coordinates::HandleMode;
+use crate::error::{ContractError, DeformationError};
+use crate::hull::ConvexHull;
 use crate::mesh::Mesh;
 use crate::point_insertion::PointInsertion;
 use glam::DVec3;
@@ -114,10 +115,10 @@ impl Scene {
         }
     }
 
-    /// Appends a point at `rest`, at rest, and to every key where [`PointInsertion`] puts it,
+    /// Appends a point at `rest`, at rest, and to every key where the insertion rule puts it,
     /// which keeps each key's shape. Called on a scene at rest (an animated scene is never
     /// baked, since a bake would change every key's shape).
-    pub fn push_point(&mut self, rest: DVec3) -> Result<(), CageError> {
+    pub fn push_point(&mut self, rest: DVec3) -> Result<(), DeformationError> {
         if self.animation.is_some() {
             let insertion = PointInsertion::new(&self.rest_points(), self.handles, rest)?;
             if let Some(animation) = &mut self.animation {
@@ -149,6 +150,13 @@ impl Scene {
         let point = self.control_points.remove(from);
         self.control_points.insert(to, point);
         Ok(())
+    }
+
+    /// Checks that the control points at rest can carry a deformation (enough of them, not in
+    /// one plane, none coinciding or non-finite), without computing any coordinates: an edit
+    /// is refused at once rather than undone once its engine fails.
+    pub fn validate_control_points(&self) -> Result<(), DeformationError> {
+        ConvexHull::new(&self.rest_points()).map(drop)
     }
 
     fn check_point(&self, index: usize) -> Result<(), ContractError> {

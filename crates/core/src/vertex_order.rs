@@ -21,7 +21,7 @@ pub struct VertexOrder {
 impl VertexOrder {
     /// Compact runs of vertices, each grown breadth-first over the triangles from the frontier of
     /// the run before, one after the other. The runs are the patches of
-    /// [`VertexNormals`](crate::normals::VertexNormals): on a mesh renumbered this way each patch
+    /// `VertexNormals`: on a mesh renumbered this way each patch
     /// is a run of consecutive vertices, whose normals it writes in place. `triangles` must index
     /// below `vertex_count` (mesh readers validate this).
     pub fn breadth_first(triangles: &[[u32; 3]], vertex_count: usize) -> Self {

@@ -3,7 +3,7 @@
 
 use std::io;
 
-use cagefree_core::atomic_file::{remove_unfinished, write_atomically};
+use cagefree_core::io::{remove_unfinished, write_atomically};
 
 #[test]
 fn a_write_stopped_by_remove_unfinished_leaves_the_old_file_and_no_temporary() {

@@ -3,7 +3,7 @@
 //! itself sees geometry only).
 
 use cagefree_core::posing::{Frame, PackedNormal, PointKind, PosedMesh, Summation};
-use cagefree_core::{CageError, HandleMode};
+use cagefree_core::{DeformationError, HandleMode};
 use glam::{DVec3, Vec3};
 
 use crate::render::colormap::zero_to_max;
@@ -62,7 +62,7 @@ impl PosedScene {
         engine: &mut PosedMesh,
         targets: &[DVec3],
         mode: HandleMode,
-    ) -> Result<Self, CageError> {
+    ) -> Result<Self, DeformationError> {
         let mut frame = Frame::default();
         engine.pose(targets, mode, Summation::Full, &mut frame)?;
         let (positions, normals) = frame.into_parts();

@@ -2,7 +2,7 @@
 //! bakes the pose, the missing-corners fix, the open notice, a drag's fast path against the full
 //! sum, animation keys through edits and save, and saving over the rest mesh.
 
-use cagefree_core::normals::vertex_normals;
+use cagefree_core::posing::vertex_normals;
 use cagefree_core::posing::{Frame, Summation, unpack_normal};
 use cagefree_editor::app::Editor;
 use glam::DVec3;

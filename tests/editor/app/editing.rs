@@ -145,7 +145,7 @@ fn shift_click_inserts_inside_the_model() {
     let app = harness.state_mut();
     let camera = app.viewport().camera;
     let eye = camera.eye().as_dvec3();
-    let ray = cagefree_core::ray::Ray::new(eye, inside - eye);
+    let ray = cagefree_core::posing::Ray::new(eye, inside - eye);
     let hits = app.editor_mut().hits(&ray);
     assert!(hits.iter().any(|h| h.t < 1.0) && hits.iter().any(|h| h.t > 1.0));
 }

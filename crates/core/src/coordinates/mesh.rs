@@ -6,10 +6,10 @@
 //! `h + 4` rows and a cell per vertex, the smooth mode's one row per control point. A drag of
 //! point `k` copies row `k` of every block in both, so its frames cost the same.
 
-use crate::coordinate_mode::CoordinateMode;
-use crate::coordinates::{CoordinateBuffers, Coordinates, OutputPrecision};
+use crate::coordinates::CoordinateMode;
+use crate::coordinates::paper::{OutputPrecision, PaperCoordinateBuffers, PaperMeshCoordinates};
 use crate::error::ContractError;
-use crate::smooth::{SmoothMesh, SmoothWeightBuffers};
+use crate::smooth::{SmoothMeshCoordinates, SmoothWeightBuffers};
 use glam::DVec3;
 use std::sync::Arc;
 
@@ -17,14 +17,14 @@ use std::sync::Arc;
 /// whoever computes them again and again (a [`crate::Deformer`] on every edit that recomputes
 /// them, the bench building a mesh's coordinates run after run). Cloning shares the pools.
 #[derive(Clone, Debug, Default)]
-pub struct MeshCoordinateBuffers {
-    paper: Arc<CoordinateBuffers>,
+pub struct CoordinateBuffers {
+    paper: Arc<PaperCoordinateBuffers>,
     smooth: Arc<SmoothWeightBuffers>,
 }
 
-impl MeshCoordinateBuffers {
+impl CoordinateBuffers {
     /// The paper mode's pools.
-    pub fn paper(&self) -> &Arc<CoordinateBuffers> {
+    pub fn paper(&self) -> &Arc<PaperCoordinateBuffers> {
         &self.paper
     }
 
@@ -37,8 +37,8 @@ impl MeshCoordinateBuffers {
 /// The stored coordinates of a mesh, in one mode.
 #[derive(Clone, Debug)]
 pub enum MeshCoordinates {
-    Paper(Coordinates),
-    Smooth(SmoothMesh),
+    Paper(PaperMeshCoordinates),
+    Smooth(SmoothMeshCoordinates),
 }
 
 impl MeshCoordinates {
@@ -53,7 +53,7 @@ impl MeshCoordinates {
     }
 
     /// The paper's coordinates (their cells), none in smooth mode.
-    pub fn paper(&self) -> Option<&Coordinates> {
+    pub fn paper(&self) -> Option<&PaperMeshCoordinates> {
         match self {
             Self::Paper(paper) => Some(paper),
             Self::Smooth(_) => None,
@@ -87,6 +87,7 @@ impl MeshCoordinates {
         }
     }
 
+    #[cfg(test)]
     pub fn is_outside(&self, vertex: usize) -> bool {
         match self {
             Self::Paper(paper) => paper.is_outside(vertex),
@@ -95,6 +96,7 @@ impl MeshCoordinates {
     }
 
     /// The `f64` row of vertex `vertex`: one weight per control point, in control-point order.
+    #[cfg(test)]
     pub fn row(&self, vertex: usize, row: &mut [f64]) {
         match self {
             Self::Paper(paper) => paper.row(vertex, row),

@@ -11,7 +11,7 @@ pub enum CoordinateMode {
     #[default]
     Paper,
     /// Beyond the paper (issue 20): the partition-1 half replaced by local maximum-entropy
-    /// coordinates over all control points ([`crate::smooth`]), C∞ inside the hull.
+    /// coordinates over all control points (`smooth/`), C∞ inside the hull.
     Smooth { locality: Locality },
 }
 

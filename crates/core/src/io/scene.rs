@@ -14,8 +14,8 @@
 use super::scene_animation::AnimationFile;
 use crate::animation::{Animation, AnimationError};
 use crate::atomic_file::write_atomically;
-use crate::coordinate_mode::CoordinateMode;
-use crate::handles::HandleMode;
+use crate::coordinates::CoordinateMode;
+use crate::coordinates::HandleMode;
 use crate::io::{MeshIoError, read_mesh_and_inputs};
 use crate::mesh::Mesh;
 use crate::scene::{ControlPoint, Scene};

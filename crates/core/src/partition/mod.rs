@@ -24,6 +24,7 @@ mod insert;
 mod locate;
 mod validate;
 
+#[cfg(test)]
 pub use insert::SLIVER_VOLUME_RATIO;
 
 use crate::hull::ConvexHull;
@@ -44,7 +45,8 @@ pub struct Partition {
     neighbors: Vec<[u32; 4]>,
 }
 
-/// Below this [`quality`] `cagefree info` and the editor warn about a cell: a coordinate ramps
+/// Below this shape quality (`6√2 · volume / (longest edge)³`, 1 for a regular tetrahedron)
+/// `cagefree info` and the editor warn about a cell: a coordinate ramps
 /// across it about a thousand times more steeply than across a regular cell of its size.
 pub const POOR_QUALITY: f64 = 1e-3;
 
@@ -113,6 +115,7 @@ impl Partition {
         self.cells.get(id as usize).copied().flatten()
     }
 
+    #[cfg(test)]
     pub fn neighbors(&self, id: u32) -> [u32; 4] {
         self.neighbors[id as usize]
     }

@@ -13,8 +13,8 @@
 //! for up to three points, and take the patches' pass over the triangles beyond.
 
 use crate::buffer_pool::filled_vec;
+use crate::coordinates::mesh::MeshCoordinates;
 use crate::error::ContractError;
-use crate::mesh_coordinates::MeshCoordinates;
 use crate::normals::{DragNormals, VertexNormals};
 use crate::packed_normal::PackedNormal;
 use glam::{DVec3, Vec3};

@@ -21,9 +21,11 @@ mod posed_mesh;
 mod shapes;
 
 pub use crate::deformer::{PointKind, Timings};
-pub use crate::packed_normal::{PackedNormal, unpack_normal};
+pub use crate::normals::vertex_normals;
+pub use crate::packed_normal::{PACKED_Z, PackedNormal, unpack_normal};
 pub use crate::partition::POOR_QUALITY as POOR_CELL_QUALITY;
 pub use crate::ray::{Hit, Ray};
+pub use crate::vertex_order::VertexOrder;
 pub use drag::MAX_DRAG_POINTS;
 pub use edit::{Edit, Edited};
 pub use frame::Frame;

@@ -6,13 +6,13 @@ use super::frame::{Frame, Shown, next_serial};
 use super::picking::Picking;
 use super::shapes::{AnimationShapes, KeyShape, Shape};
 use crate::animation::Animation;
-use crate::coordinate_mode::CoordinateMode;
+use crate::coordinates::CoordinateMode;
+use crate::coordinates::HandleMode;
+use crate::coordinates::mesh::CoordinateBuffers as PaperCoordinateBuffers;
 use crate::deformer::Timings;
 use crate::deformer::{Change, ChangedVertices, Deformer, PointKind};
-use crate::error::{CageError, ContractError};
-use crate::handles::HandleMode;
+use crate::error::{ContractError, DeformationError};
 use crate::mesh::Mesh;
-use crate::mesh_coordinates::MeshCoordinateBuffers as CoordinateBuffers;
 use crate::normals::VertexNormals;
 use crate::packed_normal::{PACKED_Z, unpack_normal};
 use crate::partition::CellChange;
@@ -33,7 +33,7 @@ pub struct BuildOptions {
     pub picking_ahead: bool,
     /// Where the coordinates are computed into: the memory of engines dropped before, for
     /// callers that build again and again (the bench). Cloning shares the pools.
-    pub buffers: CoordinateBuffers,
+    pub buffers: PaperCoordinateBuffers,
 }
 
 /// What an engine was built with, kept across its edits.
@@ -108,7 +108,7 @@ impl PosedMesh {
     /// Builds everything to pose `scene`'s rest state: its mesh (whose triangles index its
     /// vertices: mesh readers check) and its control points at rest, in its coordinate mode.
     /// The engine follows the scene's later edits through [`PosedMesh::apply`].
-    pub fn for_scene(scene: &Scene, options: &BuildOptions) -> Result<Self, CageError> {
+    pub fn for_scene(scene: &Scene, options: &BuildOptions) -> Result<Self, DeformationError> {
         let params = BuildParams {
             coordinates: scene.coordinates,
             picking_ahead: options.picking_ahead,
@@ -125,8 +125,8 @@ impl PosedMesh {
         mesh: Arc<Mesh>,
         points: &[DVec3],
         params: BuildParams,
-        buffers: &CoordinateBuffers,
-    ) -> Result<Self, CageError> {
+        buffers: &PaperCoordinateBuffers,
+    ) -> Result<Self, DeformationError> {
         let order = VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count());
         let local = order.mesh(&mesh);
         // The deformer runs alone: it uses both cores. The patches grow on one thread, so the
@@ -275,7 +275,7 @@ impl PosedMesh {
     }
 
     /// Applies `edit`; on an error nothing changed.
-    pub fn apply(&mut self, edit: Edit) -> Result<Edited, CageError> {
+    pub fn apply(&mut self, edit: Edit) -> Result<Edited, DeformationError> {
         let (mut rest_mesh, mut triangles) = (false, false);
         // A rebuilt deformer computes into the memory the current one gives back.
         let buffers = self.deformer.buffers().clone();
@@ -330,7 +330,7 @@ impl PosedMesh {
     /// the same ones with the paper's handles; with interpolating handles a hull point also
     /// moves every interior point's effective position (its target's image through the hull
     /// weights, which are positive inside the hull), and in the smooth mode any point does
-    /// (each interior point's effective position mixes every target, [`crate::smooth::handles`]).
+    /// (each interior point's effective position mixes every target, `smooth/handles.rs`).
     pub fn moving_effective_points(&self, points: &[usize], handles: HandleMode) -> Vec<usize> {
         let count = self.points().len();
         let kind = |i| self.deformer.point_kind(i);
@@ -378,7 +378,7 @@ impl PosedMesh {
         handles: HandleMode,
         summation: Summation,
         frame: &mut Frame,
-    ) -> Result<Posed, CageError> {
+    ) -> Result<Posed, DeformationError> {
         let effective = self.deformer.effective_points(targets, handles)?;
         frame.fit(self.vertex_count());
         let state = self.state;
@@ -455,7 +455,11 @@ impl PosedMesh {
 
     /// The rest mesh deformed by eq. 2 in full precision for `targets` under `handles`, in file
     /// order: what `cagefree deform` writes.
-    pub fn deformed_mesh(&self, targets: &[DVec3], handles: HandleMode) -> Result<Mesh, CageError> {
+    pub fn deformed_mesh(
+        &self,
+        targets: &[DVec3],
+        handles: HandleMode,
+    ) -> Result<Mesh, DeformationError> {
         Ok(Mesh {
             positions: self.deformed_vertices(targets, handles)?,
             triangles: self.mesh.triangles.clone(),
@@ -469,12 +473,12 @@ impl PosedMesh {
         &self,
         animation: &Animation,
         handles: HandleMode,
-    ) -> Result<AnimationShapes, CageError> {
+    ) -> Result<AnimationShapes, DeformationError> {
         let count = self.vertex_count();
         // Patches of their own, so that an export does not disturb the frames' drag sums.
         let mut patches = VertexNormals::new(&self.triangles, count);
         let mut packed = vec![PACKED_Z; count];
-        let mut shape = |positions: &[Vec3]| -> Result<Shape, CageError> {
+        let mut shape = |positions: &[Vec3]| -> Result<Shape, DeformationError> {
             patches.compute(positions, &mut packed)?;
             let normals: Vec<Vec3> = packed.par_iter().map(|&n| unpack_normal(n)).collect();
             Ok(Shape {
@@ -508,7 +512,7 @@ impl PosedMesh {
         &self,
         targets: &[DVec3],
         handles: HandleMode,
-    ) -> Result<Vec<DVec3>, CageError> {
+    ) -> Result<Vec<DVec3>, DeformationError> {
         Ok(self.order.restore(&self.deformer.deform(targets, handles)?))
     }
 
@@ -538,8 +542,8 @@ fn new_deformer(
     mode: CoordinateMode,
     rest_vertices: &[DVec3],
     points: &[DVec3],
-    buffers: &CoordinateBuffers,
-) -> Result<Deformer, CageError> {
+    buffers: &PaperCoordinateBuffers,
+) -> Result<Deformer, DeformationError> {
     Deformer::with_mode_and_buffers(rest_vertices, points, mode, buffers)
 }
 

@@ -86,7 +86,7 @@ impl Weight for f32 {
     }
 }
 
-/// Per-thread buffers of [`SmoothCoordinates`].
+/// Per-thread buffers of [`SmoothPointCoordinates`].
 #[derive(Clone, Debug, Default)]
 pub struct SmoothScratch {
     /// A chunk's points in the order they are solved, as Morton keys (code, index), and a
@@ -114,12 +114,12 @@ impl SmoothScratch {
 
 /// The control points prepared for evaluating their smooth coordinates at many points.
 #[derive(Clone, Debug)]
-pub struct SmoothCoordinates {
+pub struct SmoothPointCoordinates {
     hull: HullMvc,
     lme: LocalMaxEntropy,
 }
 
-impl SmoothCoordinates {
+impl SmoothPointCoordinates {
     /// The coordinates for `points` (whose hull is `hull`) at locality `locality` (γ).
     pub fn new(points: &[DVec3], hull: &ConvexHull, locality: f64) -> Result<Self, SmoothError> {
         Ok(Self {
@@ -132,10 +132,12 @@ impl SmoothCoordinates {
         self.lme.node_count()
     }
 
+    #[cfg(test)]
     pub fn lme(&self) -> &LocalMaxEntropy {
         &self.lme
     }
 
+    #[cfg(test)]
     pub fn hull_mvc(&self) -> &HullMvc {
         &self.hull
     }

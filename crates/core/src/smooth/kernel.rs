@@ -35,6 +35,7 @@ use crate::smooth::newton::CERTIFIED_L1;
 const ARMIJO: f64 = 1e-4;
 
 /// The kernels this CPU runs, fastest first, each with the name of its registers.
+#[cfg(test)]
 pub(crate) fn kernels() -> impl Iterator<Item = (&'static str, Kernel)> {
     InstructionSet::available().map(|set| match set {
         InstructionSet::Avx512(_) => ("AVX-512 f64", set),

@@ -8,7 +8,7 @@
 //! coordinates, on an edge between two control points its linear ones, at a corner 1, and on a
 //! facet or edge with more control points (a box's side) the face's own coordinates, solved in
 //! its plane or on its line. Outside the hull, the weights are those of the nearest point of the
-//! hull ([`super::SmoothCoordinates`] extends the coordinates there).
+//! hull ([`super::SmoothPointCoordinates`] extends the coordinates there).
 
 use crate::hull::ConvexHull;
 use crate::smooth::error::SmoothError;
@@ -39,7 +39,6 @@ pub struct LocalMaxEntropy {
     /// `[qx, qy, qz, qx², qy², qz², qx qy, qx qz, qy qz]`: the SIMD kernel's weighted moments.
     pub(crate) origin: DVec3,
     pub(crate) moments: Vec<[f64; 9]>,
-    locality: f64,
     pub(crate) beta: f64,
     lowest: DVec3,
     diagonal: f64,
@@ -66,7 +65,6 @@ impl LocalMaxEntropy {
             nodes: points.to_vec(),
             origin,
             moments,
-            locality,
             beta,
             lowest: lo,
             diagonal: lo.distance(hi),
@@ -74,11 +72,8 @@ impl LocalMaxEntropy {
         })
     }
 
-    pub fn locality(&self) -> f64 {
-        self.locality
-    }
-
     /// `β = γ / h̄²`.
+    #[cfg(test)]
     pub fn beta(&self) -> f64 {
         self.beta
     }
@@ -114,6 +109,7 @@ impl LocalMaxEntropy {
 
     /// The weights of the point of the hull nearest to `p`, one per control point, into
     /// `weights`.
+    #[cfg(test)]
     pub fn weights(&self, p: DVec3, scratch: &mut LmeScratch, weights: &mut [f64]) -> Solution {
         self.weights_in_hull(self.nearest_point(p), scratch, weights)
     }

@@ -1,14 +1,21 @@
 //! [`LocalMaxEntropy::weights`] for a block of [`BLOCK`] points: the SIMD kernel
 //! ([`super::kernel`]) this CPU has, and the scalar path for the lanes it leaves.
 
-use crate::block::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
+use crate::block::{BLOCK, BlockPoints, BlockRow};
+#[cfg(test)]
+use crate::block::{lanes, used_lanes};
 #[cfg(target_arch = "x86_64")]
 use crate::lanes::InstructionSet;
 #[cfg(not(target_arch = "x86_64"))]
 use crate::mvc_batch::InstructionSet;
+#[cfg(all(test, target_arch = "x86_64"))]
+use crate::smooth::kernel::kernels;
 #[cfg(target_arch = "x86_64")]
-use crate::smooth::kernel::{kernels, weights_on};
-use crate::smooth::lme::{LmeScratch, LocalMaxEntropy};
+use crate::smooth::kernel::weights_on;
+#[cfg(test)]
+use crate::smooth::lme::LmeScratch;
+use crate::smooth::lme::LocalMaxEntropy;
+#[cfg(test)]
 use glam::DVec3;
 
 /// Evaluations (Newton steps and line-search trials) after which the kernel leaves a lane to
@@ -28,6 +35,7 @@ pub(crate) const SHORT_DEGREE: usize = 8;
 /// ([`crate::smooth::newton`]'s `evaluation_rounding`): each multiplies every exponential by a
 /// factor within `(SHORT_DEGREE + 3) u`, there are at most [`KERNEL_EVALUATIONS`], and the
 /// normalisation at most doubles a relative error.
+#[cfg(test)]
 pub const UPDATE_ROUNDING: f64 =
     2.0 * KERNEL_EVALUATIONS as f64 * (SHORT_DEGREE as f64 + 3.0) * (f64::EPSILON / 2.0);
 
@@ -84,7 +92,9 @@ pub(crate) type Kernel = InstructionSet;
 pub struct LmeBatchScratch {
     /// `None`: the scalar path.
     kernel: Option<Kernel>,
+    #[cfg(test)]
     pub(crate) scalar: LmeScratch,
+    #[cfg(test)]
     row: Vec<f64>,
     registers: RegisterFile,
 }
@@ -93,7 +103,9 @@ impl Default for LmeBatchScratch {
     fn default() -> Self {
         Self {
             kernel: InstructionSet::detect(),
+            #[cfg(test)]
             scalar: LmeScratch::default(),
+            #[cfg(test)]
             row: Vec::new(),
             registers: RegisterFile::default(),
         }
@@ -116,6 +128,7 @@ impl LmeBatchScratch {
 
 /// The kernels this CPU runs, fastest first, with the names of their registers.
 #[cfg(target_arch = "x86_64")]
+#[cfg(test)]
 pub(crate) fn every_kernel() -> impl Iterator<Item = (&'static str, Kernel)> {
     kernels()
 }
@@ -125,24 +138,8 @@ pub(crate) fn every_kernel() -> impl Iterator<Item = (&'static str, Kernel)> {
     std::iter::empty()
 }
 
-/// What [`LocalMaxEntropy::weights_block`] computes on, on this CPU.
-pub fn smooth_kernel() -> &'static str {
-    every_kernel().next().map_or("scalar f64", |(name, _)| name)
-}
-
 impl LocalMaxEntropy {
-    /// The weights of the first `count` points of `xs` (the rest is padding) into `rows`, one
-    /// row of [`BLOCK`] per control point.
-    pub fn weights_block(
-        &self,
-        xs: &BlockPoints,
-        count: usize,
-        scratch: &mut LmeBatchScratch,
-        rows: &mut [BlockRow<f64>],
-    ) {
-        self.weights_block_using(scratch.kernel, xs, count, scratch, rows);
-    }
-
+    #[cfg(test)]
     pub(crate) fn weights_block_using(
         &self,
         kernel: Option<Kernel>,

@@ -5,29 +5,29 @@
 //! Every vertex's weights depend on every control point (through `λ*` and through `β`, which
 //! follows the points' mean spacing), so an edit of the points recomputes them all: a build.
 
-use crate::coordinates::{OutputPrecision, StoredWeights};
+use crate::coordinates::paper::{OutputPrecision, StoredWeights};
 use crate::hull::ConvexHull;
-use crate::smooth::coordinates::SmoothCoordinates;
+use crate::smooth::coordinates::SmoothPointCoordinates;
 use crate::smooth::error::SmoothError;
 use crate::smooth::handles::SmoothHandles;
 use crate::smooth::locality::Locality;
-use crate::smooth::weights::{SmoothWeightBuffers, SmoothWeights};
+use crate::smooth::weights::{SmoothWeightBuffers, SmoothWeightRows};
 use glam::{DVec3, Vec3};
 use std::sync::Arc;
 
 /// Smooth coordinates of every vertex of a mesh for one set of control points.
 #[derive(Clone, Debug)]
-pub struct SmoothMesh {
+pub struct SmoothMeshCoordinates {
     vertices: Arc<[DVec3]>,
     locality: Locality,
-    coordinates: SmoothCoordinates,
-    weights: SmoothWeights,
+    coordinates: SmoothPointCoordinates,
+    weights: SmoothWeightRows,
     /// Solved with the weights; an error where the interior points' system is singular, which
     /// only interpolating handles need.
     handles: Result<SmoothHandles, SmoothError>,
 }
 
-impl SmoothMesh {
+impl SmoothMeshCoordinates {
     /// The coordinates of `vertices` for `points`, whose hull is `hull`, at `locality`, into
     /// the memory `buffers` keeps.
     pub fn compute(
@@ -37,9 +37,9 @@ impl SmoothMesh {
         locality: Locality,
         buffers: &Arc<SmoothWeightBuffers>,
     ) -> Result<Self, SmoothError> {
-        let coordinates = SmoothCoordinates::new(points, hull, locality.get())?;
+        let coordinates = SmoothPointCoordinates::new(points, hull, locality.get())?;
         let (weights, handles) = rayon::join(
-            || SmoothWeights::compute(&vertices, &coordinates, buffers),
+            || SmoothWeightRows::compute(&vertices, &coordinates, buffers),
             || coordinates.interpolating_handles(&hull.interior_points()),
         );
         Ok(Self {
@@ -71,12 +71,13 @@ impl SmoothMesh {
         self.locality
     }
 
-    pub fn coordinates(&self) -> &SmoothCoordinates {
+    #[cfg(test)]
+    pub fn coordinates(&self) -> &SmoothPointCoordinates {
         &self.coordinates
     }
 
     /// The stored `f32` weights.
-    pub fn weights(&self) -> &SmoothWeights {
+    pub fn weights(&self) -> &SmoothWeightRows {
         &self.weights
     }
 
@@ -91,6 +92,7 @@ impl SmoothMesh {
     }
 
     /// The `f64` weights of vertex `vertex`, one per control point.
+    #[cfg(test)]
     pub fn row(&self, vertex: usize, row: &mut [f64]) {
         row.copy_from_slice(&self.coordinates.weights_of(&[self.vertices[vertex]]));
     }
@@ -101,7 +103,7 @@ impl SmoothMesh {
     }
 }
 
-impl StoredWeights for SmoothMesh {
+impl StoredWeights for SmoothMeshCoordinates {
     fn deform_exactly<P: OutputPrecision>(&self, deformed_points: &[DVec3], out: &mut [P]) {
         let vertices = &self.vertices;
         self.coordinates

@@ -42,12 +42,15 @@ pub mod newton;
 mod tests;
 pub mod weights;
 
-pub use coordinates::{SmoothCoordinates, SmoothScratch};
+#[cfg(test)]
+pub use coordinates::{SmoothPointCoordinates, SmoothScratch};
 pub use error::SmoothError;
-pub use handles::SmoothHandles;
+#[cfg(test)]
 pub use lme::{LmeScratch, LocalMaxEntropy};
-pub use lme_batch::smooth_kernel;
 pub use locality::{DEFAULT_LOCALITY, Locality};
-pub use mesh::SmoothMesh;
+pub use mesh::SmoothMeshCoordinates;
+#[cfg(test)]
 pub use newton::Solution;
-pub use weights::{SmoothWeightBuffers, SmoothWeights};
+pub use weights::SmoothWeightBuffers;
+#[cfg(test)]
+pub use weights::SmoothWeightRows;

@@ -9,16 +9,16 @@
 
 use crate::block::{BLOCK, BlockRow};
 use crate::buffer_pool::{BufferPool, filled_chunks, filled_vec_from};
-use crate::coordinates::deform_dense_block;
-use crate::smooth::coordinates::{CHUNK, SmoothCoordinates, SmoothScratch};
+use crate::coordinates::paper::deform_dense_block;
+use crate::smooth::coordinates::{CHUNK, SmoothPointCoordinates, SmoothScratch};
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 use std::sync::Arc;
 
-/// The memory of dropped [`SmoothWeights`], for the next ones computed into: every edit of the
+/// The memory of dropped [`SmoothWeightRows`], for the next ones computed into: every edit of the
 /// points recomputes them all, so an engine's next weights write memory the process has already
 /// touched. Owned by whoever computes weights again and again (through
-/// [`crate::mesh_coordinates::MeshCoordinateBuffers`], beside the paper mode's pools), shared
+/// [`crate::coordinates::mesh::CoordinateBuffers`], beside the paper mode's pools), shared
 /// through an `Arc`.
 #[derive(Debug, Default)]
 pub struct SmoothWeightBuffers {
@@ -28,7 +28,7 @@ pub struct SmoothWeightBuffers {
 
 /// The stored smooth coordinates of a mesh.
 #[derive(Clone, Debug, Default)]
-pub struct SmoothWeights {
+pub struct SmoothWeightRows {
     point_count: usize,
     vertex_count: usize,
     outside: Vec<bool>,
@@ -37,12 +37,12 @@ pub struct SmoothWeights {
     buffers: Arc<SmoothWeightBuffers>,
 }
 
-impl SmoothWeights {
+impl SmoothWeightRows {
     /// The coordinates of `vertices`, in parallel, into the memory `buffers` keeps (where the
     /// weights give it back when dropped).
     pub fn compute(
         vertices: &[DVec3],
-        coordinates: &SmoothCoordinates,
+        coordinates: &SmoothPointCoordinates,
         buffers: &Arc<SmoothWeightBuffers>,
     ) -> Self {
         let (n, m) = (vertices.len(), coordinates.point_count());
@@ -70,10 +70,6 @@ impl SmoothWeights {
         }
     }
 
-    pub fn vertex_count(&self) -> usize {
-        self.vertex_count
-    }
-
     pub fn point_count(&self) -> usize {
         self.point_count
     }
@@ -84,6 +80,7 @@ impl SmoothWeights {
     }
 
     /// `α_point` of every vertex (a heatmap, or what a drag of the point adds up).
+    #[cfg(test)]
     pub fn column(&self, point: usize) -> Vec<f32> {
         let mut column = Vec::new();
         self.column_into(point, &mut column);
@@ -115,11 +112,13 @@ impl SmoothWeights {
     }
 
     /// Whether vertex `vertex` lies outside the hull.
+    #[cfg(test)]
     pub fn is_outside(&self, vertex: usize) -> bool {
         self.outside[vertex]
     }
 
     /// The weights of vertex `vertex`, one per control point.
+    #[cfg(test)]
     pub fn row(&self, vertex: usize) -> Vec<f32> {
         let block = &self.rows[vertex / BLOCK * self.point_count..][..self.point_count];
         block.iter().map(|row| row[vertex % BLOCK]).collect()
@@ -131,7 +130,7 @@ impl SmoothWeights {
     }
 }
 
-impl Drop for SmoothWeights {
+impl Drop for SmoothWeightRows {
     fn drop(&mut self) {
         self.buffers.rows.keep(std::mem::take(&mut self.rows));
         self.buffers.outside.keep(std::mem::take(&mut self.outside));
@@ -151,19 +150,19 @@ mod tests {
             .collect();
         points.push(DVec3::new(0.4, 0.5, 0.6));
         let hull = ConvexHull::new(&points).unwrap();
-        let coordinates = SmoothCoordinates::new(&points, &hull, DEFAULT_LOCALITY).unwrap();
+        let coordinates = SmoothPointCoordinates::new(&points, &hull, DEFAULT_LOCALITY).unwrap();
         let vertices: Vec<DVec3> = (0..3000)
             .map(|v| DVec3::new(v as f64 / 3000.0, 0.3, 0.7))
             .collect();
         let (ours, theirs) = (Arc::default(), Arc::default());
-        let first = SmoothWeights::compute(&vertices, &coordinates, &ours);
+        let first = SmoothWeightRows::compute(&vertices, &coordinates, &ours);
         let memory = (first.rows.as_ptr(), first.outside.as_ptr());
         let column = first.column(8);
         drop(first);
         // `ours` holds the first weights' memory, so other weights cannot be given it.
-        let other = SmoothWeights::compute(&vertices, &coordinates, &theirs);
+        let other = SmoothWeightRows::compute(&vertices, &coordinates, &theirs);
         assert_ne!(other.rows.as_ptr(), memory.0);
-        let again = SmoothWeights::compute(&vertices, &coordinates, &ours);
+        let again = SmoothWeightRows::compute(&vertices, &coordinates, &ours);
         assert_eq!((again.rows.as_ptr(), again.outside.as_ptr()), memory);
         assert_eq!(again.column(8), column);
         assert_eq!(other.column(8), column);

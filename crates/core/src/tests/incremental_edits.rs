@@ -5,7 +5,7 @@ use super::common::{
     assert_conforming, assert_neighbors_match_shared_faces, jitter, max_abs_difference,
     random_points, random_vertices,
 };
-use crate::{CageError, ChangedVertices, ContractError, Deformer};
+use crate::{ChangedVertices, ContractError, DeformationError, Deformer};
 use glam::DVec3;
 
 fn assert_same_coordinates(edited: &Deformer, context: &str) {
@@ -120,7 +120,7 @@ fn failed_edits_keep_the_state_and_say_why() {
     let duplicate = deformer.insert_point(points[9]);
     assert!(matches!(
         duplicate,
-        Err(CageError::DuplicatePoints {
+        Err(DeformationError::DuplicatePoints {
             first: 9,
             second: 11,
             ..
@@ -128,11 +128,11 @@ fn failed_edits_keep_the_state_and_say_why() {
     ));
     assert!(matches!(
         deformer.insert_point(DVec3::new(f64::NAN, 0.0, 0.0)),
-        Err(CageError::NonFinitePoint { index: 11 })
+        Err(DeformationError::NonFinitePoint { index: 11 })
     ));
     assert_eq!(
         deformer.remove_point(99),
-        Err(CageError::Contract(ContractError::NoSuchPoint {
+        Err(DeformationError::Contract(ContractError::NoSuchPoint {
             index: 99,
             count: 11
         }))
@@ -144,12 +144,12 @@ fn failed_edits_keep_the_state_and_say_why() {
     let mut minimal = Deformer::new(&vertices, &tet).unwrap();
     assert_eq!(
         minimal.remove_point(2),
-        Err(CageError::TooFewPoints { count: 3 })
+        Err(DeformationError::TooFewPoints { count: 3 })
     );
     assert_eq!(minimal.points(), &tet);
     assert!(matches!(
         Deformer::new(&[DVec3::new(0.0, f64::INFINITY, 0.0)], &tet),
-        Err(CageError::NonFiniteVertex { index: 0 })
+        Err(DeformationError::NonFiniteVertex { index: 0 })
     ));
 }
 

@@ -3,7 +3,7 @@
 //! coordinates as at scale 1, and refusals speak in the scene's units.
 
 use super::common::{assert_conforming, max_abs_difference, random_points, random_vertices};
-use crate::{CageError, Deformer, HandleMode};
+use crate::{DeformationError, Deformer, HandleMode};
 use glam::DVec3;
 
 fn sorted_cells(deformer: &Deformer) -> Vec<[u32; 4]> {
@@ -95,7 +95,7 @@ fn refusals_speak_in_the_scenes_units_at_every_scale() {
         // A good box is a good box.
         Deformer::new(&[], &points).unwrap();
         points.push(points[3] + DVec3::new(1e-12, 0.0, 0.0) * scale);
-        let Err(CageError::DuplicatePoints {
+        let Err(DeformationError::DuplicatePoints {
             first: 3,
             second: 8,
             distance,
@@ -121,7 +121,7 @@ fn refusals_speak_in_the_scenes_units_at_every_scale() {
             .collect();
         assert_eq!(
             Deformer::new(&[], &flat).unwrap_err(),
-            CageError::Coplanar { count: 4 }
+            DeformationError::Coplanar { count: 4 }
         );
     }
 }
@@ -148,7 +148,7 @@ fn far_vertices_and_overflowing_poses_are_refused_not_nan() {
         );
     }
     let far = [DVec3::ZERO, DVec3::new(0.0, 2e3, 0.0)];
-    let Err(CageError::VertexTooFar {
+    let Err(DeformationError::VertexTooFar {
         index: 1,
         distance,
         limit,
@@ -165,7 +165,7 @@ fn far_vertices_and_overflowing_poses_are_refused_not_nan() {
     let tiny: Vec<DVec3> = points.iter().map(|&p| p * 1e-200).collect();
     assert!(matches!(
         Deformer::new(&[DVec3::splat(1.0)], &tiny),
-        Err(CageError::VertexTooFar { index: 0, .. })
+        Err(DeformationError::VertexTooFar { index: 0, .. })
     ));
     // Outside the hull the weights extrapolate: a pose near the limit of f64 overflows.
     let deformer = Deformer::new(&[DVec3::splat(-3.0), DVec3::splat(0.5)], &points).unwrap();
@@ -174,6 +174,6 @@ fn far_vertices_and_overflowing_poses_are_refused_not_nan() {
     targets[0] = DVec3::splat(-f64::MAX / 2.0);
     assert_eq!(
         deformer.deform(&targets, HandleMode::Paper),
-        Err(CageError::PoseOverflow { vertex: 0 })
+        Err(DeformationError::PoseOverflow { vertex: 0 })
     );
 }

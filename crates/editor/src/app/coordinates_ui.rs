@@ -4,8 +4,7 @@
 //! than on every frame of the drag.
 
 use cagefree_core::CoordinateMode;
-use cagefree_core::smooth::Locality;
-use cagefree_core::smooth::locality::MAX_LOCALITY;
+use cagefree_core::coordinates::{Locality, MAX_LOCALITY};
 
 use super::editor::Editor;
 

@@ -2,7 +2,7 @@
 //! Each returns the next document, which the editor commits as one undo step; the animation's
 //! own checks keep the keys in ascending time with one target per point.
 
-use cagefree_core::animation::{Animation, AnimationError, PoseKey};
+use cagefree_core::scene::{Animation, AnimationError, PoseKey};
 
 use super::document::Document;
 

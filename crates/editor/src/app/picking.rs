@@ -1,7 +1,7 @@
 //! What is under the cursor: a control point's marker (in screen space, like the markers
 //! themselves) or the mesh surface (a ray cast through the hierarchy).
 
-use cagefree_core::ray::{Hit, Ray};
+use cagefree_core::posing::{Hit, Ray};
 use glam::{DVec3, Vec2, Vec3};
 
 use crate::render::OrbitCamera;

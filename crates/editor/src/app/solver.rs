@@ -16,10 +16,10 @@
 use std::sync::Arc;
 
 use cagefree_core::posing::{
-    BuildOptions, Drawn, Edit, Frame, Hit, PackedNormal, PosedMesh, Ray, Summation,
+    BuildOptions, Drawn, Edit, Frame, Hit, PackedNormal, PosedMesh, Ray, Summation, VertexOrder,
 };
-use cagefree_core::vertex_order::VertexOrder;
-use cagefree_core::{CageError, CoordinateMode, Mesh, Scene};
+
+use cagefree_core::{CoordinateMode, DeformationError, Mesh, Scene};
 use glam::{DVec3, Vec3};
 
 use super::background::{Poll, Task, Waker};
@@ -27,7 +27,7 @@ use super::document::Document;
 
 /// The engine for a scene's rest state, built from scratch (opening a file, another
 /// coordinate mode).
-pub fn build_engine(scene: &Scene) -> Result<PosedMesh, CageError> {
+pub fn build_engine(scene: &Scene) -> Result<PosedMesh, DeformationError> {
     let options = BuildOptions {
         // The first click on a freshly opened mesh should not wait for the hierarchy.
         picking_ahead: true,
@@ -37,7 +37,7 @@ pub fn build_engine(scene: &Scene) -> Result<PosedMesh, CageError> {
 }
 
 /// A failed solve hands its starting point back, so the state before the edit stays usable.
-pub type SolveFailure = (CageError, Option<Box<PosedMesh>>);
+pub type SolveFailure = (DeformationError, Option<Box<PosedMesh>>);
 
 /// Brings `base` (the engine of some other state, or nothing) to the rest state `mesh` + `rest`
 /// in coordinate mode `coordinates` (an engine of another mode is built afresh).
@@ -134,7 +134,7 @@ pub enum SyncStatus {
 #[derive(Debug, thiserror::Error)]
 pub enum SolveError {
     #[error(transparent)]
-    Cage(#[from] CageError),
+    Cage(#[from] DeformationError),
     #[error("the coordinate computation crashed (a bug: please report it with the scene)")]
     Crashed,
 }
@@ -293,7 +293,7 @@ impl Solver {
 
     /// Eq. 2 and normals for the document's pose, skipped when the shape shows it already. On an
     /// error the shape is left as it was.
-    fn update_shape(&mut self, document: &Document) -> Result<(), CageError> {
+    fn update_shape(&mut self, document: &Document) -> Result<(), DeformationError> {
         let summation = if self.in_gesture {
             Summation::Incremental
         } else {

@@ -23,7 +23,7 @@ pub fn run(args: &CoordsArgs) -> anyhow::Result<()> {
     let engine = &loaded.engine;
     let shape = [engine.vertex_count() as u64, engine.points().len() as u64];
     let dense = engine.dense_coordinates_in_file_order();
-    cagefree_core::atomic_file::write_atomically(&args.out, |out| {
+    cagefree_core::io::write_atomically(&args.out, |out| {
         let mut writer = npyz::WriteOptions::<f64>::new()
             .default_dtype()
             .shape(&shape)

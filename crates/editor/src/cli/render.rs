@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
-use cagefree_core::atomic_file::write_atomically;
+use cagefree_core::io::write_atomically;
 use image::ImageEncoder as _;
 
 use super::loaded_scene::LoadedScene;

@@ -17,7 +17,7 @@ pub fn remove_unfinished_writes_on_stop() -> anyhow::Result<()> {
         .spawn(move || {
             if let Some(signal) = signals.forever().next() {
                 // Held until the process is gone, so that no write renames its file into place.
-                let _writes_stopped = cagefree_core::atomic_file::remove_unfinished();
+                let _writes_stopped = cagefree_core::io::remove_unfinished();
                 let _ = signal_hook::low_level::emulate_default_handler(signal);
                 // Not reached for these signals, whose default action ends the process.
                 std::process::exit(128 + signal);

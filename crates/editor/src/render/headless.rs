@@ -9,7 +9,7 @@ use super::render_options::RenderOptions;
 use super::render_targets::COLOR_FORMAT_GAMMA_VIEW;
 use super::scene_geometry::SceneGeometry;
 use super::scene_renderer::SceneRenderer;
-use cagefree_core::packed_normal::PackedNormal;
+use cagefree_core::posing::PackedNormal;
 use glam::Vec3;
 
 /// Owns a device, the scene renderer and an egui pass for the overlay; reuse it for several

@@ -1,7 +1,7 @@
 //! The mesh on the GPU. Topology is uploaded once per mesh; while the user drags, only positions
 //! and normals are rewritten.
 
-use cagefree_core::packed_normal::PackedNormal;
+use cagefree_core::posing::PackedNormal;
 use glam::Vec3;
 
 use super::growable_buffer::GrowableBuffer;

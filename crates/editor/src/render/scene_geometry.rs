@@ -1,7 +1,7 @@
 //! What the renderer draws, as plain borrowed data: the caller keeps ownership, the renderer only
 //! copies it to the GPU.
 
-use cagefree_core::packed_normal::PackedNormal;
+use cagefree_core::posing::PackedNormal;
 use glam::Vec3;
 
 use super::camera::BoundingSphere;
@@ -153,7 +153,7 @@ fn check_indices<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use cagefree_core::packed_normal::PACKED_Z;
+    use cagefree_core::posing::PACKED_Z;
 
     const POSITIONS: [Vec3; 3] = [Vec3::ZERO, Vec3::X, Vec3::Y];
     const NORMALS: [PackedNormal; 3] = [PACKED_Z; 3];

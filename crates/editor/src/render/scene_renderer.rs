@@ -2,7 +2,7 @@
 //! (which composites the result into egui) and headless rendering (which reads it back) draw
 //! exactly the same pixels.
 
-use cagefree_core::packed_normal::PackedNormal;
+use cagefree_core::posing::PackedNormal;
 use glam::{Mat4, Vec3};
 
 use super::colormap;

@@ -2,7 +2,7 @@
 
 use super::kernels::store_block;
 use super::locate::{BlockLocation, RecentCells, locate_block};
-use super::{CHUNK, CoordinateBuffers, Coordinates, NO_CELL};
+use super::{CHUNK, NO_CELL, PaperCoordinateBuffers, PaperMeshCoordinates};
 use crate::block::{BLOCK, BlockPoints, BlockRow, block_points, lanes, used_lanes};
 use crate::buffer_pool::{filled_chunks, filled_vec_from};
 use crate::mvc::HullMvc;
@@ -19,14 +19,14 @@ struct ChunkMut<'a> {
     render_weights: &'a mut [BlockRow<f32>],
 }
 
-impl Coordinates {
+impl PaperMeshCoordinates {
     /// Computes the coordinates of `vertices` from scratch, in parallel.
     pub fn compute(
         vertices: Arc<[DVec3]>,
         points: &[DVec3],
         hull: &HullMvc,
         partition: &Partition,
-        buffers: &Arc<CoordinateBuffers>,
+        buffers: &Arc<PaperCoordinateBuffers>,
     ) -> Self {
         let (n, h) = (vertices.len(), hull.columns().len());
         let mut coordinates = Self {

@@ -1,13 +1,13 @@
 //! The `f64` weights, recomputed on demand by the `f64` kernels (files, analysis, tests):
 //! storing them tripled the memory a build writes.
 
-use super::{Coordinates, NO_CELL, OutputPrecision};
+use super::{NO_CELL, OutputPrecision, PaperMeshCoordinates};
 use crate::block::{BLOCK, BlockRow, block_points};
 use crate::mvc_batch::BatchScratch;
 use glam::DVec3;
 use rayon::prelude::*;
 
-impl Coordinates {
+impl PaperMeshCoordinates {
     /// Calls `f` with the `f64` weights of every vertex of block `block`.
     fn exact_block(
         &self,
@@ -59,6 +59,7 @@ impl Coordinates {
     }
 
     /// The full row of vertex `vertex`: one weight per control point, in control-point order.
+    #[cfg(test)]
     pub fn row(&self, vertex: usize, row: &mut [f64]) {
         row.fill(0.0);
         let mut rows = vec![BlockRow::splat(0.0); self.hull.columns().len()];
@@ -82,6 +83,7 @@ impl Coordinates {
 
     /// The coordinate of every vertex w.r.t. control point `point` (a heatmap), from the
     /// `f32` weights eq. 2 draws with.
+    #[cfg(test)]
     pub fn column(&self, point: usize) -> Vec<f64> {
         let mut column = Vec::new();
         self.column_f32_into(point, &mut column);
@@ -105,7 +107,7 @@ impl Coordinates {
 /// One vertex's `f64` weights: the hull's mean value coordinates (lane `lane` of `hull_rows`) and
 /// the barycentric weights in its cell (0 without one), both before eq. 6 halves them.
 struct ExactTerms<'a> {
-    coordinates: &'a Coordinates,
+    coordinates: &'a PaperMeshCoordinates,
     vertex: usize,
     hull_rows: &'a [BlockRow<f64>],
     lane: usize,

@@ -2,13 +2,13 @@
 //! eq. 2 itself, a coordinate's column (heatmaps, drags), and storing located cells.
 
 use super::locate::BlockLocation;
-use super::{CHUNK, Coordinates, NO_CELL};
+use super::{CHUNK, NO_CELL, PaperMeshCoordinates};
 use crate::block::{BLOCK, BlockRow, used_lanes};
 use glam::{BVec4A, DVec3, DVec4, Vec3, Vec4};
 use multiversion::multiversion;
 use rayon::prelude::*;
 
-impl Coordinates {
+impl PaperMeshCoordinates {
     /// [`Self::column`] as eq. 2 sums it, in `f32`, into `column` (replacing its contents, reusing
     /// its memory).
     pub fn column_f32_into(&self, point: usize, column: &mut Vec<f32>) {

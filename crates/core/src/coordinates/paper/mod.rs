@@ -31,6 +31,7 @@ pub use precision::{OutputPrecision, StoredWeights};
 
 use crate::block::{BLOCK, BlockRow};
 use crate::buffer_pool::BufferPool;
+#[cfg(test)]
 use crate::error::ContractError;
 use crate::mvc::HullMvc;
 use crate::partition::Partition;
@@ -47,7 +48,7 @@ const CHUNK: usize = 2048;
 
 /// Coordinates of all mesh vertices w.r.t. all control points.
 #[derive(Clone, Debug, Default)]
-pub struct Coordinates {
+pub struct PaperMeshCoordinates {
     /// The rest positions, shared with the [`crate::Deformer`], for the `f64` weights.
     vertices: Arc<[DVec3]>,
     point_count: usize,
@@ -64,7 +65,7 @@ pub struct Coordinates {
     /// cell): eq. 2 in `f32` reads whole registers of them.
     render_weights: Vec<BlockRow<f32>>,
     /// Where the buffers go when these coordinates are dropped, for the next ones computed.
-    buffers: Arc<CoordinateBuffers>,
+    buffers: Arc<PaperCoordinateBuffers>,
 }
 
 /// The memory of dropped [`Coordinates`], for the next ones computed into. Owned by whoever
@@ -72,13 +73,13 @@ pub struct Coordinates {
 /// hull, the bench building a mesh's coordinates run after run) and shared through an `Arc`:
 /// a rebuild then writes memory the process has already touched.
 #[derive(Debug, Default)]
-pub struct CoordinateBuffers {
+pub struct PaperCoordinateBuffers {
     cells: BufferPool<u32>,
     outside: BufferPool<bool>,
     render_weights: BufferPool<BlockRow<f32>>,
 }
 
-impl Drop for Coordinates {
+impl Drop for PaperMeshCoordinates {
     fn drop(&mut self) {
         let buffers = &self.buffers;
         buffers.cells.keep(std::mem::take(&mut self.cells));
@@ -89,7 +90,7 @@ impl Drop for Coordinates {
     }
 }
 
-impl Coordinates {
+impl PaperMeshCoordinates {
     /// Renumbers control points after point `removed` was deleted (it must not be referenced):
     /// `hull` and `partition` are the renumbered ones.
     pub fn forget_point(&mut self, removed: u32, hull: &HullMvc) {
@@ -128,11 +129,13 @@ impl Coordinates {
         self.outside.par_iter().filter(|&&o| o).count()
     }
 
+    #[cfg(test)]
     pub fn is_outside(&self, vertex: usize) -> bool {
         self.outside[vertex]
     }
 
     /// Partition-1 cell of each vertex ([`NO_CELL`] where the hull alone gives the coordinates).
+    #[cfg(test)]
     pub fn cells(&self) -> &[u32] {
         &self.cells
     }
@@ -147,6 +150,7 @@ impl Coordinates {
 
     /// Eq. 2: `p' = Σ q'_i α_i(p)` for every vertex, in parallel. Checks both lengths before
     /// writing anything, so a refused call leaves `out` as it was.
+    #[cfg(test)]
     pub fn deform_into<P: OutputPrecision>(
         &self,
         deformed_points: &[DVec3],
@@ -177,7 +181,7 @@ mod tests {
     use crate::hull::ConvexHull;
     use glam::Vec3;
 
-    fn assert_f32_path_matches(coordinates: &Coordinates, targets: &[DVec3]) {
+    fn assert_f32_path_matches(coordinates: &PaperMeshCoordinates, targets: &[DVec3]) {
         let mut exact = vec![DVec3::ZERO; coordinates.vertex_count()];
         let mut fast = vec![Vec3::ZERO; coordinates.vertex_count()];
         coordinates.deform_into(targets, &mut exact).unwrap();
@@ -232,7 +236,7 @@ mod tests {
                 .collect();
             let buffers = Arc::default();
             let mut coordinates =
-                Coordinates::compute(vertices.into(), &points, &mvc, &partition, &buffers);
+                PaperMeshCoordinates::compute(vertices.into(), &points, &mvc, &partition, &buffers);
             assert!(coordinates.outside_count() > 0);
             let targets: Vec<DVec3> = points.iter().map(|&p| p * 1.5 + random() * 0.3).collect();
             assert_f32_path_matches(&coordinates, &targets);

@@ -1,6 +1,6 @@
 //! The output precision of eq. 2, a strategy picked by the output's type.
 
-use super::Coordinates;
+use super::PaperMeshCoordinates;
 use glam::{DVec3, Vec3};
 
 /// The precision eq. 2 is computed in, picked by the type of the output: `f64` for files and
@@ -17,7 +17,7 @@ pub trait OutputPrecision: Send + Sized {
 }
 
 /// Stored weights that eq. 2 sums, in `f64` (recomputed) or in `f32` (as stored, every frame):
-/// the paper's [`Coordinates`] and the smooth mode's [`crate::smooth::SmoothMesh`].
+/// the paper's [`Coordinates`] and the smooth mode's [`crate::smooth::SmoothMeshCoordinates`].
 pub trait StoredWeights {
     /// Eq. 2 in `f64`, rounded to `P` at the end.
     fn deform_exactly<P: OutputPrecision>(&self, deformed_points: &[DVec3], out: &mut [P]);
@@ -25,13 +25,13 @@ pub trait StoredWeights {
     fn deform_f32(&self, deformed_points: &[DVec3], out: &mut [Vec3]);
 }
 
-impl StoredWeights for Coordinates {
+impl StoredWeights for PaperMeshCoordinates {
     fn deform_exactly<P: OutputPrecision>(&self, deformed_points: &[DVec3], out: &mut [P]) {
-        Coordinates::deform_exactly(self, deformed_points, out);
+        PaperMeshCoordinates::deform_exactly(self, deformed_points, out);
     }
 
     fn deform_f32(&self, deformed_points: &[DVec3], out: &mut [Vec3]) {
-        Coordinates::deform_f32(self, deformed_points, out);
+        PaperMeshCoordinates::deform_f32(self, deformed_points, out);
     }
 }
 

@@ -36,12 +36,12 @@ fn layout(rng: &mut fastrand::Rng, interior: usize) -> Vec<DVec3> {
     points
 }
 
-fn smooth(points: &[DVec3], locality: f64) -> SmoothCoordinates {
+fn smooth(points: &[DVec3], locality: f64) -> SmoothPointCoordinates {
     let hull = ConvexHull::new(points).unwrap();
-    SmoothCoordinates::new(points, &hull, locality).unwrap()
+    SmoothPointCoordinates::new(points, &hull, locality).unwrap()
 }
 
-fn alpha(coordinates: &SmoothCoordinates, x: DVec3) -> Vec<f64> {
+fn alpha(coordinates: &SmoothPointCoordinates, x: DVec3) -> Vec<f64> {
     let mut row = vec![0.0; coordinates.point_count()];
     coordinates.weights(x, &mut SmoothScratch::default(), &mut row);
     row

@@ -131,8 +131,8 @@ fn the_results_do_not_depend_on_the_threads_or_the_run() {
             .all(|(a, b)| a.to_bits() == b.to_bits())
     );
     let (stored, stored_again) = (
-        SmoothWeights::compute(&xs, &coordinates, &Arc::default()),
-        one_thread.install(|| SmoothWeights::compute(&xs, &coordinates, &Arc::default())),
+        SmoothWeightRows::compute(&xs, &coordinates, &Arc::default()),
+        one_thread.install(|| SmoothWeightRows::compute(&xs, &coordinates, &Arc::default())),
     );
     for point in 0..points.len() {
         assert_eq!(stored.column(point), stored_again.column(point));
@@ -148,7 +148,7 @@ fn the_stored_f32_weights_are_the_f64_ones_rounded() {
     let vertices: Vec<DVec3> = (0..3 * BLOCK + 2100 + 7)
         .map(|_| (random(&mut rng) - 0.5) * 2.3)
         .collect();
-    let stored = SmoothWeights::compute(&vertices, &coordinates, &Arc::default());
+    let stored = SmoothWeightRows::compute(&vertices, &coordinates, &Arc::default());
     let dense = coordinates.weights_of(&vertices);
     let m = points.len();
     assert!(stored.outside_count() > 0);

@@ -3,8 +3,7 @@
 //! an error that keeps the current one.
 
 use cagefree_core::ControlPoint;
-use cagefree_core::hull::ConvexHull;
-use cagefree_core::{CageError, CoordinateMode, HandleMode};
+use cagefree_core::{CoordinateMode, DeformationError, HandleMode};
 use glam::DVec3;
 
 use super::{Editor, Gesture};
@@ -36,8 +35,8 @@ impl Editor {
     /// Checks that `document`'s points can carry a deformation before committing it, so a bad
     /// edit is refused at once instead of undone later.
     fn check_points(&mut self, document: &Document) -> bool {
-        match ConvexHull::new(&document.rest_points()) {
-            Ok(_) => true,
+        match document.validate_control_points() {
+            Ok(()) => true,
             Err(error) => {
                 self.fail(error.to_string());
                 false
@@ -85,7 +84,7 @@ impl Editor {
             return;
         };
         if let Err(error) = next.remove_point(index) {
-            self.fail(CageError::from(error).to_string());
+            self.fail(DeformationError::from(error).to_string());
             return;
         }
         if self.check_points(&next) {
@@ -132,7 +131,7 @@ impl Editor {
             return;
         };
         if let Err(error) = next.move_point(from, to) {
-            self.fail(CageError::from(error).to_string());
+            self.fail(DeformationError::from(error).to_string());
             return;
         }
         self.commit(format!("Move point {from} to place {to}"), next);

@@ -18,11 +18,10 @@ use frames::{frame_figures, one_point_drag};
 use crate::default_model::{TEAPOT_NAME, teapot};
 use crate::posed_scene::PosedScene;
 use crate::render::{AdapterChoice, HeadlessRenderer, OrbitCamera, RenderOptions};
-use cagefree_core::animation::{Animation, PoseKey};
-use cagefree_core::control_point_layouts::benchmark_points;
+use cagefree_core::coordinates::hull_kernel;
 use cagefree_core::io::{read_mesh, write_shape_animation};
-use cagefree_core::mvc_batch::single_precision_kernel;
 use cagefree_core::posing::{BuildOptions, Edit, PosedMesh, Timings};
+use cagefree_core::scene::{Animation, PoseKey, benchmark_points};
 use cagefree_core::{CoordinateMode, HandleMode, Mesh, Scene};
 use glam::DVec3;
 use serde::Serialize;
@@ -204,7 +203,7 @@ pub fn measure(
         drag_deform_smooth_ms: smooth_drag.deform_ms,
         animate_10_keys_ms,
         coordinates_mib: engine.coordinates_memory_bytes() as f64 / (1024.0 * 1024.0),
-        hull_kernel: single_precision_kernel(),
+        hull_kernel: hull_kernel(),
     })
 }
 
