@@ -18,7 +18,24 @@ impl Ray {
     pub fn at(&self, t: f64) -> DVec3 {
         self.origin + t * self.direction
     }
+
+    /// Where the ray meets the plane through `point` with normal `normal` (any length), ahead of
+    /// its origin. `None` behind the origin, and where the ray runs within [`PARALLEL_COSINE`]
+    /// of parallel to the plane: there the hit is so far away, and moves so fast with the
+    /// pointer, that no drag or placement means it.
+    pub fn plane_hit(&self, point: DVec3, normal: DVec3) -> Option<DVec3> {
+        let denominator = self.direction.dot(normal);
+        if denominator.abs() <= PARALLEL_COSINE * self.direction.length() * normal.length() {
+            return None;
+        }
+        let t = (point - self.origin).dot(normal) / denominator;
+        (t > 0.0).then(|| self.at(t))
+    }
 }
+
+/// The cosine of the angle between a ray and a plane's normal below which [`Ray::plane_hit`]
+/// takes them for parallel: about 0.06 millidegrees from the plane.
+pub const PARALLEL_COSINE: f64 = 1e-6;
 
 /// Where a ray meets a triangle of a mesh.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,6 +82,19 @@ mod tests {
     use super::*;
 
     const TRIANGLE: [DVec3; 3] = [DVec3::ZERO, DVec3::X, DVec3::Y];
+
+    #[test]
+    fn a_plane_is_met_ahead_and_not_when_parallel_or_behind() {
+        let ray = Ray::new(DVec3::new(0.0, 0.0, 5.0), DVec3::new(0.0, 0.0, -2.0));
+        let hit = ray.plane_hit(DVec3::new(3.0, 1.0, 1.0), DVec3::new(0.0, 0.0, 7.0));
+        assert_eq!(hit, Some(DVec3::new(0.0, 0.0, 1.0)));
+        let behind = ray.plane_hit(DVec3::new(0.0, 0.0, 6.0), DVec3::Z);
+        assert_eq!(behind, None);
+        let grazing = Ray::new(DVec3::Z, DVec3::new(1.0, 0.0, -1e-7));
+        assert_eq!(grazing.plane_hit(DVec3::ZERO, DVec3::Z), None);
+        let steep_enough = Ray::new(DVec3::Z, DVec3::new(1.0, 0.0, -1e-5));
+        assert!(steep_enough.plane_hit(DVec3::ZERO, DVec3::Z).is_some());
+    }
 
     #[test]
     fn hits_inside_from_both_sides() {

@@ -43,6 +43,23 @@ impl HeatmapValues {
     }
 }
 
+/// A marker at each of `targets` (one per control point), labelled with its number, of the
+/// kind the engine gives the point (hull or interior; hull while there is no engine yet).
+pub fn point_markers(engine: Option<&PosedMesh>, targets: &[DVec3]) -> Vec<Marker> {
+    targets
+        .iter()
+        .enumerate()
+        .map(|(index, target)| Marker {
+            position: target.as_vec3(),
+            kind: match engine.map(|engine| engine.point_kind(index)) {
+                Some(PointKind::Interior) => MarkerKind::Interior,
+                Some(PointKind::Hull) | None => MarkerKind::Hull,
+            },
+            label: index as u32,
+        })
+        .collect()
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct PosedScene {
     pub positions: Vec<Vec3>,
@@ -66,18 +83,7 @@ impl PosedScene {
         let mut frame = Frame::default();
         engine.pose(targets, mode, Summation::Full, &mut frame)?;
         let (positions, normals) = frame.into_parts();
-        let markers = targets
-            .iter()
-            .enumerate()
-            .map(|(index, target)| Marker {
-                position: target.as_vec3(),
-                kind: match engine.point_kind(index) {
-                    PointKind::Hull => MarkerKind::Hull,
-                    PointKind::Interior => MarkerKind::Interior,
-                },
-                label: index as u32,
-            })
-            .collect();
+        let markers = point_markers(Some(engine), targets);
         Ok(Self {
             positions,
             normals,

@@ -5,6 +5,7 @@
 use glam::{DMat3, DVec3, Vec2, Vec3};
 
 use super::mirror::AXIS_NAMES;
+use super::picking::ray_through;
 use crate::render::OrbitCamera;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -197,14 +198,7 @@ impl View {
 
     /// Where the ray through `pointer` meets the plane through `point` with `normal`.
     fn plane_hit(&self, pointer: Vec2, point: DVec3, normal: DVec3) -> Option<DVec3> {
-        let ray = self.camera.ray_through_pixel(pointer, self.size_pt);
-        let (origin, direction) = (ray.origin.as_dvec3(), ray.direction.as_dvec3());
-        let denominator = direction.dot(normal);
-        if denominator.abs() < 1e-9 * direction.length() * normal.length() {
-            return None;
-        }
-        let t = (point - origin).dot(normal) / denominator;
-        (t > 0.0).then(|| origin + t * direction)
+        ray_through(&self.camera, self.size_pt, pointer).plane_hit(point, normal)
     }
 }
 

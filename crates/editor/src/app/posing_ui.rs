@@ -74,11 +74,10 @@ fn place_cursor(editor: &mut Editor, viewport: &Viewport, at: Vec2) {
         None => {
             let normal = (viewport.camera.rotation() * glam::Vec3::Z).as_dvec3();
             let current = editor.tools().cursor;
-            let denominator = ray.direction.dot(normal);
-            if denominator.abs() < 1e-12 {
+            let Some(hit) = ray.plane_hit(current, normal) else {
                 return;
-            }
-            ray.at((current - ray.origin).dot(normal) / denominator)
+            };
+            hit
         }
     };
     if cursor.is_finite() {

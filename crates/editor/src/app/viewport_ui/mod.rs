@@ -9,7 +9,6 @@ mod pointer_input;
 
 use pointer_input::{PointDrag, handle_input};
 
-use cagefree_core::posing::PointKind;
 use egui::{Rect, Sense};
 use glam::{Vec2, Vec3};
 
@@ -19,7 +18,7 @@ use super::mirror::Partner;
 use super::posing_ui::paint_posing;
 use super::transform_modal::TransformModal;
 use super::view_settings::ViewSettings;
-use crate::posed_scene::HeatmapValues;
+use crate::posed_scene::{HeatmapValues, point_markers};
 use crate::render::{
     BoundingSphere, Marker, MarkerKind, OrbitCamera, RenderOptions, SceneGeometry,
     ViewportCallback, ViewportRenderer,
@@ -139,37 +138,27 @@ impl Viewport {
     }
 }
 
-/// Markers for the document's points: kind from the deformer (or unpaired, with the mirror
-/// on), selection and hover on top.
+/// Markers for the document's points: kind from the engine (or unpaired, with the mirror on),
+/// selection and hover on top.
 fn markers(editor: &Editor, hovered: Option<usize>) -> Vec<Marker> {
-    let engine = editor.solver().engine(editor.document());
+    let document = editor.document();
+    let engine = editor.solver().engine(document);
     let partners = editor
         .tools()
         .mirror
         .reflection()
-        .map(|reflection| reflection.partners(&editor.document().rest_points()));
-    editor
-        .document()
-        .control_points
-        .iter()
-        .enumerate()
-        .map(|(index, point)| Marker {
-            position: point.deformed.as_vec3(),
-            kind: if editor.selected().contains(index) {
-                MarkerKind::Selected
-            } else if hovered == Some(index) {
-                MarkerKind::Hovered
-            } else if partners.as_ref().map(|p| p[index]) == Some(Partner::Unpaired) {
-                MarkerKind::Unpaired
-            } else {
-                match engine.map(|engine| engine.point_kind(index)) {
-                    Some(PointKind::Interior) => MarkerKind::Interior,
-                    _ => MarkerKind::Hull,
-                }
-            },
-            label: index as u32,
-        })
-        .collect()
+        .map(|reflection| reflection.partners(&document.rest_points()));
+    let mut markers = point_markers(engine, &document.deformed_points());
+    for (index, marker) in markers.iter_mut().enumerate() {
+        if editor.selected().contains(index) {
+            marker.kind = MarkerKind::Selected;
+        } else if hovered == Some(index) {
+            marker.kind = MarkerKind::Hovered;
+        } else if partners.as_ref().map(|p| p[index]) == Some(Partner::Unpaired) {
+            marker.kind = MarkerKind::Unpaired;
+        }
+    }
+    markers
 }
 
 /// Shows the 3D view in the remaining space of `ui` and handles its input.

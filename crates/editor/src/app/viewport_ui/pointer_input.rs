@@ -164,14 +164,9 @@ fn click(
 
 /// Where the ray through `pointer` meets the plane through `point` facing the camera.
 fn drag_plane_hit(camera: &OrbitCamera, size_pt: Vec2, pointer: Vec2, point: Vec3) -> Option<Vec3> {
-    let ray = camera.ray_through_pixel(pointer, size_pt);
-    let normal = camera.rotation() * Vec3::NEG_Z;
-    let denominator = ray.direction.dot(normal);
-    if denominator.abs() < 1e-6 {
-        return None;
-    }
-    let t = (point - ray.origin).dot(normal) / denominator;
-    (t > 0.0).then(|| ray.origin + t * ray.direction)
+    let normal = (camera.rotation() * Vec3::NEG_Z).as_dvec3();
+    let hit = ray_through(camera, size_pt, pointer).plane_hit(point.as_dvec3(), normal)?;
+    Some(hit.as_vec3())
 }
 
 /// Moves the dragged point: in the view plane under the cursor, or with `along_view` towards
