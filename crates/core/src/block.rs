@@ -4,14 +4,15 @@
 
 use glam::DVec3;
 
-/// Points per block: the unit of the blocked weight layouts of [`crate::PaperMeshCoordinates`], and the
+/// Points per block: the unit of the blocked weight layouts of [`PaperMeshCoordinates`](crate::coordinates::paper::PaperMeshCoordinates), and the
 /// kernel's step on AVX-512 (four registers per value: measured 1.6x faster than one, which left
 /// the kernel waiting on its dependency chains; `hull_weights_*` in benches/kernels.rs). At most
 /// 32, the bits of a lane mask.
 pub const BLOCK: usize = 32;
 
 /// One value per point of a block, aligned so that SIMD loads and stores of it never split a
-/// cache line (which made the kernel a third slower).
+/// cache line (which made the kernel a third slower). The kernels spill their registers into
+/// rows of it too ([`Register`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(64))]
 pub struct BlockRow<T>(pub [T; BLOCK]);
@@ -34,6 +35,9 @@ impl<T> std::ops::DerefMut for BlockRow<T> {
         &mut self.0
     }
 }
+
+/// One spilled SIMD register of a kernel: a block's worth of lanes, in memory (L1).
+pub type Register<T> = BlockRow<T>;
 
 /// One block of points, as x, y and z rows.
 pub type BlockPoints = [BlockRow<f64>; 3];

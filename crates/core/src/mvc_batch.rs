@@ -17,10 +17,10 @@
 
 #[cfg(target_arch = "x86_64")]
 use crate::angle_over_sine::angle_over_sine;
-use crate::block::{BLOCK, BlockPoints, BlockRow, lanes, used_lanes};
+use crate::block::{BLOCK, BlockPoints, BlockRow, Register, lanes, used_lanes};
 #[cfg(target_arch = "x86_64")]
 use crate::lanes::{
-    Avx2, Avx2Single, Avx512, Avx512Single, InstructionSet, Lanes, Pair, token_function,
+    Avx2, Avx2Single, Avx512, Avx512Single, InstructionSet, Lanes, Pair, Vec3s, dot, token_function,
 };
 use crate::mvc::{HullMvc, HullSide, MvcScratch};
 use glam::DVec3;
@@ -80,11 +80,6 @@ impl Default for BatchScratch {
         }
     }
 }
-
-/// One spilled register, aligned so that its loads and stores never split a cache line.
-#[derive(Clone, Copy, Debug)]
-#[repr(align(64))]
-struct Register<T>([T; BLOCK]);
 
 /// No SIMD kernels off x86-64: every block takes the scalar path.
 #[cfg(not(target_arch = "x86_64"))]
@@ -273,7 +268,7 @@ struct RegisterFile<T> {
 
 impl<T: Copy + Default> RegisterFile<T> {
     fn resize(&mut self, h: usize, e: usize, t: usize) {
-        let zero = Register([T::default(); BLOCK]);
+        let zero = Register::splat(T::default());
         self.to_corner.resize(h, [zero; 3]);
         self.inverse_distance.resize(h, zero);
         self.edge_cross.resize(e, [zero; 3]);
@@ -281,16 +276,6 @@ impl<T: Copy + Default> RegisterFile<T> {
         self.inverse_determinant.resize(t, zero);
         self.weights.resize(h, zero);
     }
-}
-
-/// A vector per lane, as x, y and z registers.
-#[cfg(target_arch = "x86_64")]
-type Vec3s<V> = [V; 3];
-
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-fn dot<V: Lanes>(a: &Vec3s<V>, b: &Vec3s<V>) -> V {
-    a[0].mul_add(b[0], a[1].mul_add(b[1], a[2] * b[2]))
 }
 
 #[cfg(target_arch = "x86_64")]

@@ -289,6 +289,15 @@ pub use avx2::{Avx2, Avx2Single};
 pub use avx512::{Avx512, Avx512Single};
 pub use pair::Pair;
 pub(crate) use tokens::token_function;
+
+/// A vector per lane, as x, y and z registers: what both kernels compute with.
+pub(crate) type Vec3s<V> = [V; 3];
+
+/// Per lane, `a · b`, with the multiply-adds in a fixed order (the same bits on every CPU).
+#[inline(always)]
+pub(crate) fn dot<V: Lanes>(a: &Vec3s<V>, b: &Vec3s<V>) -> V {
+    a[0].mul_add(b[0], a[1].mul_add(b[1], a[2] * b[2]))
+}
 pub use tokens::{Avx2Token, Avx512Token, InstructionSet};
 
 /// `Σ cₖ zᵏ` for the coefficients `cₖ`, lowest degree first, by Horner's scheme.

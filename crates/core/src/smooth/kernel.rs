@@ -21,12 +21,12 @@
 //! exponentials are updated by a polynomial instead of evaluated afresh (`evaluate`), and a
 //! lane certified one step ahead ends with an evaluation of its weights alone.
 
-use crate::block::{BLOCK, BlockPoints, BlockRow, lanes};
-use crate::lanes::{Avx2, Avx512, InstructionSet, Lanes, Pair, horner, token_function};
+use crate::block::{BLOCK, BlockPoints, BlockRow, Register, lanes};
+use crate::lanes::{Avx2, Avx512, InstructionSet, Lanes, Pair, Vec3s, dot, horner, token_function};
 use crate::smooth::exp::{HIGHEST, TAYLOR, exp};
 use crate::smooth::lme::LocalMaxEntropy;
 use crate::smooth::lme_batch::{
-    KERNEL_EVALUATIONS, Kernel, Register, RegisterFile, SHORT_DEGREE, SHORT_STEP, Start,
+    KERNEL_EVALUATIONS, Kernel, RegisterFile, SHORT_DEGREE, SHORT_STEP, Start,
 };
 use crate::smooth::newton::CERTIFIED_L1;
 
@@ -81,13 +81,6 @@ macro_rules! kernel {
 
 kernel!(weights_block_avx512, Avx512Token, Avx512);
 kernel!(weights_block_avx2, Avx2Token, Pair<Avx2>);
-
-type Vec3s<V> = [V; 3];
-
-#[inline(always)]
-fn dot<V: Lanes>(a: &Vec3s<V>, b: &Vec3s<V>) -> V {
-    a[0].mul_add(b[0], a[1].mul_add(b[1], a[2] * b[2]))
-}
 
 /// Per lane: `a` where `mask` holds, `b` elsewhere.
 #[inline(always)]
@@ -246,8 +239,8 @@ impl<V: Lanes> Moments<V> {
 
 /// The register file's per-node values, apart from its other parts.
 struct Spills<'a> {
-    squared: &'a mut [Register],
-    exponentials: &'a mut [Register],
+    squared: &'a mut [Register<f64>],
+    exponentials: &'a mut [Register<f64>],
 }
 
 /// Constants of one block's solves.
@@ -538,7 +531,7 @@ fn weights_block_with<V: Lanes<Element = f64>>(
     rows: &mut [BlockRow<f64>],
 ) -> u32 {
     let m = lme.nodes.len();
-    let zero = Register([0.0; BLOCK]);
+    let zero = Register::splat(0.0);
     r.squared.resize(m, zero);
     r.exponentials.resize(m, zero);
     r.permuted.resize(m, BlockRow::splat(0.0));

@@ -1,7 +1,7 @@
 //! [`LocalMaxEntropy::weights`] for a block of [`BLOCK`] points: the SIMD kernel
 //! ([`super::kernel`]) this CPU has, and the scalar path for the lanes it leaves.
 
-use crate::block::{BLOCK, BlockPoints, BlockRow};
+use crate::block::{BlockPoints, BlockRow, Register};
 #[cfg(test)]
 use crate::block::{lanes, used_lanes};
 #[cfg(target_arch = "x86_64")]
@@ -39,20 +39,14 @@ pub(crate) const SHORT_DEGREE: usize = 8;
 pub const UPDATE_ROUNDING: f64 =
     2.0 * KERNEL_EVALUATIONS as f64 * (SHORT_DEGREE as f64 + 3.0) * (f64::EPSILON / 2.0);
 
-/// One spilled register of the kernel, aligned so that its loads and stores never split a
-/// cache line.
-#[derive(Clone, Copy, Debug)]
-#[repr(align(64))]
-pub(crate) struct Register(pub [f64; BLOCK]);
-
 /// The kernel's values per control point for one step, in memory (L1), and the `λ` each lane
 /// starts from.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct RegisterFile {
     /// `β |q_a − p|²`.
-    pub squared: Vec<Register>,
+    pub squared: Vec<Register<f64>>,
     /// `f_a`, then `exp(f_a − max f)`.
-    pub exponentials: Vec<Register>,
+    pub exponentials: Vec<Register<f64>>,
     pub start: Start,
     /// The weights of a block, its lanes in the kernel's order.
     pub permuted: Vec<BlockRow<f64>>,
