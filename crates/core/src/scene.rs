@@ -89,6 +89,14 @@ impl Scene {
         self.control_points.iter().map(|p| p.rest).collect()
     }
 
+    /// Whether the control points rest at `points` (in order), compared without a copy.
+    pub fn has_rest_points(&self, points: &[DVec3]) -> bool {
+        self.control_points
+            .iter()
+            .map(|p| p.rest)
+            .eq(points.iter().copied())
+    }
+
     pub fn deformed_points(&self) -> Vec<DVec3> {
         self.control_points.iter().map(|p| p.deformed).collect()
     }

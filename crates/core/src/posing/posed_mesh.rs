@@ -155,6 +155,12 @@ impl PosedMesh {
         })
     }
 
+    /// Changes with every edit of the rest state (never repeats), so that what is derived
+    /// from it, as the partitions on screen, is kept until it changes.
+    pub fn rest_revision(&self) -> u64 {
+        self.state
+    }
+
     /// The coordinates the engine computes.
     pub fn coordinate_mode(&self) -> CoordinateMode {
         self.params.coordinates
@@ -165,10 +171,7 @@ impl PosedMesh {
     pub fn is_for_scene(&self, scene: &Scene) -> bool {
         self.params.coordinates == scene.coordinates
             && Arc::ptr_eq(&self.mesh, &scene.mesh)
-            && self
-                .points()
-                .iter()
-                .eq(scene.control_points.iter().map(|p| &p.rest))
+            && scene.has_rest_points(self.points())
     }
 
     /// The rest mesh, in file order.
@@ -179,11 +182,6 @@ impl PosedMesh {
     /// The control points at rest, in insertion order.
     pub fn points(&self) -> &[DVec3] {
         self.deformer.points()
-    }
-
-    /// Whether the engine is for this rest state: this very mesh (not a copy) and these points.
-    pub fn is_for(&self, mesh: &Arc<Mesh>, points: &[DVec3]) -> bool {
-        Arc::ptr_eq(&self.mesh, mesh) && self.points() == points
     }
 
     /// Hull, partitions and coordinates, on the vertices in the engine's order: the insides,

@@ -205,7 +205,7 @@ impl Solver {
                 .as_ref()
                 .is_some_and(|(mesh, rest, coordinates)| {
                     Arc::ptr_eq(mesh, &document.mesh)
-                        && *rest == document.rest_points()
+                        && document.has_rest_points(rest)
                         && *coordinates == document.coordinates
                 })
             {
@@ -234,7 +234,7 @@ impl Solver {
         };
         let job = self.job.take()?;
         let for_current_state = Arc::ptr_eq(&job.mesh, &document.mesh)
-            && job.rest == document.rest_points()
+            && document.has_rest_points(&job.rest)
             && job.coordinates == document.coordinates;
         if result.is_err() {
             self.failed = Some((Arc::clone(&job.mesh), job.rest.clone(), job.coordinates));
@@ -381,6 +381,5 @@ impl Solver {
 
 /// Whether `engine` is for `document`'s rest state, in its coordinate mode.
 fn is_for(engine: &PosedMesh, document: &Document) -> bool {
-    engine.coordinate_mode() == document.coordinates
-        && engine.is_for(&document.mesh, &document.rest_points())
+    engine.is_for_scene(&document.scene)
 }

@@ -56,6 +56,9 @@ pub struct SceneRenderer {
     hull_positions: GrowableBuffer,
     hull_indices: GrowableBuffer,
     hull_index_count: u32,
+    /// What the index and edge buffers were written from, to skip writing them again.
+    hull_triangles: Vec<[u32; 3]>,
+    partition_edges: Vec<[u32; 2]>,
     edge_instances: GrowableBuffer,
     edge_count: u32,
 }
@@ -163,6 +166,8 @@ impl SceneRenderer {
                 wgpu::BufferUsages::INDEX,
             ),
             hull_index_count: 0,
+            hull_triangles: Vec::new(),
+            partition_edges: Vec::new(),
             edge_instances: vertex("cagefree partition edges"),
             edge_count: 0,
         }
@@ -248,7 +253,8 @@ impl SceneRenderer {
     }
 
     /// Replaces the control points with their hull faces and partition edges (indices into
-    /// `markers`, checked).
+    /// `markers`, checked). Writes only what differs from what the GPU holds: the viewport
+    /// calls it every frame, while the hull and partition 1 change only with the rest state.
     pub fn set_control_points(
         &mut self,
         device: &wgpu::Device,
@@ -258,13 +264,28 @@ impl SceneRenderer {
         partition_edges: &[[u32; 2]],
     ) -> Result<(), RenderError> {
         validate_control_points(markers.len(), hull_triangles, partition_edges)?;
+        let moved = self.markers != markers;
+        let new_hull = self.hull_triangles != hull_triangles;
+        let new_edges = self.partition_edges != partition_edges;
+        if !(moved || new_hull || new_edges) {
+            return Ok(());
+        }
         self.markers = markers.to_vec();
         let positions: Vec<Vec3> = markers.iter().map(|m| m.position).collect();
-        self.hull_positions
-            .write(device, queue, bytemuck::cast_slice(&positions));
-        self.hull_indices
-            .write(device, queue, bytemuck::cast_slice(hull_triangles));
-        self.hull_index_count = (hull_triangles.len() * 3) as u32;
+        if moved {
+            self.hull_positions
+                .write(device, queue, bytemuck::cast_slice(&positions));
+        }
+        if new_hull {
+            self.hull_indices
+                .write(device, queue, bytemuck::cast_slice(hull_triangles));
+            self.hull_index_count = (hull_triangles.len() * 3) as u32;
+            self.hull_triangles = hull_triangles.to_vec();
+        }
+        if !(moved || new_edges) {
+            return Ok(());
+        }
+        self.partition_edges = partition_edges.to_vec();
         let color = palette::linear_premultiplied(palette::PARTITION_EDGE);
         let edges: Vec<EdgeInstance> = partition_edges
             .iter()

@@ -210,7 +210,18 @@ impl Editor {
             .map(|(label, elapsed)| (label.to_owned(), elapsed))
     }
 
-    /// Once per frame: applies finished background work and brings the shape up to date.
+    /// At the start of a frame: applies background work (an open, a solve) if any is under
+    /// way, so that the panels drawn before the viewport show its result. Nothing otherwise:
+    /// the frame's one [`Self::poll`] comes after the viewport's input (a drag frame polls
+    /// once).
+    pub fn poll_background(&mut self) {
+        if self.loading.is_some() || self.solver.busy_label().is_some() {
+            self.poll();
+        }
+    }
+
+    /// Once per frame, after the viewport's input: applies finished background work and brings
+    /// the shape up to date.
     pub fn poll(&mut self) {
         self.poll_loading();
         self.tools.mirror.update(&self.document.mesh);

@@ -250,7 +250,7 @@ impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let start = Instant::now();
         let ctx = ui.ctx().clone();
-        self.editor.poll();
+        self.editor.poll_background();
         self.handle_dropped_files(&ctx);
         // A transform under way takes every key itself (X is an axis then, not Delete).
         if self.viewport.transform.is_none() {

@@ -23,12 +23,34 @@ use crate::render::{
     BoundingSphere, Marker, MarkerKind, OrbitCamera, RenderOptions, SceneGeometry,
     ViewportCallback, ViewportRenderer,
 };
+use cagefree_core::PosedMesh;
 /// What the renderer last received, to upload only what changed.
 #[derive(Debug, Default, PartialEq)]
 struct Uploaded {
     topology_revision: Option<u64>,
     vertices_revision: Option<u64>,
     heatmap: Option<HeatmapKey>,
+}
+
+/// The hull faces and partition-1 edges drawn, kept while the engine's rest state stays.
+#[derive(Debug, Default)]
+struct Partitions {
+    rest_revision: Option<u64>,
+    hull_triangles: Vec<[u32; 3]>,
+    partition_edges: Vec<[u32; 2]>,
+}
+
+impl Partitions {
+    fn of(&mut self, engine: &PosedMesh) -> &Self {
+        if self.rest_revision != Some(engine.rest_revision()) {
+            *self = Self {
+                rest_revision: Some(engine.rest_revision()),
+                hull_triangles: engine.hull_triangles().to_vec(),
+                partition_edges: engine.partition_edges(),
+            };
+        }
+        self
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -58,6 +80,7 @@ pub struct Viewport {
     pub transform: Option<TransformModal>,
     pub box_select: BoxSelect,
     uploaded: Uploaded,
+    partitions: Partitions,
     heatmap: Option<ShownHeatmap>,
     framed_topology: Option<u64>,
     /// Where the view was on screen at the last frame, in points.
@@ -79,6 +102,7 @@ impl Default for Viewport {
             transform: None,
             box_select: BoxSelect::default(),
             uploaded: Uploaded::default(),
+            partitions: Partitions::default(),
             heatmap: None,
             framed_topology: None,
             rect: Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
@@ -193,11 +217,9 @@ pub fn viewport_ui(
     viewport.refresh_heatmap(editor, heatmap_point);
     let markers = markers(editor, viewport.hovered);
     let engine = editor.solver().engine(editor.document());
-    let (hull_triangles, partition_edges) = match engine {
-        Some(engine) if settings.partitions => {
-            (engine.hull_triangles().to_vec(), engine.partition_edges())
-        }
-        _ => (Vec::new(), Vec::new()),
+    let partitions = match engine {
+        Some(engine) if settings.partitions => viewport.partitions.of(engine),
+        _ => &Partitions::default(),
     };
     let shape = editor.solver().shape();
     let geometry = SceneGeometry {
@@ -205,8 +227,8 @@ pub fn viewport_ui(
         normals: shape.normals(),
         triangles: &shape.triangles,
         control_points: &markers,
-        hull_triangles: &hull_triangles,
-        partition_edges: &partition_edges,
+        hull_triangles: &partitions.hull_triangles,
+        partition_edges: &partitions.partition_edges,
         heatmap: viewport.heatmap.as_ref().map(|h| h.values.as_heatmap()),
     };
     let mut options = RenderOptions::new([1, 1], viewport.camera);
