@@ -6,7 +6,7 @@ use crate::smooth::error::SmoothError;
 use glam::DVec3;
 
 /// The default γ: local enough that a point mostly moves its own neighbourhood, smooth enough
-/// that the mesh bends without creases (the README shows γ = 1, 2 and 4 side by side).
+/// that the mesh bends without creases (docs/coordinates.md shows it beside the paper's mode).
 pub const DEFAULT_LOCALITY: f64 = 2.0;
 
 /// The largest γ accepted. Beyond it the Newton solves slow down sharply: as γ grows `log Z`
