@@ -4,49 +4,23 @@
 //! Structural edits (insert, delete, reorder) on a deformed mesh first make the current shape
 //! the rest shape ("bake"), so the shape never jumps; the help window says so.
 
-mod background;
-mod box_select;
-mod camera_control;
-mod coordinates_ui;
-mod document;
-mod editor;
-mod editor_app;
-mod file_dialogs;
-mod gizmo;
-mod help_ui;
-mod history;
-mod keyframes;
-mod mirror;
-mod picking;
-mod point_transform;
-mod pose_library;
-mod pose_tools;
-mod posing_panel_ui;
-mod posing_ui;
-mod recent_files;
-mod selection;
-mod shortcuts;
-mod side_panel_ui;
-mod solver;
-mod timeline_ui;
-mod transform_modal;
-mod view_settings;
-mod viewport_ui;
+mod model;
+mod ui;
 
 use std::path::PathBuf;
 
-pub use camera_control::AxisView;
-pub use document::{Document, MeshOrigin};
-pub use editor::Editor;
-pub use editor_app::{AppOptions, EditorApp};
-pub use history::History;
-pub use mirror::{Mirror, MirrorPlane, Partner};
-pub use picking::{insertion_point, ray_through};
-pub use pose_tools::{Pivot, PoseTools};
-pub use selection::Selection;
-pub use solver::{Shape, Solver};
-pub use view_settings::ViewSettings;
-pub use viewport_ui::Viewport;
+pub use model::camera_control::AxisView;
+pub use model::document::{Document, MeshOrigin};
+pub use model::editor::Editor;
+pub use model::history::History;
+pub use model::mirror::{Mirror, MirrorPlane, Partner};
+pub use model::picking::{insertion_point, ray_through};
+pub use model::pose_tools::{Pivot, PoseTools};
+pub use model::selection::Selection;
+pub use model::solver::{Shape, Solver};
+pub use model::view_settings::ViewSettings;
+pub use ui::editor_app::{AppOptions, EditorApp};
+pub use ui::viewport_ui::Viewport;
 
 /// Opens the editor window on `initial` (a mesh or a scene), or on the embedded teapot.
 pub fn run(initial: Option<PathBuf>) -> anyhow::Result<()> {

@@ -112,7 +112,7 @@ impl History {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::app::document::MeshOrigin;
+    use crate::app::model::document::MeshOrigin;
     use cagefree_core::Mesh;
     use cagefree_core::io::scene::ControlPoint;
     use glam::DVec3;

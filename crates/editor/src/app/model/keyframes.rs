@@ -68,7 +68,7 @@ mod tests {
     use glam::DVec3;
 
     use super::*;
-    use crate::app::document::MeshOrigin;
+    use crate::app::model::document::MeshOrigin;
 
     fn document() -> Document {
         let mesh = Arc::new(Mesh {

@@ -13,7 +13,7 @@ use super::point_transform::{
     Constraint, PointTransform, TransformKind, View, mouse_transform, typed_transform,
 };
 use super::pose_tools::Pivot;
-use super::viewport_ui::Viewport;
+use crate::app::ui::viewport_ui::Viewport;
 
 /// How a modal transform ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

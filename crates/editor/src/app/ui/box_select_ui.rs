@@ -5,9 +5,9 @@
 use egui::{PointerButton, Rect};
 use glam::Vec2;
 
-use super::editor::Editor;
-use super::picking::marker_under;
 use super::viewport_ui::Viewport;
+use crate::app::model::editor::Editor;
+use crate::app::model::picking::marker_under;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum BoxMode {
@@ -118,7 +118,7 @@ pub fn box_select_ui(
         })
         .collect();
     let mut selection = match mode {
-        BoxMode::Replace => super::selection::Selection::default(),
+        BoxMode::Replace => crate::app::model::selection::Selection::default(),
         BoxMode::Add | BoxMode::Remove => editor.selected().clone(),
     };
     selection.extend(inside, mode == BoxMode::Remove);

@@ -7,7 +7,7 @@ use cagefree_core::CoordinateMode;
 use cagefree_core::smooth::Locality;
 use cagefree_core::smooth::locality::MAX_LOCALITY;
 
-use super::editor::Editor;
+use crate::app::model::editor::Editor;
 
 /// The smallest γ the slider offers: below it a point's influence spreads over the whole hull.
 const MIN_SLIDER_LOCALITY: f64 = 0.25;

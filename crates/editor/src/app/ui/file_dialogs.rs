@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use super::background::{Poll, Task, Waker};
+use crate::app::model::background::{Poll, Task, Waker};
 
 /// What the chosen path is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -2,9 +2,9 @@
 
 use egui::DragValue;
 
-use super::editor::Editor;
-use super::mirror::{AXIS_NAMES, MirrorPlane, Partner};
-use super::pose_tools::Pivot;
+use crate::app::model::editor::Editor;
+use crate::app::model::mirror::{AXIS_NAMES, MirrorPlane, Partner};
+use crate::app::model::pose_tools::Pivot;
 
 pub fn posing_panel_ui(ui: &mut egui::Ui, editor: &mut Editor) {
     ui.strong("Posing");

@@ -4,13 +4,13 @@
 use egui::{Color32, FontId, Painter, Stroke, StrokeKind};
 use glam::{DVec3, Vec2};
 
-use super::box_select::box_select_ui;
-use super::editor::Editor;
+use super::box_select_ui::box_select_ui;
 use super::gizmo::{AXIS_COLORS, gizmo_press, handle_under, paint_gizmo};
-use super::picking::{marker_under, ray_through};
-use super::point_transform::{Constraint, View};
-use super::transform_modal::{transform_modal_ui, transform_pivot};
 use super::viewport_ui::Viewport;
+use crate::app::model::editor::Editor;
+use crate::app::model::picking::{marker_under, ray_through};
+use crate::app::model::point_transform::{Constraint, View};
+use crate::app::model::transform_modal::{transform_modal_ui, transform_pivot};
 
 /// Gives the posing tools the pointer first; returns whether one took it this frame (the view
 /// then neither orbits nor inserts nor drags a point).

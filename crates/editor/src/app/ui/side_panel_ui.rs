@@ -6,8 +6,8 @@ use cagefree_core::{HandleMode, PointKind};
 use egui::{DragValue, RichText};
 use glam::DVec3;
 
-use super::editor::Editor;
 use super::posing_panel_ui::posing_panel_ui;
+use crate::app::model::editor::Editor;
 
 /// Timings of the last frame, shown so a user can see what dragging costs.
 #[derive(Clone, Copy, Debug, Default)]

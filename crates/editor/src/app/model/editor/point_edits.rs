@@ -8,9 +8,9 @@ use cagefree_core::{CageError, CoordinateMode, HandleMode};
 use glam::DVec3;
 
 use super::{Editor, Gesture};
-use crate::app::document::Document;
-use crate::app::mirror::Partner;
-use crate::app::selection::Selection;
+use crate::app::model::document::Document;
+use crate::app::model::mirror::Partner;
+use crate::app::model::selection::Selection;
 
 impl Editor {
     /// The document with its current pose made the rest pose, ready for a structural edit.
@@ -114,7 +114,7 @@ impl Editor {
         if self.check_points(&next) {
             let label = format!(
                 "Delete {}",
-                crate::app::transform_modal::describe_points(&points)
+                crate::app::model::transform_modal::describe_points(&points)
             );
             self.commit(label, next);
             self.selection = Selection::default();
@@ -225,7 +225,7 @@ impl Editor {
         }
         let label = format!(
             "Reset {}",
-            crate::app::transform_modal::describe_points(&points)
+            crate::app::model::transform_modal::describe_points(&points)
         );
         self.commit(label, next);
     }

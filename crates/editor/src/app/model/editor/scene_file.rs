@@ -7,8 +7,8 @@ use cagefree_core::io::read_mesh;
 use cagefree_core::io::scene::Scene;
 
 use super::{Editor, Loaded};
-use crate::app::document::{Document, MeshOrigin};
-use crate::app::solver::build_engine;
+use crate::app::model::document::{Document, MeshOrigin};
+use crate::app::model::solver::build_engine;
 
 impl Editor {
     /// Refuses `path` when it is the file the rest mesh was read from (compared as files, so a

@@ -8,7 +8,7 @@ use cagefree_core::Mesh;
 use egui::ViewportCommand;
 
 use super::{Discarding, EditorApp, ScreenshotError};
-use crate::app::file_dialogs::FileAction;
+use crate::app::ui::file_dialogs::FileAction;
 use crate::render::colormap;
 
 impl EditorApp {

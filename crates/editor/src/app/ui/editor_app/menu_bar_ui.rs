@@ -4,8 +4,8 @@ use cagefree_core::HandleMode;
 use egui::{Id, Modal, ViewportCommand};
 
 use super::{Discarding, EditorApp};
-use crate::app::file_dialogs::FileAction;
-use crate::app::shortcuts::{Command, shortcut_text};
+use crate::app::ui::file_dialogs::FileAction;
+use crate::app::ui::shortcuts::{Command, shortcut_text};
 
 impl EditorApp {
     pub(super) fn menu_bar_ui(&mut self, ui: &mut egui::Ui) {
@@ -103,12 +103,12 @@ impl EditorApp {
                 ui.separator();
                 item(ui, Command::FrameAll, &mut run);
                 for view in [
-                    crate::app::camera_control::AxisView::Front,
-                    crate::app::camera_control::AxisView::Back,
-                    crate::app::camera_control::AxisView::Right,
-                    crate::app::camera_control::AxisView::Left,
-                    crate::app::camera_control::AxisView::Top,
-                    crate::app::camera_control::AxisView::Bottom,
+                    crate::app::model::camera_control::AxisView::Front,
+                    crate::app::model::camera_control::AxisView::Back,
+                    crate::app::model::camera_control::AxisView::Right,
+                    crate::app::model::camera_control::AxisView::Left,
+                    crate::app::model::camera_control::AxisView::Top,
+                    crate::app::model::camera_control::AxisView::Bottom,
                 ] {
                     item(ui, Command::View(view), &mut run);
                 }
@@ -121,7 +121,7 @@ impl EditorApp {
                     }
                 }
                 ui.separator();
-                crate::app::coordinates_ui::coordinates_menu_ui(ui, &mut self.editor);
+                crate::app::ui::coordinates_ui::coordinates_menu_ui(ui, &mut self.editor);
             });
             ui.menu_button("Help", |ui| item(ui, Command::Help, &mut run));
         });

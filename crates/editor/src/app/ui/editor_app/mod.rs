@@ -15,18 +15,18 @@ use std::time::Instant;
 use cagefree_core::HandleMode;
 use egui::ViewportCommand;
 
-use super::editor::Editor;
 use super::file_dialogs::{FileAction, FileDialogs};
 use super::help_ui::help_ui;
-use super::point_transform::TransformKind;
-use super::recent_files::RecentFiles;
-use super::selection::Selection;
 use super::shortcuts::{Command, pressed_commands};
 use super::side_panel_ui::{FrameTimes, SidePanel, side_panel_ui};
 use super::timeline_ui::{Timeline, timeline_ui};
-use super::transform_modal::start_transform;
-use super::view_settings::ViewSettings;
 use super::viewport_ui::{Viewport, viewport_ui};
+use crate::app::model::editor::Editor;
+use crate::app::model::point_transform::TransformKind;
+use crate::app::model::recent_files::RecentFiles;
+use crate::app::model::selection::Selection;
+use crate::app::model::transform_modal::start_transform;
+use crate::app::model::view_settings::ViewSettings;
 use crate::render::ViewportRenderer;
 
 /// How the application is set up: a user's window, or a test harness.

@@ -13,12 +13,12 @@ use cagefree_core::PointKind;
 use egui::{Rect, Sense};
 use glam::{Vec2, Vec3};
 
-use super::box_select::BoxSelect;
-use super::editor::Editor;
-use super::mirror::Partner;
+use super::box_select_ui::BoxSelect;
 use super::posing_ui::paint_posing;
-use super::transform_modal::TransformModal;
-use super::view_settings::ViewSettings;
+use crate::app::model::editor::Editor;
+use crate::app::model::mirror::Partner;
+use crate::app::model::transform_modal::TransformModal;
+use crate::app::model::view_settings::ViewSettings;
 use crate::posed_scene::HeatmapValues;
 use crate::render::{
     BoundingSphere, Marker, MarkerKind, OrbitCamera, RenderOptions, SceneGeometry,
@@ -288,7 +288,7 @@ fn upload(
     queue: &wgpu::Queue,
     geometry: &SceneGeometry<'_>,
     uploaded: &mut Uploaded,
-    shape: &super::solver::Shape,
+    shape: &crate::app::model::solver::Shape,
     heatmap_key: Option<HeatmapKey>,
 ) -> Result<(), crate::render::RenderError> {
     if uploaded.topology_revision != Some(shape.topology_revision) {

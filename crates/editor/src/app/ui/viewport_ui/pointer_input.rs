@@ -5,10 +5,10 @@ use egui::{PointerButton, Rect};
 use glam::{DVec3, Vec2, Vec3};
 
 use super::Viewport;
-use crate::app::camera_control::{orbit, pan, scroll_zoom_factor, world_per_pt, zoom};
-use crate::app::editor::Editor;
-use crate::app::picking::{insertion_point, marker_under, ray_through};
-use crate::app::posing_ui::posing_input;
+use crate::app::model::camera_control::{orbit, pan, scroll_zoom_factor, world_per_pt, zoom};
+use crate::app::model::editor::Editor;
+use crate::app::model::picking::{insertion_point, marker_under, ray_through};
+use crate::app::ui::posing_ui::posing_input;
 use crate::render::OrbitCamera;
 
 /// A control point being dragged.

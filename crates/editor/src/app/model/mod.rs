@@ -1,0 +1,22 @@
+//! The editor's state and logic without a window: the document and its history, the selection,
+//! the keys, the mirror, the point edits, the transforms' math, the pose library, the posing
+//! tools, the solver and its background work, what the view shows. Nothing here uses egui or
+//! eframe, so all of it can be tested without a window; `ui` draws it and turns input into
+//! calls of it.
+
+pub mod background;
+pub mod camera_control;
+pub mod document;
+pub mod editor;
+pub mod history;
+pub mod keyframes;
+pub mod mirror;
+pub mod picking;
+pub mod point_transform;
+pub mod pose_library;
+pub mod pose_tools;
+pub mod recent_files;
+pub mod selection;
+pub mod solver;
+pub mod transform_modal;
+pub mod view_settings;
