@@ -1,11 +1,16 @@
 //! Work that would freeze the window (reading a big mesh, coordinates of every vertex after a
 //! hull change) runs on its own thread; the UI polls for the result once per frame.
 
-use std::sync::mpsc;
+use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
+/// What a finished task wakes: the window implements it by asking for a frame.
+pub trait Wake: std::fmt::Debug + Send + Sync {
+    fn wake(&self);
+}
+
 /// Wakes the UI when a task finishes, so a result shows without waiting for the next input.
-pub type Waker = Option<egui::Context>;
+pub type Waker = Option<Arc<dyn Wake>>;
 
 /// One piece of work on a worker thread.
 #[derive(Debug)]
@@ -32,8 +37,8 @@ impl<T: Send + 'static> Task<T> {
         std::thread::spawn(move || {
             // The receiver may be gone (the result was superseded); nothing to do then.
             let _ = sender.send(work());
-            if let Some(ctx) = waker {
-                ctx.request_repaint();
+            if let Some(waker) = waker {
+                waker.wake();
             }
         });
         Self {

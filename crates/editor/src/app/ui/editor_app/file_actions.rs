@@ -7,7 +7,7 @@ use std::sync::Arc;
 use cagefree_core::Mesh;
 use egui::ViewportCommand;
 
-use super::{Discarding, EditorApp, ScreenshotError};
+use super::{Discarding, EditorApp, ScreenshotError, waker};
 use crate::app::ui::file_dialogs::FileAction;
 use crate::render::colormap;
 
@@ -35,7 +35,7 @@ impl EditorApp {
             .or_else(|| self.recent.paths().first().map(PathBuf::as_path))
             .and_then(Path::parent)
             .map(Path::to_owned);
-        self.dialogs.ask(action, directory, &Some(ctx.clone()));
+        self.dialogs.ask(action, directory, &waker(ctx));
     }
 
     pub(super) fn save_scene(&mut self, path: &Path) {

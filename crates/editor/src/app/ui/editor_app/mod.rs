@@ -9,7 +9,7 @@ mod file_actions;
 mod menu_bar_ui;
 
 use std::path::{Path, PathBuf};
-use std::sync::mpsc;
+use std::sync::{Arc, mpsc};
 use std::time::Instant;
 
 use cagefree_core::HandleMode;
@@ -21,6 +21,7 @@ use super::shortcuts::{Command, pressed_commands};
 use super::side_panel_ui::{FrameTimes, SidePanel, side_panel_ui};
 use super::timeline_ui::{Timeline, timeline_ui};
 use super::viewport_ui::{Viewport, viewport_ui};
+use crate::app::model::background::{Wake, Waker};
 use crate::app::model::editor::Editor;
 use crate::app::model::point_transform::TransformKind;
 use crate::app::model::recent_files::RecentFiles;
@@ -28,6 +29,18 @@ use crate::app::model::selection::Selection;
 use crate::app::model::transform_modal::start_transform;
 use crate::app::model::view_settings::ViewSettings;
 use crate::render::ViewportRenderer;
+
+/// A background task that finishes asks for a frame, so that its result shows at once.
+impl Wake for egui::Context {
+    fn wake(&self) {
+        self.request_repaint();
+    }
+}
+
+/// What background tasks wake: this window.
+fn waker(ctx: &egui::Context) -> Waker {
+    Some(Arc::new(ctx.clone()))
+}
 
 /// How the application is set up: a user's window, or a test harness.
 #[derive(Clone, Debug)]
@@ -116,7 +129,7 @@ impl EditorApp {
         if let Some(render_state) = &render_state {
             ViewportRenderer::install(render_state, &options.renderer_options);
         }
-        let mut editor = Editor::with_default_scene(Some(cc.egui_ctx.clone()), options.blocking)?;
+        let mut editor = Editor::with_default_scene(waker(&cc.egui_ctx), options.blocking)?;
         let mut recent = RecentFiles::load(options.recent_files_store);
         if let Some(path) = initial {
             if let Err(error) = recent.add(&path) {
