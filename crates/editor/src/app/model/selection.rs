@@ -96,6 +96,14 @@ impl Selection {
     }
 }
 
+/// "point 3" or "4 points", for undo labels.
+pub fn describe_points(points: &[usize]) -> String {
+    match points {
+        [one] => format!("point {one}"),
+        many => format!("{} points", many.len()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

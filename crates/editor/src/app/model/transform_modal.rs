@@ -13,6 +13,7 @@ use super::point_transform::{
     Constraint, PointTransform, TransformKind, View, mouse_transform, typed_transform,
 };
 use super::pose_tools::Pivot;
+use super::selection::describe_points;
 use crate::app::ui::viewport_ui::Viewport;
 
 /// How a modal transform ended.
@@ -210,14 +211,6 @@ fn digit_of(key: Key) -> Option<char> {
     ];
     let digit = DIGITS.iter().position(|&d| d == key)?;
     char::from_digit(digit as u32, 10)
-}
-
-/// "point 3" or "4 points", for undo labels.
-pub fn describe_points(points: &[usize]) -> String {
-    match points {
-        [one] => format!("point {one}"),
-        many => format!("{} points", many.len()),
-    }
 }
 
 /// Starts a transform of the selection, the mouse at `pointer_screen` (screen points; the

@@ -10,7 +10,7 @@ use glam::DVec3;
 use super::{Editor, Gesture};
 use crate::app::model::document::Document;
 use crate::app::model::mirror::Partner;
-use crate::app::model::selection::Selection;
+use crate::app::model::selection::{Selection, describe_points};
 
 impl Editor {
     /// The document with its current pose made the rest pose, ready for a structural edit.
@@ -112,10 +112,7 @@ impl Editor {
             }
         }
         if self.check_points(&next) {
-            let label = format!(
-                "Delete {}",
-                crate::app::model::transform_modal::describe_points(&points)
-            );
+            let label = format!("Delete {}", describe_points(&points));
             self.commit(label, next);
             self.selection = Selection::default();
         }
@@ -223,10 +220,7 @@ impl Editor {
                 point.deformed = point.rest;
             }
         }
-        let label = format!(
-            "Reset {}",
-            crate::app::model::transform_modal::describe_points(&points)
-        );
+        let label = format!("Reset {}", describe_points(&points));
         self.commit(label, next);
     }
 
