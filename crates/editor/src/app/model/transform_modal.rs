@@ -4,7 +4,6 @@
 //! or a right click put everything back exactly. Every frame goes through the engine's drag of
 //! the moving points, and the whole transform is one undo step.
 
-use egui::{Event, Key, Modifiers};
 use glam::{DVec3, Vec2};
 
 use super::editor::Editor;
@@ -14,13 +13,31 @@ use super::point_transform::{
 };
 use super::pose_tools::Pivot;
 use super::selection::describe_points;
-use crate::app::ui::viewport_ui::Viewport;
 
 /// How a modal transform ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum End {
+pub enum End {
     Confirm,
     Cancel,
+}
+
+/// The keys a transform under way reads; the UI turns its key events into these.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModalKey {
+    Enter,
+    Escape,
+    X,
+    Y,
+    Z,
+    G,
+    R,
+    S,
+    Minus,
+    Period,
+    Comma,
+    Backspace,
+    /// 0 to 9.
+    Digit(u8),
 }
 
 #[derive(Clone, Debug)]
@@ -86,39 +103,39 @@ impl TransformModal {
         })
     }
 
-    /// A key pressed during the transform.
-    fn key(&mut self, key: Key, modifiers: Modifiers) -> Option<End> {
+    /// A key pressed during the transform, with Shift held or not.
+    pub fn key(&mut self, key: ModalKey, shift: bool) -> Option<End> {
         match key {
-            Key::Enter => return Some(End::Confirm),
-            Key::Escape => return Some(End::Cancel),
-            Key::X | Key::Y | Key::Z => {
+            ModalKey::Enter => return Some(End::Confirm),
+            ModalKey::Escape => return Some(End::Cancel),
+            ModalKey::X | ModalKey::Y | ModalKey::Z => {
                 let axis = match key {
-                    Key::X => 0,
-                    Key::Y => 1,
+                    ModalKey::X => 0,
+                    ModalKey::Y => 1,
                     _ => 2,
                 };
-                self.constraint = self.constraint.toggled(axis, modifiers.shift);
+                self.constraint = self.constraint.toggled(axis, shift);
             }
-            Key::G => self.switch(TransformKind::Grab),
-            Key::R => self.switch(TransformKind::Rotate),
-            Key::S => self.switch(TransformKind::Scale),
-            Key::Minus => {
+            ModalKey::G => self.switch(TransformKind::Grab),
+            ModalKey::R => self.switch(TransformKind::Rotate),
+            ModalKey::S => self.switch(TransformKind::Scale),
+            ModalKey::Minus => {
                 if let Some(rest) = self.typed.strip_prefix('-') {
                     self.typed = rest.to_owned();
                 } else {
                     self.typed.insert(0, '-');
                 }
             }
-            Key::Period | Key::Comma => {
+            ModalKey::Period | ModalKey::Comma => {
                 if !self.typed.contains('.') {
                     self.typed.push('.');
                 }
             }
-            Key::Backspace => {
+            ModalKey::Backspace => {
                 self.typed.pop();
             }
-            _ => {
-                if let Some(value) = digit_of(key) {
+            ModalKey::Digit(digit) => {
+                if let Some(value) = char::from_digit(u32::from(digit), 10) {
                     self.typed.push(value);
                 }
             }
@@ -129,6 +146,11 @@ impl TransformModal {
     fn switch(&mut self, kind: TransformKind) {
         self.kind = kind;
         self.typed.clear();
+    }
+
+    /// The pointer when the transform started, in view points.
+    pub fn start_pointer(&self) -> Vec2 {
+        self.start_pointer
     }
 
     fn typed_amount(&self) -> Option<f64> {
@@ -193,98 +215,5 @@ pub fn transform_pivot(editor: &Editor) -> Option<DVec3> {
     match editor.tools().pivot {
         Pivot::MedianPoint => selected.median(&editor.document().deformed_points()),
         Pivot::Cursor => Some(editor.tools().cursor),
-    }
-}
-
-fn digit_of(key: Key) -> Option<char> {
-    const DIGITS: [Key; 10] = [
-        Key::Num0,
-        Key::Num1,
-        Key::Num2,
-        Key::Num3,
-        Key::Num4,
-        Key::Num5,
-        Key::Num6,
-        Key::Num7,
-        Key::Num8,
-        Key::Num9,
-    ];
-    let digit = DIGITS.iter().position(|&d| d == key)?;
-    char::from_digit(digit as u32, 10)
-}
-
-/// Starts a transform of the selection, the mouse at `pointer_screen` (screen points; the
-/// view's centre when the pointer is elsewhere).
-pub fn start_transform(
-    editor: &mut Editor,
-    viewport: &mut Viewport,
-    kind: TransformKind,
-    pointer_screen: Option<egui::Pos2>,
-) {
-    let rect = viewport.rect();
-    let pointer = pointer_screen
-        .filter(|p| rect.contains(*p))
-        .unwrap_or(rect.center());
-    let at = Vec2::new(pointer.x - rect.min.x, pointer.y - rect.min.y);
-    viewport.transform = TransformModal::start(editor, kind, at);
-}
-
-/// One frame of the transform under way: its keys (taken from every other widget), the
-/// mouse, confirm or cancel.
-pub fn transform_modal_ui(
-    ui: &egui::Ui,
-    response: &egui::Response,
-    editor: &mut Editor,
-    viewport: &mut Viewport,
-) {
-    let rect = viewport.rect();
-    let view = View {
-        camera: viewport.camera,
-        size_pt: viewport.size_pt,
-    };
-    let Some(modal) = viewport.transform.as_mut() else {
-        return;
-    };
-    let mut end = None;
-    ui.input_mut(|input| {
-        input.events.retain(|event| match event {
-            Event::Key {
-                key,
-                pressed,
-                modifiers,
-                ..
-            } => {
-                if *pressed && let Some(ended) = modal.key(*key, *modifiers) {
-                    end = end.or(Some(ended));
-                }
-                false
-            }
-            Event::Text(_) => false,
-            _ => true,
-        });
-    });
-    if response.clicked() {
-        end = end.or(Some(End::Confirm));
-    }
-    if response.secondary_clicked() {
-        end = end.or(Some(End::Cancel));
-    }
-    if modal.ends_on_release && !ui.input(|i| i.pointer.primary_down()) {
-        end = end.or(Some(End::Confirm));
-    }
-    if end == Some(End::Cancel) {
-        viewport.transform = None;
-        editor.cancel_gesture();
-        return;
-    }
-    let pointer = ui
-        .input(|i| i.pointer.latest_pos())
-        .map(|p| Vec2::new(p.x - rect.min.x, p.y - rect.min.y))
-        .unwrap_or(modal.start_pointer);
-    let transform = modal.transform(&view, pointer);
-    editor.set_targets(&modal.targets(&transform));
-    if end == Some(End::Confirm) {
-        viewport.transform = None;
-        editor.end_gesture();
     }
 }

@@ -13,4 +13,5 @@ pub mod posing_ui;
 pub mod shortcuts;
 pub mod side_panel_ui;
 pub mod timeline_ui;
+pub mod transform_modal_ui;
 pub mod viewport_ui;

@@ -26,8 +26,8 @@ use crate::app::model::editor::Editor;
 use crate::app::model::point_transform::TransformKind;
 use crate::app::model::recent_files::RecentFiles;
 use crate::app::model::selection::Selection;
-use crate::app::model::transform_modal::start_transform;
 use crate::app::model::view_settings::ViewSettings;
+use crate::app::ui::transform_modal_ui::start_transform;
 use crate::render::ViewportRenderer;
 
 /// A background task that finishes asks for a frame, so that its result shows at once.
