@@ -5,6 +5,7 @@
 //! calls of it.
 
 pub mod background;
+pub mod box_select;
 pub mod camera_control;
 pub mod document;
 pub mod editor;
@@ -16,6 +17,7 @@ pub mod point_transform;
 pub mod pose_library;
 pub mod pose_tools;
 pub mod recent_files;
+pub mod screen_rect;
 pub mod selection;
 pub mod solver;
 pub mod transform_modal;

@@ -1,42 +1,15 @@
 //! Box select, as Blender's: B and then a drag adds the points inside the box (Shift+drag
 //! takes them away); without B, Ctrl+drag on empty space selects the points inside instead of
-//! orbiting (Ctrl+Shift+drag adds them).
+//! orbiting (Ctrl+Shift+drag adds them). The pointer's part; the state is `model::box_select`.
 
-use egui::{PointerButton, Rect};
+use egui::PointerButton;
 use glam::Vec2;
 
 use super::viewport_ui::Viewport;
+use crate::app::model::box_select::{BoxMode, Dragging};
 use crate::app::model::editor::Editor;
 use crate::app::model::picking::marker_under;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum BoxMode {
-    Replace,
-    Add,
-    Remove,
-}
-
-#[derive(Clone, Copy, Debug)]
-struct Dragging {
-    from: Vec2,
-    to: Vec2,
-    mode: BoxMode,
-}
-
-#[derive(Clone, Debug, Default)]
-pub struct BoxSelect {
-    /// B was pressed: the next drag draws a box.
-    pub armed: bool,
-    dragging: Option<Dragging>,
-}
-
-impl BoxSelect {
-    /// The box being drawn, in view points.
-    pub fn rect(&self) -> Option<Rect> {
-        self.dragging
-            .map(|d| Rect::from_two_pos(egui::pos2(d.from.x, d.from.y), egui::pos2(d.to.x, d.to.y)))
-    }
-}
+use crate::app::model::selection::Selection;
 
 /// Handles a box select in the view; returns whether it has the pointer this frame.
 pub fn box_select_ui(
@@ -114,11 +87,11 @@ pub fn box_select_ui(
             let at = viewport
                 .camera
                 .pixel_from_world(point.deformed.as_vec3(), viewport.size_pt)?;
-            area.contains(egui::pos2(at.x, at.y)).then_some(index)
+            area.contains(at).then_some(index)
         })
         .collect();
     let mut selection = match mode {
-        BoxMode::Replace => crate::app::model::selection::Selection::default(),
+        BoxMode::Replace => Selection::default(),
         BoxMode::Add | BoxMode::Remove => editor.selected().clone(),
     };
     selection.extend(inside, mode == BoxMode::Remove);

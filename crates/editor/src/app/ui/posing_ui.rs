@@ -115,7 +115,7 @@ pub fn paint_posing(painter: &Painter, editor: &Editor, viewport: &Viewport, hov
         }
     }
     if let Some(area) = viewport.box_select.rect() {
-        let area = area.translate(rect.min.to_vec2());
+        let area = egui::Rect::from(area).translate(rect.min.to_vec2());
         painter.rect_filled(area, 0.0, Color32::from_white_alpha(20));
         painter.rect_stroke(
             area,

@@ -13,10 +13,11 @@ use cagefree_core::PointKind;
 use egui::{Rect, Sense};
 use glam::{Vec2, Vec3};
 
-use super::box_select_ui::BoxSelect;
 use super::posing_ui::paint_posing;
+use crate::app::model::box_select::BoxSelect;
 use crate::app::model::editor::Editor;
 use crate::app::model::mirror::Partner;
+use crate::app::model::screen_rect::ScreenRect;
 use crate::app::model::transform_modal::TransformModal;
 use crate::app::model::view_settings::ViewSettings;
 use crate::posed_scene::HeatmapValues;
@@ -24,6 +25,24 @@ use crate::render::{
     BoundingSphere, Marker, MarkerKind, OrbitCamera, RenderOptions, SceneGeometry,
     ViewportCallback, ViewportRenderer,
 };
+impl From<Rect> for ScreenRect {
+    fn from(rect: Rect) -> Self {
+        Self {
+            min: Vec2::new(rect.min.x, rect.min.y),
+            max: Vec2::new(rect.max.x, rect.max.y),
+        }
+    }
+}
+
+impl From<ScreenRect> for Rect {
+    fn from(rect: ScreenRect) -> Self {
+        Self {
+            min: egui::pos2(rect.min.x, rect.min.y),
+            max: egui::pos2(rect.max.x, rect.max.y),
+        }
+    }
+}
+
 /// What the renderer last received, to upload only what changed.
 #[derive(Debug, Default, PartialEq)]
 struct Uploaded {
