@@ -19,8 +19,8 @@ pub use model::pose_tools::{Pivot, PoseTools};
 pub use model::selection::Selection;
 pub use model::solver::{Shape, Solver};
 pub use model::view_settings::ViewSettings;
+pub use model::viewport::Viewport;
 pub use ui::editor_app::{AppOptions, EditorApp};
-pub use ui::viewport_ui::Viewport;
 
 /// Opens the editor window on `initial` (a mesh or a scene), or on the embedded teapot.
 pub fn run(initial: Option<PathBuf>) -> anyhow::Result<()> {

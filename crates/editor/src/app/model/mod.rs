@@ -22,3 +22,4 @@ pub mod selection;
 pub mod solver;
 pub mod transform_modal;
 pub mod view_settings;
+pub mod viewport;

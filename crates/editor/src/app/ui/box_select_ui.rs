@@ -5,11 +5,11 @@
 use egui::PointerButton;
 use glam::Vec2;
 
-use super::viewport_ui::Viewport;
 use crate::app::model::box_select::{BoxMode, Dragging};
 use crate::app::model::editor::Editor;
 use crate::app::model::picking::marker_under;
 use crate::app::model::selection::Selection;
+use crate::app::model::viewport::Viewport;
 
 /// Handles a box select in the view; returns whether it has the pointer this frame.
 pub fn box_select_ui(

@@ -5,11 +5,11 @@
 use egui::{Color32, Painter, Pos2, Stroke};
 use glam::{DVec3, Vec2};
 
-use super::viewport_ui::Viewport;
 use crate::app::model::camera_control::world_per_pt;
 use crate::app::model::editor::Editor;
 use crate::app::model::point_transform::{Constraint, TransformKind, View};
 use crate::app::model::transform_modal::TransformModal;
+use crate::app::model::viewport::Viewport;
 
 /// On-screen length of an arrow and radius of a ring.
 const ARROW_PT: f32 = 70.0;

@@ -7,11 +7,11 @@ use glam::{DVec3, Vec2};
 use super::box_select_ui::box_select_ui;
 use super::gizmo::{AXIS_COLORS, gizmo_press, handle_under, paint_gizmo};
 use super::transform_modal_ui::transform_modal_ui;
-use super::viewport_ui::Viewport;
 use crate::app::model::editor::Editor;
 use crate::app::model::picking::{marker_under, ray_through};
 use crate::app::model::point_transform::{Constraint, View};
 use crate::app::model::transform_modal::transform_pivot;
+use crate::app::model::viewport::Viewport;
 
 /// Gives the posing tools the pointer first; returns whether one took it this frame (the view
 /// then neither orbits nor inserts nor drags a point).

@@ -8,7 +8,7 @@ use glam::Vec2;
 use crate::app::model::editor::Editor;
 use crate::app::model::point_transform::{TransformKind, View};
 use crate::app::model::transform_modal::{End, ModalKey, TransformModal};
-use crate::app::ui::viewport_ui::Viewport;
+use crate::app::model::viewport::Viewport;
 
 /// Starts a transform of the selection, the mouse at `pointer_screen` (screen points; the
 /// view's centre when the pointer is elsewhere).

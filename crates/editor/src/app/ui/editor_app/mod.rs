@@ -20,13 +20,14 @@ use super::help_ui::help_ui;
 use super::shortcuts::{Command, pressed_commands};
 use super::side_panel_ui::{FrameTimes, SidePanel, side_panel_ui};
 use super::timeline_ui::{Timeline, timeline_ui};
-use super::viewport_ui::{Viewport, viewport_ui};
+use super::viewport_ui::viewport_ui;
 use crate::app::model::background::{Wake, Waker};
 use crate::app::model::editor::Editor;
 use crate::app::model::point_transform::TransformKind;
 use crate::app::model::recent_files::RecentFiles;
 use crate::app::model::selection::Selection;
 use crate::app::model::view_settings::ViewSettings;
+use crate::app::model::viewport::Viewport;
 use crate::app::ui::transform_modal_ui::start_transform;
 use crate::render::ViewportRenderer;
 

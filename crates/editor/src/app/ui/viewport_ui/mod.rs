@@ -1,30 +1,28 @@
 //! The 3D view: camera navigation, hovering, inserting points on the surface, dragging them,
 //! the context menu, and handing the shape to the renderer.
 //!
-//! The parts: this module holds the view's state, draws it and hands the shape to the renderer;
-//! `pointer_input` turns the pointer into camera moves, clicks, point drags and the context
-//! menu.
+//! The parts: this module draws the view and hands the shape to the renderer (the view's state
+//! is `model::viewport`); `pointer_input` turns the pointer into camera moves, clicks, point
+//! drags and the context menu.
 
 mod pointer_input;
 
-use pointer_input::{PointDrag, handle_input};
+use pointer_input::handle_input;
 
 use cagefree_core::PointKind;
 use egui::{Rect, Sense};
 use glam::{Vec2, Vec3};
 
 use super::posing_ui::paint_posing;
-use crate::app::model::box_select::BoxSelect;
 use crate::app::model::editor::Editor;
 use crate::app::model::mirror::Partner;
 use crate::app::model::screen_rect::ScreenRect;
-use crate::app::model::transform_modal::TransformModal;
 use crate::app::model::view_settings::ViewSettings;
-use crate::posed_scene::HeatmapValues;
+use crate::app::model::viewport::{HeatmapKey, Uploaded, Viewport};
 use crate::render::{
-    BoundingSphere, Marker, MarkerKind, OrbitCamera, RenderOptions, SceneGeometry,
-    ViewportCallback, ViewportRenderer,
+    Marker, MarkerKind, RenderOptions, SceneGeometry, ViewportCallback, ViewportRenderer,
 };
+
 impl From<Rect> for ScreenRect {
     fn from(rect: Rect) -> Self {
         Self {
@@ -43,118 +41,16 @@ impl From<ScreenRect> for Rect {
     }
 }
 
-/// What the renderer last received, to upload only what changed.
-#[derive(Debug, Default, PartialEq)]
-struct Uploaded {
-    topology_revision: Option<u64>,
-    vertices_revision: Option<u64>,
-    heatmap: Option<HeatmapKey>,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-struct HeatmapKey {
-    point: usize,
-    solve_serial: u64,
-}
-
-/// The heatmap on screen and what it was made from.
-#[derive(Debug)]
-struct ShownHeatmap {
-    key: HeatmapKey,
-    values: HeatmapValues,
-}
-
-/// The view's own state: camera, what is hovered or dragged, what was uploaded.
-#[derive(Debug)]
-pub struct Viewport {
-    pub camera: OrbitCamera,
-    /// Frame everything at the next frame (start, a newly opened mesh, F/Home).
-    pub frame_requested: bool,
-    hovered: Option<usize>,
-    drag: Option<PointDrag>,
-    /// The point the open context menu is about (`None`: the menu is about the view).
-    context_point: Option<usize>,
-    /// G, R or S under way.
-    pub transform: Option<TransformModal>,
-    pub box_select: BoxSelect,
-    uploaded: Uploaded,
-    heatmap: Option<ShownHeatmap>,
-    framed_topology: Option<u64>,
-    /// Where the view was on screen at the last frame, in points.
-    rect: Rect,
-    /// Size of the view in points at the last frame, for framing from the keyboard.
-    pub size_pt: Vec2,
-    /// Milliseconds spent uploading to the GPU in the last frame.
-    pub last_upload_ms: f64,
-}
-
-impl Default for Viewport {
-    fn default() -> Self {
-        Self {
-            camera: OrbitCamera::default(),
-            frame_requested: true,
-            hovered: None,
-            drag: None,
-            context_point: None,
-            transform: None,
-            box_select: BoxSelect::default(),
-            uploaded: Uploaded::default(),
-            heatmap: None,
-            framed_topology: None,
-            rect: Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
-            size_pt: Vec2::new(800.0, 600.0),
-            last_upload_ms: 0.0,
-        }
-    }
-}
-
+/// Where the view is on screen, in egui's types.
 impl Viewport {
-    pub fn hovered(&self) -> Option<usize> {
-        self.hovered
-    }
-
     pub fn rect(&self) -> Rect {
-        self.rect
+        Rect::from(self.rect)
     }
 
     /// Where `point` appears on screen, in points; `None` behind the eye.
     pub fn screen_position(&self, point: Vec3) -> Option<egui::Pos2> {
         let at = self.camera.pixel_from_world(point, self.size_pt)?;
-        Some(self.rect.min + egui::vec2(at.x, at.y))
-    }
-
-    /// Fits the camera around the shape and the control points.
-    pub fn frame_all(&mut self, editor: &Editor) {
-        let points: Vec<Vec3> = editor
-            .document()
-            .points
-            .iter()
-            .map(|p| p.deformed.as_vec3())
-            .collect();
-        let Some(sphere) =
-            BoundingSphere::around_mesh_and_points(editor.solver().shape().positions(), &points)
-        else {
-            return;
-        };
-        self.camera
-            .frame(sphere, self.size_pt.x / self.size_pt.y.max(1.0));
-    }
-
-    /// The heatmap of `point`'s coordinate, recomputed when the point or the deformer changes.
-    fn refresh_heatmap(&mut self, editor: &Editor, point: Option<usize>) {
-        let key = point.map(|point| HeatmapKey {
-            point,
-            solve_serial: editor.solver().solve_serial(),
-        });
-        if self.heatmap.as_ref().map(|h| &h.key) == key.as_ref() {
-            return;
-        }
-        self.heatmap = key.and_then(|key| {
-            // In the engine's vertex order, which is the shape's.
-            let engine = editor.solver().engine(editor.document())?;
-            let values = HeatmapValues::of_coordinate(engine, key.point)?;
-            Some(ShownHeatmap { key, values })
-        });
+        Some(self.rect().min + egui::vec2(at.x, at.y))
     }
 }
 
@@ -204,7 +100,7 @@ pub fn viewport_ui(
 ) {
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
-    viewport.rect = rect;
+    viewport.rect = ScreenRect::from(rect);
     viewport.size_pt = Vec2::new(rect.width(), rect.height());
     let topology = editor.solver().shape().topology_revision;
     if viewport.framed_topology != Some(topology) && !editor.solver().shape().positions().is_empty()

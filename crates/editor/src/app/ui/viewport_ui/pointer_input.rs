@@ -4,21 +4,12 @@
 use egui::{PointerButton, Rect};
 use glam::{DVec3, Vec2, Vec3};
 
-use super::Viewport;
 use crate::app::model::camera_control::{orbit, pan, scroll_zoom_factor, world_per_pt, zoom};
 use crate::app::model::editor::Editor;
 use crate::app::model::picking::{insertion_point, marker_under, ray_through};
+use crate::app::model::viewport::{PointDrag, Viewport};
 use crate::app::ui::posing_ui::posing_input;
 use crate::render::OrbitCamera;
-
-/// A control point being dragged.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct PointDrag {
-    index: usize,
-    /// From the cursor's ray hit on the drag plane to the point, so it does not jump to the
-    /// cursor when grabbed off-centre.
-    grab_offset: Vec3,
-}
 
 pub(super) fn handle_input(
     ui: &egui::Ui,
