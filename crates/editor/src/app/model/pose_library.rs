@@ -1,5 +1,6 @@
 //! Named poses kept while the editor runs, applied to the selected points or to all of them
-//! (one undo step), as Blender's pose library does for bones.
+//! (one undo step), as Blender's pose library does for bones. Its menu is
+//! `ui::pose_library_ui`.
 
 use glam::DVec3;
 
@@ -62,42 +63,4 @@ impl PoseLibrary {
         editor.set_targets(&targets);
         editor.end_gesture();
     }
-}
-
-/// The library's menu in the timeline bar.
-pub fn pose_library_ui(ui: &mut egui::Ui, editor: &mut Editor, library: &mut PoseLibrary) {
-    ui.menu_button("Pose library", |ui| {
-        ui.horizontal(|ui| {
-            ui.add(egui::TextEdit::singleline(&mut library.new_name).hint_text("name"));
-            if ui.button("Store current pose").clicked() {
-                let name = std::mem::take(&mut library.new_name);
-                library.store(editor, &name);
-            }
-        });
-        if library.poses.is_empty() {
-            ui.weak("no poses yet");
-        }
-        let mut apply = None;
-        let mut remove = None;
-        for (index, pose) in library.poses.iter().enumerate() {
-            ui.horizontal(|ui| {
-                ui.label(&pose.name);
-                if ui.button("Apply to selection").clicked() {
-                    apply = Some((index, false));
-                }
-                if ui.button("Apply to all").clicked() {
-                    apply = Some((index, true));
-                }
-                if ui.small_button("Remove").clicked() {
-                    remove = Some(index);
-                }
-            });
-        }
-        if let Some((index, all)) = apply {
-            library.apply(editor, index, all);
-        }
-        if let Some(index) = remove {
-            library.poses.remove(index);
-        }
-    });
 }

@@ -8,6 +8,7 @@ pub mod editor_app;
 pub mod file_dialogs;
 pub mod gizmo;
 pub mod help_ui;
+pub mod pose_library_ui;
 pub mod posing_panel_ui;
 pub mod posing_ui;
 pub mod shortcuts;

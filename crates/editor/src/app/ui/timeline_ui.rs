@@ -6,9 +6,10 @@ use std::time::Instant;
 
 use egui::{Color32, DragValue, PointerButton, Pos2, Sense, Stroke, pos2, vec2};
 
+use super::pose_library_ui::pose_library_ui;
 use crate::app::model::editor::Editor;
 use crate::app::model::keyframes::{with_key_deleted, with_key_moved, with_key_set};
-use crate::app::model::pose_library::{PoseLibrary, pose_library_ui};
+use crate::app::model::pose_library::PoseLibrary;
 
 /// The strip shows at least this many seconds.
 const MIN_SPAN_S: f64 = 2.0;
