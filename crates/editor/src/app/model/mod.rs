@@ -20,6 +20,7 @@ pub mod recent_files;
 pub mod screen_rect;
 pub mod selection;
 pub mod solver;
+pub mod timeline;
 pub mod transform_modal;
 pub mod view_settings;
 pub mod viewport;

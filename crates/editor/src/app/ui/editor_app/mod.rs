@@ -19,13 +19,14 @@ use super::file_dialogs::{FileAction, FileDialogs};
 use super::help_ui::help_ui;
 use super::shortcuts::{Command, pressed_commands};
 use super::side_panel_ui::{FrameTimes, SidePanel, side_panel_ui};
-use super::timeline_ui::{Timeline, timeline_ui};
+use super::timeline_ui::timeline_ui;
 use super::viewport_ui::viewport_ui;
 use crate::app::model::background::{Wake, Waker};
 use crate::app::model::editor::Editor;
 use crate::app::model::point_transform::TransformKind;
 use crate::app::model::recent_files::RecentFiles;
 use crate::app::model::selection::Selection;
+use crate::app::model::timeline::Timeline;
 use crate::app::model::view_settings::ViewSettings;
 use crate::app::model::viewport::Viewport;
 use crate::app::ui::transform_modal_ui::start_transform;
@@ -298,7 +299,9 @@ impl eframe::App for EditorApp {
 
         egui::Panel::top("menu bar").show(ui, |ui| self.menu_bar_ui(ui));
         egui::Panel::bottom("status bar").show(ui, |ui| self.status_bar_ui(ui));
-        self.timeline.tick(&ctx, &mut self.editor);
+        if self.timeline.tick(&mut self.editor) {
+            ctx.request_repaint();
+        }
         egui::Panel::bottom("timeline").show(ui, |ui| {
             timeline_ui(ui, &mut self.editor, &mut self.timeline);
         });
