@@ -4,7 +4,7 @@
 //!
 //! The parts: this module holds the editor's state, its polling of background work and its
 //! history steps; `point_edits` the edits of the control points, each committed as one undo
-//! step; `scene_file` reading and writing scene files.
+//! step; `scene_file` opening files and writing scene files.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -25,8 +25,6 @@ use super::solver::{Solver, SyncStatus, build_engine};
 
 mod point_edits;
 mod scene_file;
-
-use scene_file::load;
 
 /// A document read and solved off the UI thread.
 #[derive(Debug)]
@@ -286,20 +284,6 @@ impl Editor {
             }
             Err(error) => self.fail(format!("{label} failed: {error:#}")),
         }
-    }
-
-    /// Opens a mesh (with the 8 surrounding points) or a scene in the background. Unsaved work
-    /// is the caller's to ask about; the current document stays until the new one is ready, and
-    /// opening is undoable.
-    pub fn open(&mut self, path: PathBuf) {
-        self.load_generation += 1;
-        let label = format!("Opening {}", path.display());
-        let task = Task::spawn(label, &self.waker, move || load(&path));
-        self.loading = Some(Loading {
-            task,
-            generation: self.load_generation,
-        });
-        self.poll();
     }
 
     /// Commits `next` as one undoable edit.

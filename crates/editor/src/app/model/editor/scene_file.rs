@@ -1,16 +1,31 @@
 //! Scene files: opening one (or a bare mesh) off the UI thread, and saving the document as one.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use cagefree_core::io::read_mesh;
 use cagefree_core::io::scene::Scene;
 
-use super::{Editor, Loaded};
+use super::{Editor, Loaded, Loading};
+use crate::app::model::background::Task;
 use crate::app::model::document::{Document, MeshOrigin};
 use crate::app::model::solver::build_engine;
 
 impl Editor {
+    /// Opens a mesh (with the 8 surrounding points) or a scene in the background. Unsaved work
+    /// is the caller's to ask about; the current document stays until the new one is ready, and
+    /// opening is undoable.
+    pub fn open(&mut self, path: PathBuf) {
+        self.load_generation += 1;
+        let label = format!("Opening {}", path.display());
+        let task = Task::spawn(label, &self.waker, move || load(&path));
+        self.loading = Some(Loading {
+            task,
+            generation: self.load_generation,
+        });
+        self.poll();
+    }
+
     /// Refuses `path` when it is the file the rest mesh was read from (compared as files, so a
     /// link or another spelling of it too): a scene or an export written there would replace
     /// the mesh the scene needs.
@@ -57,7 +72,7 @@ impl Editor {
 
 /// Reads a mesh (given the 8 surrounding points) or a scene and solves it: everything an open
 /// needs, off the UI thread.
-pub(super) fn load(path: &Path) -> anyhow::Result<Loaded> {
+fn load(path: &Path) -> anyhow::Result<Loaded> {
     let (document, scene_path) = if is_scene(path) {
         let scene = Scene::load(path)?;
         let mesh = Arc::new(read_mesh(&scene.mesh_path)?);
