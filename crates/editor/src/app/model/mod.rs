@@ -1,8 +1,8 @@
 //! The editor's state and logic without a window: the document and its history, the selection,
-//! the keys, the mirror, the point edits, the transforms' math, the pose library, the posing
-//! tools, the solver and its background work, what the view shows. Nothing here uses egui or
-//! eframe, so all of it can be tested without a window; `ui` draws it and turns input into
-//! calls of it.
+//! the keys and the timeline, the mirror, the point edits, the transforms' math, the pose
+//! library, the posing tools, the solver and its background work, the recent files, the 3D
+//! view's state and what it shows. Nothing here draws or reads input devices, so all of it can
+//! be tested without a window; `ui` draws it and turns input into calls of it.
 
 pub mod background;
 pub mod box_select;

@@ -217,3 +217,42 @@ pub fn transform_pivot(editor: &Editor) -> Option<DVec3> {
         Pivot::Cursor => Some(editor.tools().cursor),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::OrbitCamera;
+
+    #[test]
+    fn typed_keys_hold_an_axis_and_set_the_amount_without_a_window() {
+        let mut editor = Editor::with_default_scene(None, true).unwrap();
+        editor.select(Some(0));
+        let mut modal =
+            TransformModal::start(&mut editor, TransformKind::Grab, Vec2::ZERO).unwrap();
+        for key in [
+            ModalKey::Z,
+            ModalKey::Minus,
+            ModalKey::Digit(2),
+            ModalKey::Comma,
+            ModalKey::Digit(5),
+        ] {
+            assert_eq!(modal.key(key, false), None);
+        }
+        assert_eq!(modal.constraint, Constraint::Axis(2));
+        assert!(
+            modal.header().starts_with("Move along Z: -2.5\n"),
+            "{}",
+            modal.header()
+        );
+        let view = View {
+            camera: OrbitCamera::default(),
+            size_pt: Vec2::new(800.0, 600.0),
+        };
+        let start = editor.document().points[0].deformed;
+        let targets = modal.targets(&modal.transform(&view, Vec2::new(300.0, 100.0)));
+        assert_eq!(targets, [(0, start + DVec3::new(0.0, 0.0, -2.5))]);
+        assert_eq!(modal.key(ModalKey::Z, true), None);
+        assert_eq!(modal.constraint, Constraint::Plane(2));
+        assert_eq!(modal.key(ModalKey::Escape, false), Some(End::Cancel));
+    }
+}

@@ -20,6 +20,7 @@ use super::help_ui::help_ui;
 use super::shortcuts::{Command, pressed_commands};
 use super::side_panel_ui::{FrameTimes, SidePanel, side_panel_ui};
 use super::timeline_ui::timeline_ui;
+use super::transform_modal_ui::start_transform;
 use super::viewport_ui::viewport_ui;
 use crate::app::model::background::{Wake, Waker};
 use crate::app::model::editor::Editor;
@@ -29,7 +30,6 @@ use crate::app::model::selection::Selection;
 use crate::app::model::timeline::Timeline;
 use crate::app::model::view_settings::ViewSettings;
 use crate::app::model::viewport::Viewport;
-use crate::app::ui::transform_modal_ui::start_transform;
 use crate::render::ViewportRenderer;
 
 /// A background task that finishes asks for a frame, so that its result shows at once.
