@@ -4,13 +4,14 @@
 use egui::{Color32, FontId, Painter, Stroke, StrokeKind};
 use glam::{DVec3, Vec2};
 
-use super::box_select::box_select_ui;
-use super::editor::Editor;
+use super::box_select_ui::box_select_ui;
 use super::gizmo::{AXIS_COLORS, gizmo_press, handle_under, paint_gizmo};
-use super::picking::{marker_under, ray_through};
-use super::point_transform::{Constraint, View};
-use super::transform_modal::{transform_modal_ui, transform_pivot};
-use super::viewport_ui::Viewport;
+use super::transform_modal_ui::transform_modal_ui;
+use crate::app::model::editor::Editor;
+use crate::app::model::picking::{marker_under, ray_through};
+use crate::app::model::point_transform::{Constraint, View};
+use crate::app::model::transform_modal::transform_pivot;
+use crate::app::model::viewport::Viewport;
 
 /// Gives the posing tools the pointer first; returns whether one took it this frame (the view
 /// then neither orbits nor inserts nor drags a point).
@@ -113,7 +114,7 @@ pub fn paint_posing(painter: &Painter, editor: &Editor, viewport: &Viewport, hov
         }
     }
     if let Some(area) = viewport.box_select.rect() {
-        let area = area.translate(rect.min.to_vec2());
+        let area = egui::Rect::from(area).translate(rect.min.to_vec2());
         painter.rect_filled(area, 0.0, Color32::from_white_alpha(20));
         painter.rect_stroke(
             area,

@@ -112,7 +112,7 @@ impl History {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::app::document::MeshOrigin;
+    use crate::app::model::document::MeshOrigin;
     use cagefree_core::{ControlPoint, Mesh};
     use glam::DVec3;
     use std::sync::Arc;
