@@ -363,7 +363,11 @@ fn a_bake_keeps_the_triangles_and_another_mesh_is_built_afresh() {
             })
             .unwrap();
         assert!(edited.rest_mesh && !edited.triangles);
-        assert!(engine.is_for_scene(&Scene::new(Arc::clone(&baked), &targets)));
+        let scene_of = |mesh: &Arc<Mesh>, points: &[DVec3]| Scene {
+            coordinates: mode,
+            ..Scene::new(Arc::clone(mesh), points)
+        };
+        assert!(engine.is_for_scene(&scene_of(&baked, &targets)));
         assert!(
             Arc::ptr_eq(&triangles, engine.triangles()),
             "same order, same triangles"
@@ -390,7 +394,7 @@ fn a_bake_keeps_the_triangles_and_another_mesh_is_built_afresh() {
             .unwrap();
         assert!(edited.rest_mesh && edited.triangles);
         assert_eq!(engine.triangles().len(), 100);
-        assert!(engine.is_for_scene(&Scene::new(Arc::clone(&fewer), &other_points)));
+        assert!(engine.is_for_scene(&scene_of(&fewer, &other_points)));
     }
 }
 

@@ -1,7 +1,7 @@
 //! The editor's frames as the bench times them: eq. 2 in full, then gestures (a drag of one
 //! point, a transform of a selection) readied and drawn frame by frame as the editor draws them.
 
-use super::{median, time_ms};
+use super::timing::{median, time_ms};
 use crate::render::HeadlessRenderer;
 use cagefree_core::HandleMode;
 use cagefree_core::posing::{Drawn, Frame, MAX_DRAG_POINTS, Posed, PosedMesh, Summation};

@@ -1,6 +1,6 @@
 //! The bench's rows as a text table, one column per figure.
 
-use super::BenchRow;
+use super::row::BenchRow;
 
 /// A figure that may be missing, as the table prints it.
 fn optional_ms(ms: Option<f64>) -> String {
