@@ -6,8 +6,8 @@
 //! polynomial ([`G`]) gives `θ / sin θ = g(cos θ)` for `θ <= π/2`. Beyond, `θ = π − acos |cos θ|`,
 //! so `θ / sin θ = π / sin θ − g(|cos θ|)`, where `1 / sin θ` is an inverse square root. This
 //! replaced an arctangent with octant folding, a range reduction, a division and the square root
-//! of the sine: the hull kernel went from 29 to 24 ms on bunny-sub2 (measured; rerun with
-//! `hull_weights_*` of benches/kernels.rs, `cargo bench -p cagefree-core --bench kernels`).
+//! of the sine, which made the hull kernel faster (`hull_weights_*` of benches/kernels.rs times
+//! it: `cargo bench -p cagefree-core --bench kernels --features internals`).
 
 use crate::lanes::{Lanes, horner};
 use std::f64::consts::PI;
@@ -66,8 +66,8 @@ pub fn angle_over_sine<V: Lanes>(cosine: V, sine_squared: V) -> V {
     let t = cosine.token();
     let is_obtuse = cosine.lt(V::splat(t, 0.0));
     // From inside the hull most edges are acute from every lane of a register; skipping the
-    // inverse square root then made the `f32` hull kernel 2-4% faster (measured:
-    // `hull_weights_f32` in benches/kernels.rs).
+    // inverse square root then made the `f32` hull kernel a little faster (`hull_weights_f32`
+    // in benches/kernels.rs).
     if V::bits(is_obtuse) == 0 {
         return g;
     }

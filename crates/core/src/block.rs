@@ -5,9 +5,9 @@
 use glam::DVec3;
 
 /// Points per block: the unit of the blocked weight layouts of [`PaperMeshCoordinates`](crate::coordinates::paper::PaperMeshCoordinates), and the
-/// kernel's step on AVX-512 (four registers per value: measured 1.6x faster than one, which left
-/// the kernel waiting on its dependency chains; `hull_weights_*` in benches/kernels.rs). At most
-/// 32, the bits of a lane mask.
+/// kernel's step on AVX-512 (four registers per value: one left the kernel waiting on its
+/// dependency chains; `hull_weights_*` in benches/kernels.rs times it). At most 32, the bits of
+/// a lane mask.
 pub const BLOCK: usize = 32;
 
 /// One value per point of a block, aligned so that SIMD loads and stores of it never split a

@@ -4,17 +4,16 @@
 //! then works on them.
 //!
 //! The coordinates of a big mesh are ~100 MB written once, right after allocation: with 4 KiB
-//! pages that is ~25,000 page faults, which cost more than computing the weights (measured on
-//! bunny-sub2: ~50 ms of faults against ~45 ms of kernel; `cagefree bench` reports the first
-//! build apart, and `build` in benches/kernels.rs times builds that reuse their memory). With 2 MiB pages it is ~50, but the
+//! pages that is ~25,000 page faults, which can cost more than computing the weights
+//! (`cagefree bench` reports the first build apart, `gbc_first_ms` against `gbc_ms`, and
+//! `build` in benches/kernels.rs times builds that reuse their memory). With 2 MiB pages it is ~50, but the
 //! kernel still clears each page when it is first touched, so the buffers are filled in parallel,
 //! and the biggest one chunk by chunk by the thread that then computes into it.
 //!
 //! A rebuild skips those faults where it can reuse the buffers of coordinates dropped before
 //! ([`BufferPool`]). On a VM whose host takes freed memory back, a fault also costs the host's work:
-//! building bunny-sub2 again and again as the bench does, the 1st, 2nd, 4th and 8th build of a
-//! process faulted (400-970 faults each, 23-37 ms against 15-24 ms for the others, measured);
-//! with a pool only the first one did.
+//! building bunny-sub2 again and again as the bench does, several builds of a process faulted
+//! and took longer than the others; with a pool only the first one does.
 
 use rayon::prelude::*;
 use std::sync::Mutex;

@@ -2,11 +2,10 @@
 //! far, not finite) that run on each build, pose and export.
 //!
 //! `rayon`'s `position_first` over a slice's items keeps per-item bookkeeping: checking the
-//! 557k vertices of bunny-sub2 with it made up 4.5 of the 4.6 ms of the Connectivity column of
-//! `cagefree bench`. A plain loop takes about 1 ns per vertex; waking the thread pool costs
-//! about as much as 300k of them on the development machine (bunny.obj's 35k vertices took
-//! 0.3 ms in parallel), so shorter slices are searched on one thread and longer ones in chunks
-//! (each a plain loop), then in the one chunk that matched.
+//! 557k vertices of bunny-sub2 with it made up most of the Connectivity column of `cagefree
+//! bench`. A plain loop costs next to nothing per vertex and waking the thread pool costs as
+//! much as a few hundred thousand of them, so shorter slices are searched on one thread and
+//! longer ones in chunks (each a plain loop), then in the one chunk that matched.
 
 use rayon::prelude::*;
 

@@ -245,8 +245,8 @@ kernel!(
 kernel!(weights_block_avx2, Avx2Token, f64, Pair<Avx2>);
 kernel!(
     /// Four registers per value, 32 lanes: one step per block, as on AVX-512. One and two
-    /// registers measured 16% and 10% slower (bunny-sub2, one thread; `hull_weights_f32` in
-    /// benches/kernels.rs).
+    /// registers were slower, the kernel waiting on its dependency chains (`hull_weights_f32`
+    /// in benches/kernels.rs times this one).
     weights_block_avx2_single, Avx2Token, f32, Pair<Pair<Avx2Single>>
 );
 

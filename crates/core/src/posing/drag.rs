@@ -26,9 +26,9 @@ const CHUNK: usize = 4096;
 
 /// The most moving points a drag takes: as many as the normals' drag sums take. Beyond, the
 /// normals take the patches' pass as a full frame does, and the full eq. 2, which reads the
-/// weights in their SIMD block layout, is faster than four or more separate columns (measured
-/// by `cagefree bench` on bunny-sub2, the transform of 10 points: 5.0-5.7 ms for eq. 2 by the
-/// columns, 1.7-2.5 ms by the full sum).
+/// weights in their SIMD block layout, is faster than four or more separate columns (the
+/// transform of 10 points of `cagefree bench`, `transform_deform_ms`, took several times as
+/// long by columns).
 pub const MAX_DRAG_POINTS: usize = crate::normals::MAX_MOVING;
 
 /// One drag: the frame it started from, the moving points' columns and the normals' sums. Its

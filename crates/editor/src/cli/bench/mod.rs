@@ -142,7 +142,7 @@ pub fn measure(
 ///
 /// One build at a time, each dropped before the next, as the editor drops an engine once it has
 /// replaced it. Holding them all made every run write memory new to the process, which this
-/// VM's host backs on first touch (5-30 ms a build, measured here). The first build pays that,
+/// VM's host backs on first touch (the gap between `gbc_first_ms` and `gbc_ms`). The first build pays that,
 /// as opening a mesh does, and is reported on its own.
 fn timed_builds(scene: &Scene, runs: u32) -> anyhow::Result<(Vec<Timings>, PosedMesh)> {
     // The builds share one pool of coordinate buffers, as the editor's rebuilds of one engine
