@@ -54,7 +54,7 @@ pub fn benchmark_points(lo: DVec3, hi: DVec3, seed: u64) -> Vec<DVec3> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Deformer;
+    use crate::deformer::Deformer;
 
     #[test]
     fn benchmark_layout_has_the_table_1_structure() {

@@ -1,6 +1,6 @@
 //! Seeded random scenes shared by the core's property tests.
 
-use crate::Deformer;
+use crate::deformer::Deformer;
 use crate::partition::{NO_NEIGHBOR, Partition};
 use crate::predicates::{InTriangle, locate_in_triangle, orient3d};
 use glam::DVec3;

@@ -109,7 +109,7 @@ impl PaperMeshCoordinates {
         self.relocate_listing(partition, new_cells, stale, true)
     }
 
-    /// [`Coordinates::relocate`] of every vertex, for a partition built anew.
+    /// [`PaperMeshCoordinates::relocate`] of every vertex, for a partition built anew.
     pub fn relocate_all(&mut self, partition: &Partition) {
         self.relocate_listing(partition, &[], |_| true, false);
     }

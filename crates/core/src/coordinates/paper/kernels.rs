@@ -50,7 +50,7 @@ impl PaperMeshCoordinates {
             });
     }
 
-    /// Eq. 2 in `f32` from [`Coordinates::render_weights`].
+    /// Eq. 2 in `f32` from [`PaperMeshCoordinates::render_weights`].
     pub(super) fn deform_f32(&self, deformed_points: &[DVec3], out: &mut [Vec3]) {
         let h = self.hull.columns().len();
         let hull_points: Vec<Vec3> = self

@@ -11,7 +11,7 @@
 //!
 //! What is stored is what eq. 2 reads every frame: the weights in `f32`, the cell of each vertex.
 //! The hull part is computed in `f32` where the CPU can ([`HullMvc::weights_block_f32`], within
-//! [`crate::mvc_batch::single_precision_error_bound`] of the `f64` weights). The `f64` weights
+//! `single_precision_error_bound` (`mvc_batch.rs`) of the `f64` weights). The `f64` weights
 //! (files, analysis, tests) are recomputed on demand by the `f64` kernels: storing them tripled
 //! the memory written by a build, which on big meshes cost more time than computing them.
 //!
@@ -49,7 +49,7 @@ const CHUNK: usize = 2048;
 /// Coordinates of all mesh vertices w.r.t. all control points.
 #[derive(Clone, Debug, Default)]
 pub struct PaperMeshCoordinates {
-    /// The rest positions, shared with the [`crate::Deformer`], for the `f64` weights.
+    /// The rest positions, shared with the [`crate::deformer::Deformer`], for the `f64` weights.
     vertices: Arc<[DVec3]>,
     point_count: usize,
     hull: HullMvc,
@@ -68,8 +68,8 @@ pub struct PaperMeshCoordinates {
     buffers: Arc<PaperCoordinateBuffers>,
 }
 
-/// The memory of dropped [`Coordinates`], for the next ones computed into. Owned by whoever
-/// computes coordinates again and again (a [`crate::Deformer`] on every edit that changes the
+/// The memory of dropped [`PaperMeshCoordinates`], for the next ones computed into. Owned by whoever
+/// computes coordinates again and again (a [`crate::deformer::Deformer`] on every edit that changes the
 /// hull, the bench building a mesh's coordinates run after run) and shared through an `Arc`:
 /// a rebuild then writes memory the process has already touched.
 #[derive(Debug, Default)]
@@ -148,24 +148,6 @@ impl PaperMeshCoordinates {
             .unwrap_or([0; 4])
     }
 
-    /// Eq. 2: `p' = Σ q'_i α_i(p)` for every vertex, in parallel. Checks both lengths before
-    /// writing anything, so a refused call leaves `out` as it was.
-    #[cfg(test)]
-    pub fn deform_into<P: OutputPrecision>(
-        &self,
-        deformed_points: &[DVec3],
-        out: &mut [P],
-    ) -> Result<(), ContractError> {
-        ContractError::check_eq2_lengths(
-            self.point_count,
-            self.vertex_count(),
-            deformed_points.len(),
-            out.len(),
-        )?;
-        P::deform(self, deformed_points, out);
-        Ok(())
-    }
-
     /// Heap bytes held by the coordinates (not counting the shared rest positions).
     pub fn memory_bytes(&self) -> usize {
         self.cells.capacity() * 4
@@ -184,8 +166,8 @@ mod tests {
     fn assert_f32_path_matches(coordinates: &PaperMeshCoordinates, targets: &[DVec3]) {
         let mut exact = vec![DVec3::ZERO; coordinates.vertex_count()];
         let mut fast = vec![Vec3::ZERO; coordinates.vertex_count()];
-        coordinates.deform_into(targets, &mut exact).unwrap();
-        coordinates.deform_into(targets, &mut fast).unwrap();
+        DVec3::deform(coordinates, targets, &mut exact);
+        Vec3::deform(coordinates, targets, &mut fast);
         for (v, (e, f)) in exact.iter().zip(&fast).enumerate() {
             assert!(
                 e.distance(f.as_dvec3()) < 1e-5 * e.length().max(1.0),

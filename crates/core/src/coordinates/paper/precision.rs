@@ -17,7 +17,7 @@ pub trait OutputPrecision: Send + Sized {
 }
 
 /// Stored weights that eq. 2 sums, in `f64` (recomputed) or in `f32` (as stored, every frame):
-/// the paper's [`Coordinates`] and the smooth mode's [`crate::smooth::SmoothMeshCoordinates`].
+/// the paper's [`PaperMeshCoordinates`] and the smooth mode's [`crate::smooth::SmoothMeshCoordinates`].
 pub trait StoredWeights {
     /// Eq. 2 in `f64`, rounded to `P` at the end.
     fn deform_exactly<P: OutputPrecision>(&self, deformed_points: &[DVec3], out: &mut [P]);
