@@ -31,8 +31,6 @@ pub use precision::{OutputPrecision, StoredWeights};
 
 use crate::block::{BLOCK, BlockRow};
 use crate::buffer_pool::BufferPool;
-#[cfg(test)]
-use crate::error::ContractError;
 use crate::mvc::HullMvc;
 use crate::partition::Partition;
 use glam::DVec3;
