@@ -66,6 +66,7 @@ mod point_insertion;
 pub mod posing;
 mod predicates;
 mod ray;
+mod rigid;
 pub mod scene;
 mod smooth;
 mod tetrahedron;

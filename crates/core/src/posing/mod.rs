@@ -25,6 +25,7 @@ pub use crate::normals::vertex_normals;
 pub use crate::packed_normal::{PACKED_Z, PackedNormal, unpack_normal};
 pub use crate::partition::POOR_QUALITY as POOR_CELL_QUALITY;
 pub use crate::ray::{Hit, PARALLEL_COSINE, Ray};
+pub use crate::rigid::{ArapSolver, RigidError};
 pub use crate::vertex_order::VertexOrder;
 pub use drag::MAX_DRAG_POINTS;
 pub use edit::{Edit, Edited};
