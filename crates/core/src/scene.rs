@@ -14,14 +14,18 @@ use crate::error::{ContractError, DeformationError};
 use crate::hull::ConvexHull;
 use crate::mesh::Mesh;
 use crate::point_insertion::PointInsertion;
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 use std::sync::Arc;
 
-/// One control point: where it was placed and where it has been dragged.
+/// One control point: where it was placed, where it has been dragged, and how it has been
+/// turned (identity at rest). A point carries a rotation as a bone does: the R tool turns it
+/// with the point's position, so that a rotated part can be carried rigidly.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ControlPoint {
     pub rest: DVec3,
     pub deformed: DVec3,
+    /// A unit quaternion, from the rest orientation to the posed one.
+    pub rotation: DQuat,
 }
 
 impl ControlPoint {
@@ -29,7 +33,13 @@ impl ControlPoint {
         Self {
             rest,
             deformed: rest,
+            rotation: DQuat::IDENTITY,
         }
+    }
+
+    /// Whether the point is where it was placed, unturned.
+    pub fn is_at_rest(&self) -> bool {
+        self.deformed == self.rest && self.rotation == DQuat::IDENTITY
     }
 }
 
@@ -101,9 +111,9 @@ impl Scene {
         self.control_points.iter().map(|p| p.deformed).collect()
     }
 
-    /// Whether any point has been dragged away from its rest position.
+    /// Whether any point has been dragged away from its rest position or turned.
     pub fn is_deformed(&self) -> bool {
-        self.control_points.iter().any(|p| p.rest != p.deformed)
+        self.control_points.iter().any(|p| !p.is_at_rest())
     }
 
     /// Makes the current pose the rest pose: the mesh becomes `deformed_vertices` (eq. 2 of
@@ -119,7 +129,7 @@ impl Scene {
             triangles: self.mesh.triangles.clone(),
         });
         for point in &mut self.control_points {
-            point.rest = point.deformed;
+            *point = ControlPoint::at_rest(point.deformed);
         }
     }
 

@@ -20,7 +20,7 @@ use crate::io::{MeshIoError, read_mesh_and_inputs};
 use crate::mesh::Mesh;
 use crate::scene::{ControlPoint, Scene};
 use crate::smooth::{Locality, SmoothError};
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -126,6 +126,15 @@ pub enum SceneError {
         file.display()
     )]
     LocalityWithoutSmooth { file: PathBuf },
+    #[error(
+        "scene {}: control point {point}: \"rotation\" has length {length}, but a rotation is a unit quaternion [x, y, z, w]; divide it by its length, or remove it for no rotation",
+        file.display()
+    )]
+    NotARotation {
+        file: PathBuf,
+        point: usize,
+        length: f64,
+    },
     /// The mesh the scene names could not be read; the message names the mesh file.
     #[error(transparent)]
     Mesh(#[from] MeshIoError),
@@ -175,7 +184,15 @@ struct PointFile {
     rest: [f64; 3],
     #[serde(default, skip_serializing_if = "Option::is_none")]
     deformed: Option<[f64; 3]>,
+    /// A unit quaternion `[x, y, z, w]`; written only when not the identity, so scenes without
+    /// turned points read and write as before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    rotation: Option<[f64; 4]>,
 }
+
+/// How far from 1 a rotation's length may be: what 16 decimal digits written by another program
+/// leave after rounding, far below any turn a user sees.
+const UNIT_TOLERANCE: f64 = 1e-9;
 
 /// Reads a scene file and the mesh it names. Only a regular file is read (a FIFO or device is
 /// refused), and only up to the end of its JSON: trailing white space is fine, anything else an
@@ -217,6 +234,7 @@ pub fn write_scene(path: &Path, scene: &Scene, mesh_path: &Path) -> Result<(), S
             .map(|p| PointFile {
                 rest: p.rest.to_array(),
                 deformed: (p.deformed != p.rest).then(|| p.deformed.to_array()),
+                rotation: (p.rotation != DQuat::IDENTITY).then(|| p.rotation.to_array()),
             })
             .collect(),
         animation: scene.animation.as_ref().map(AnimationFile::new),
@@ -281,11 +299,29 @@ impl Description {
         let control_points = raw
             .control_points
             .iter()
-            .map(|p| ControlPoint {
-                rest: DVec3::from_array(p.rest),
-                deformed: DVec3::from_array(p.deformed.unwrap_or(p.rest)),
+            .enumerate()
+            .map(|(index, p)| {
+                let rotation = match p.rotation {
+                    None => DQuat::IDENTITY,
+                    Some(xyzw) => {
+                        let q = DQuat::from_array(xyzw);
+                        if (q.length() - 1.0).abs() > UNIT_TOLERANCE {
+                            return Err(SceneError::NotARotation {
+                                file: path.to_owned(),
+                                point: index,
+                                length: q.length(),
+                            });
+                        }
+                        q.normalize()
+                    }
+                };
+                Ok(ControlPoint {
+                    rest: DVec3::from_array(p.rest),
+                    deformed: DVec3::from_array(p.deformed.unwrap_or(p.rest)),
+                    rotation,
+                })
             })
-            .collect();
+            .collect::<Result<_, _>>()?;
         let animation = raw
             .animation
             .map(|animation| animation.into_animation(raw.control_points.len()))
@@ -463,6 +499,37 @@ mod tests {
         let scene = Description::load(&path).unwrap();
         assert_eq!(scene.mesh_path, dir.path().join("a.obj"));
         assert_eq!(Description::parse(text, &path).unwrap(), scene);
+    }
+
+    #[test]
+    fn a_turned_point_keeps_its_rotation_and_an_unturned_one_writes_none() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.json");
+        let text = r#"{"version": 1, "mesh": "a.obj", "control_points": [
+            {"rest": [0, 0, 0]},
+            {"rest": [1, 0, 0], "rotation": [0, 0, 0.7071067811865476, 0.7071067811865476]}]}"#;
+        let scene = Description::parse(text, &path).unwrap();
+        assert_eq!(scene.control_points[0].rotation, DQuat::IDENTITY);
+        let quarter = DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2);
+        assert!(scene.control_points[1].rotation.angle_between(quarter) < 1e-12);
+        scene.save(&path).unwrap();
+        assert_eq!(Description::load(&path).unwrap(), scene);
+        let saved = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(saved.matches("rotation").count(), 1, "{saved}");
+    }
+
+    #[test]
+    fn a_rotation_that_is_not_a_unit_quaternion_says_how_to_fix_it() {
+        let error = parse_error(
+            r#"{"version": 1, "mesh": "a.obj", "control_points": [{"rest": [0, 0, 0], "rotation": [0, 0, 1, 1]}]}"#,
+        );
+        assert!(
+            error.contains("bad.json")
+                && error.contains("control point 0")
+                && error.contains("unit quaternion")
+                && error.contains("divide it by its length"),
+            "{error}"
+        );
     }
 
     #[test]

@@ -5,7 +5,7 @@
 use std::sync::{Arc, Weak};
 
 use cagefree_core::Mesh;
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 
 /// Points pair when one's mirror image lies this close to the other, relative to the rest
 /// mesh's bounding-box diagonal; a point this close to the plane lies on it.
@@ -104,6 +104,14 @@ impl Reflection {
     pub fn reflect(&self, mut p: DVec3) -> DVec3 {
         p[self.axis] = 2.0 * self.offset - p[self.axis];
         p
+    }
+
+    /// The mirror image of a rotation: the same angle about the mirrored axis, turning the
+    /// other way (an axis is a pseudovector: the reflection flips the components in the plane).
+    pub fn reflect_rotation(&self, q: DQuat) -> DQuat {
+        let mut axis = -q.xyz();
+        axis[self.axis] = -axis[self.axis];
+        DQuat::from_xyzw(axis.x, axis.y, axis.z, q.w)
     }
 
     pub fn on_plane(&self, p: DVec3) -> bool {

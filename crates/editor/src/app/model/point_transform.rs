@@ -2,7 +2,7 @@
 //! held to an axis or a plane) and how the mouse or a typed number sets their amount, with
 //! Blender's conventions.
 
-use glam::{DMat3, DVec3, Vec2, Vec3};
+use glam::{DMat3, DQuat, DVec3, Vec2, Vec3};
 
 use super::mirror::AXIS_NAMES;
 use super::picking::ray_through;
@@ -66,17 +66,20 @@ impl Constraint {
     }
 }
 
-/// `p' = pivot + linear (p - pivot) + translation`.
+/// `p' = pivot + linear (p - pivot) + translation`; a point's orientation turns by `turn`
+/// (the rotation of a rotate, the identity for a grab or a scale, which leave it).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointTransform {
     pub linear: DMat3,
     pub translation: DVec3,
+    pub turn: DQuat,
 }
 
 impl PointTransform {
     pub const IDENTITY: Self = Self {
         linear: DMat3::IDENTITY,
         translation: DVec3::ZERO,
+        turn: DQuat::IDENTITY,
     };
 
     /// A pure translation adds to `p` itself, so `G X 0.25` moves by exactly 0.25.
@@ -116,16 +119,18 @@ impl PointTransform {
             DVec3::new(axis.y, -axis.x, 0.0),
         );
         let outer = DMat3::from_cols(axis * axis.x, axis * axis.y, axis * axis.z);
+        let linear = DMat3::IDENTITY * cos + cross * sin + outer * (1.0 - cos);
         Self {
-            linear: DMat3::IDENTITY * cos + cross * sin + outer * (1.0 - cos),
+            linear,
             translation: DVec3::ZERO,
+            turn: DQuat::from_mat3(&linear).normalize(),
         }
     }
 
     fn scale(factors: DVec3) -> Self {
         Self {
             linear: DMat3::from_diagonal(factors),
-            translation: DVec3::ZERO,
+            ..Self::IDENTITY
         }
     }
 }

@@ -4,7 +4,7 @@
 //! or a right click put everything back exactly. Every frame goes through the engine's drag of
 //! the moving points, and the whole transform is one undo step.
 
-use glam::{DVec3, Vec2};
+use glam::{DQuat, DVec3, Vec2};
 
 use super::editor::Editor;
 use super::mirror::{Partner, Reflection};
@@ -51,8 +51,9 @@ pub struct TransformModal {
     /// Mirror partners of moved points outside the selection, moved by its mirror image.
     mirrored: Vec<usize>,
     reflection: Option<Reflection>,
-    /// Every point's deformed position when the transform started.
+    /// Every point's deformed position and orientation when the transform started.
     start_positions: Vec<DVec3>,
+    start_rotations: Vec<DQuat>,
     pub pivot: DVec3,
     /// The pointer when it started, in view points.
     start_pointer: Vec2,
@@ -70,6 +71,12 @@ impl TransformModal {
             return None;
         }
         let start_positions = editor.document().deformed_points();
+        let start_rotations = editor
+            .document()
+            .control_points
+            .iter()
+            .map(|p| p.rotation)
+            .collect();
         let pivot = transform_pivot(editor)?;
         let reflection = editor.tools().mirror.reflection();
         let mirrored = reflection.map_or_else(Vec::new, |reflection| {
@@ -97,6 +104,7 @@ impl TransformModal {
             mirrored,
             reflection,
             start_positions,
+            start_rotations,
             pivot,
             start_pointer: pointer,
             ends_on_release: false,
@@ -191,6 +199,22 @@ impl TransformModal {
         moved.chain(mirrored).collect()
     }
 
+    /// The new orientation of every point the transform moves: the selection turned by the
+    /// transform's turn, the mirror partners by its mirror image (as Blender rotates bones).
+    pub fn rotations(&self, transform: &PointTransform) -> Vec<(usize, DQuat)> {
+        let moved = self
+            .moved
+            .iter()
+            .map(|&i| (i, (transform.turn * self.start_rotations[i]).normalize()));
+        let mirrored = self.reflection.iter().flat_map(|reflection| {
+            let turn = reflection.reflect_rotation(transform.turn);
+            self.mirrored
+                .iter()
+                .map(move |&j| (j, (turn * self.start_rotations[j]).normalize()))
+        });
+        moved.chain(mirrored).collect()
+    }
+
     /// What the header over the view says, e.g. "Rotate along Z: 90".
     pub fn header(&self) -> String {
         let amount = if self.typed.is_empty() {
@@ -254,5 +278,33 @@ mod tests {
         assert_eq!(modal.key(ModalKey::Z, true), None);
         assert_eq!(modal.constraint, Constraint::Plane(2));
         assert_eq!(modal.key(ModalKey::Escape, false), Some(End::Cancel));
+    }
+
+    #[test]
+    fn a_rotation_turns_the_points_and_their_mirror_partners_the_other_way() {
+        let mut editor = Editor::with_default_scene(None, true).unwrap();
+        editor.tools_mut().mirror.enabled = true;
+        editor.tools_mut().mirror.axis = 0;
+        editor.poll();
+        editor.select(Some(0));
+        let mut modal =
+            TransformModal::start(&mut editor, TransformKind::Rotate, Vec2::ZERO).unwrap();
+        for key in [ModalKey::Z, ModalKey::Digit(9), ModalKey::Digit(0)] {
+            assert_eq!(modal.key(key, false), None);
+        }
+        let view = View {
+            camera: OrbitCamera::default(),
+            size_pt: Vec2::new(800.0, 600.0),
+        };
+        let rotations = modal.rotations(&modal.transform(&view, Vec2::ZERO));
+        let quarter = DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2);
+        assert_eq!(rotations.len(), 2, "point 0 and its partner across x: {rotations:?}");
+        assert_eq!(rotations[0].0, 0);
+        assert!(rotations[0].1.angle_between(quarter) < 1e-12);
+        assert!(rotations[1].1.angle_between(quarter.inverse()) < 1e-12);
+        editor.set_rotations(&rotations);
+        assert!(editor.document().control_points[0].rotation.angle_between(quarter) < 1e-12);
+        editor.cancel_gesture();
+        assert_eq!(editor.document().control_points[0].rotation, DQuat::IDENTITY);
     }
 }

@@ -7,6 +7,7 @@ use glam::{DVec3, Vec2};
 use super::box_select_ui::box_select_ui;
 use super::gizmo::{AXIS_COLORS, gizmo_press, handle_under, paint_gizmo};
 use super::transform_modal_ui::transform_modal_ui;
+use crate::app::model::camera_control::world_per_pt;
 use crate::app::model::editor::Editor;
 use crate::app::model::picking::{marker_under, ray_through};
 use crate::app::model::point_transform::{Constraint, View};
@@ -86,6 +87,36 @@ fn place_cursor(editor: &mut Editor, viewport: &Viewport, at: Vec2) {
     }
 }
 
+/// On screen, how long each axis of a selected point's tripod is drawn, in points.
+const TRIPOD_LENGTH_PT: f32 = 18.0;
+
+/// Each selected point's orientation as a small tripod of its turned X, Y and Z axes (in the
+/// gizmo's colours), as Blender draws a bone's axes: what the R tool turned.
+fn paint_orientations(
+    painter: &Painter,
+    editor: &Editor,
+    viewport: &Viewport,
+    on_screen: &impl Fn(DVec3) -> Option<egui::Pos2>,
+) {
+    let eye = viewport.camera.eye();
+    for index in editor.selected().points() {
+        let Some(point) = editor.document().control_points.get(index) else {
+            continue;
+        };
+        let depth = (point.deformed.as_vec3() - eye).length();
+        let length =
+            f64::from(world_per_pt(&viewport.camera, viewport.size_pt.y, depth) * TRIPOD_LENGTH_PT);
+        let Some(from) = on_screen(point.deformed) else {
+            continue;
+        };
+        for (axis, color) in DVec3::AXES.into_iter().zip(AXIS_COLORS) {
+            if let Some(to) = on_screen(point.deformed + point.rotation * axis * length) {
+                painter.line_segment([from, to], Stroke::new(2.5, color));
+            }
+        }
+    }
+}
+
 /// Draws the 3D cursor, the box being drawn, the gizmo or the transform's axis and header.
 pub fn paint_posing(painter: &Painter, editor: &Editor, viewport: &Viewport, hover: Option<Vec2>) {
     let rect = viewport.rect();
@@ -113,6 +144,7 @@ pub fn paint_posing(painter: &Painter, editor: &Editor, viewport: &Viewport, hov
             );
         }
     }
+    paint_orientations(painter, editor, viewport, &on_screen);
     if let Some(area) = viewport.box_select.rect() {
         let area = egui::Rect::from(area).translate(rect.min.to_vec2());
         painter.rect_filled(area, 0.0, Color32::from_white_alpha(20));

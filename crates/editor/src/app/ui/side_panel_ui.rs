@@ -174,7 +174,7 @@ fn points_ui(ui: &mut egui::Ui, editor: &mut Editor) {
     let mut action = None;
     for (index, kind) in kinds.into_iter().enumerate() {
         let point = editor.document().control_points[index];
-        let moved = point.deformed != point.rest;
+        let moved = !point.is_at_rest();
         ui.horizontal(|ui| {
             let kind_name = match kind {
                 Some(PointKind::Hull) => "hull",

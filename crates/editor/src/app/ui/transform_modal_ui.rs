@@ -83,6 +83,7 @@ pub fn transform_modal_ui(
         .unwrap_or(modal.start_pointer());
     let transform = modal.transform(&view, pointer);
     editor.set_targets(&modal.targets(&transform));
+    editor.set_rotations(&modal.rotations(&transform));
     if end == Some(End::Confirm) {
         viewport.transform = None;
         editor.end_gesture();

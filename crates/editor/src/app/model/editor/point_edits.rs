@@ -4,7 +4,7 @@
 
 use cagefree_core::ControlPoint;
 use cagefree_core::{CoordinateMode, DeformationError, HandleMode};
-use glam::DVec3;
+use glam::{DQuat, DVec3};
 
 use super::{Editor, Gesture};
 use crate::app::model::document::Document;
@@ -183,6 +183,21 @@ impl Editor {
         }
     }
 
+    /// Turns points of the gesture under way to new orientations (non-finite ones are
+    /// skipped): the R tool turns them with their positions.
+    pub fn set_rotations(&mut self, rotations: &[(usize, DQuat)]) {
+        if self.gesture.is_none() {
+            return;
+        }
+        for &(index, rotation) in rotations {
+            if let Some(point) = self.document.control_points.get_mut(index)
+                && rotation.is_finite()
+            {
+                point.rotation = rotation.normalize();
+            }
+        }
+    }
+
     /// Drops the gesture under way: the document is exactly what it was before it.
     pub fn cancel_gesture(&mut self) {
         if let Some(gesture) = self.gesture.take() {
@@ -208,7 +223,7 @@ impl Editor {
     pub fn reset_point(&mut self, index: usize) {
         let mut next = self.document.clone();
         if let Some(point) = next.control_points.get_mut(index) {
-            point.deformed = point.rest;
+            *point = ControlPoint::at_rest(point.rest);
             self.commit(format!("Reset point {index}"), next);
         }
     }
@@ -219,7 +234,7 @@ impl Editor {
         let mut next = self.document.clone();
         for &index in &points {
             if let Some(point) = next.control_points.get_mut(index) {
-                point.deformed = point.rest;
+                *point = ControlPoint::at_rest(point.rest);
             }
         }
         let label = format!("Reset {}", describe_points(&points));
@@ -230,7 +245,7 @@ impl Editor {
     pub fn reset_all(&mut self) {
         let mut next = self.document.clone();
         for point in &mut next.control_points {
-            point.deformed = point.rest;
+            *point = ControlPoint::at_rest(point.rest);
         }
         self.commit("Reset all points".to_owned(), next);
     }
