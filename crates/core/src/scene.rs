@@ -111,9 +111,10 @@ impl Scene {
         self.control_points.iter().map(|p| p.deformed).collect()
     }
 
-    /// Whether any point has been dragged away from its rest position or turned.
+    /// Whether any point has been dragged away from its rest position: whether eq. 2 changes
+    /// the shape (it does not read orientations, so a turned point alone does not).
     pub fn is_deformed(&self) -> bool {
-        self.control_points.iter().any(|p| !p.is_at_rest())
+        self.control_points.iter().any(|p| p.rest != p.deformed)
     }
 
     /// Makes the current pose the rest pose: the mesh becomes `deformed_vertices` (eq. 2 of
