@@ -298,13 +298,25 @@ mod tests {
         };
         let rotations = modal.rotations(&modal.transform(&view, Vec2::ZERO));
         let quarter = DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2);
-        assert_eq!(rotations.len(), 2, "point 0 and its partner across x: {rotations:?}");
+        assert_eq!(
+            rotations.len(),
+            2,
+            "point 0 and its partner across x: {rotations:?}"
+        );
         assert_eq!(rotations[0].0, 0);
         assert!(rotations[0].1.angle_between(quarter) < 1e-12);
         assert!(rotations[1].1.angle_between(quarter.inverse()) < 1e-12);
         editor.set_rotations(&rotations);
-        assert!(editor.document().control_points[0].rotation.angle_between(quarter) < 1e-12);
+        assert!(
+            editor.document().control_points[0]
+                .rotation
+                .angle_between(quarter)
+                < 1e-12
+        );
         editor.cancel_gesture();
-        assert_eq!(editor.document().control_points[0].rotation, DQuat::IDENTITY);
+        assert_eq!(
+            editor.document().control_points[0].rotation,
+            DQuat::IDENTITY
+        );
     }
 }
