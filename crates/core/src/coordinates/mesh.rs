@@ -14,8 +14,9 @@ use glam::DVec3;
 use std::sync::Arc;
 
 /// The memory of dropped coordinates of either mode, for the next ones computed into: owned by
-/// whoever computes them again and again (a [`crate::deformer::Deformer`] on every edit that recomputes
-/// them, the bench building a mesh's coordinates run after run). Cloning shares the pools.
+/// whoever computes them again and again (an engine on every edit that recomputes them, the
+/// bench building a mesh's coordinates run after run, through
+/// [`BuildOptions`](crate::posing::BuildOptions)). Cloning shares the pools.
 #[derive(Clone, Debug, Default)]
 pub struct CoordinateBuffers {
     paper: Arc<PaperCoordinateBuffers>,

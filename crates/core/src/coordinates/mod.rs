@@ -21,6 +21,7 @@ pub(crate) mod paper;
 pub use crate::smooth::locality::MAX_LOCALITY;
 pub use crate::smooth::{DEFAULT_LOCALITY, Locality, SmoothError};
 pub use handles::HandleMode;
+pub use mesh::CoordinateBuffers;
 pub use mode::CoordinateMode;
 
 /// The registers the hull's mean value coordinates are computed on, picked at run time for
