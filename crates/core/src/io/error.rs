@@ -185,6 +185,20 @@ pub enum MeshIoError {
     },
 
     #[error(
+        "{}: {} has {count} {what} for the {vertices} vertices of the mesh; give one per vertex (PosedMesh::animation_shapes makes the shapes so)",
+        file.display(),
+        key.map_or_else(|| "the rest shape".to_owned(), |key| format!("key {key}"))
+    )]
+    ShapeCount {
+        file: PathBuf,
+        /// `None`: the rest shape.
+        key: Option<usize>,
+        what: &'static str,
+        count: usize,
+        vertices: usize,
+    },
+
+    #[error(
         "{}: key {key} (at {time_s} s) puts vertex {vertex} (counting from 0), or its displacement from rest, beyond the ±3.4e38 that glTF's 32-bit floats hold; scale the scene down, or move the control points less far",
         file.display()
     )]

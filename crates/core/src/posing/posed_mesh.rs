@@ -6,9 +6,7 @@ use super::frame::{Frame, Shown, next_serial};
 use super::picking::Picking;
 use super::shapes::{AnimationShapes, KeyShape, Shape};
 use crate::animation::Animation;
-use crate::coordinates::CoordinateMode;
-use crate::coordinates::HandleMode;
-use crate::coordinates::mesh::CoordinateBuffers as PaperCoordinateBuffers;
+use crate::coordinates::{CoordinateBuffers, CoordinateMode, HandleMode};
 use crate::deformer::Timings;
 use crate::deformer::{Change, ChangedVertices, Deformer, PointKind};
 use crate::error::{ContractError, DeformationError};
@@ -33,7 +31,7 @@ pub struct BuildOptions {
     pub picking_ahead: bool,
     /// Where the coordinates are computed into: the memory of engines dropped before, for
     /// callers that build again and again (the bench). Cloning shares the pools.
-    pub buffers: PaperCoordinateBuffers,
+    pub buffers: CoordinateBuffers,
 }
 
 /// What an engine was built with, kept across its edits.
@@ -125,7 +123,7 @@ impl PosedMesh {
         mesh: Arc<Mesh>,
         points: &[DVec3],
         params: BuildParams,
-        buffers: &PaperCoordinateBuffers,
+        buffers: &CoordinateBuffers,
     ) -> Result<Self, DeformationError> {
         let order = VertexOrder::breadth_first(&mesh.triangles, mesh.vertex_count());
         let local = order.mesh(&mesh);
@@ -185,7 +183,7 @@ impl PosedMesh {
     }
 
     /// Hull, partitions and coordinates, on the vertices in the engine's order: the insides,
-    /// for the crate's own tests and exports.
+    /// for the crate's own tests.
     #[cfg(test)]
     pub(crate) fn deformer(&self) -> &Deformer {
         &self.deformer
@@ -540,7 +538,7 @@ fn new_deformer(
     mode: CoordinateMode,
     rest_vertices: &[DVec3],
     points: &[DVec3],
-    buffers: &PaperCoordinateBuffers,
+    buffers: &CoordinateBuffers,
 ) -> Result<Deformer, DeformationError> {
     Deformer::with_mode_and_buffers(rest_vertices, points, mode, buffers)
 }

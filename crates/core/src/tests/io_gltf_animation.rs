@@ -360,8 +360,27 @@ fn keys_glb_cannot_hold_are_refused_and_leave_no_file() {
     no_normals.keys[1].shape.normals.pop();
     assert!(matches!(
         refused(&no_normals),
-        MeshIoError::KeyVertexCount { key: 1, .. }
+        MeshIoError::ShapeCount {
+            key: Some(1),
+            what: "normals",
+            ..
+        }
     ));
+    let mut short_rest = shapes.clone();
+    short_rest.rest.positions.pop();
+    let error = refused(&short_rest);
+    assert!(
+        matches!(
+            error,
+            MeshIoError::ShapeCount {
+                key: None,
+                what: "positions",
+                ..
+            }
+        ),
+        "{error}"
+    );
+    assert!(error.to_string().contains("the rest shape"), "{error}");
     let none = AnimationShapes {
         keys: Vec::new(),
         ..shapes

@@ -35,16 +35,26 @@ pub(in crate::io) fn write(
 ) -> Result<(), MeshIoError> {
     let keys = &animation.keys[..];
     check_times(keys, file)?;
+    let vertices = rest.positions.len();
+    let count_error = |key, what, count| MeshIoError::ShapeCount {
+        file: file.to_owned(),
+        key,
+        what,
+        count,
+        vertices,
+    };
+    for (what, count) in [
+        ("positions", animation.rest.positions.len()),
+        ("normals", animation.rest.normals.len()),
+    ] {
+        if count != vertices {
+            return Err(count_error(None, what, count));
+        }
+    }
+    // Written from `rest`, whose positions have passed the `f32` range check; the rest shape's
+    // positions are those same positions rounded.
     let rest_f32: Vec<Vec3> = rest.positions.par_iter().map(|p| p.as_vec3()).collect();
     let rest_normals = &animation.rest.normals;
-    if rest_normals.len() != rest_f32.len() {
-        return Err(MeshIoError::KeyVertexCount {
-            file: file.to_owned(),
-            key: 0,
-            positions: rest_normals.len(),
-            vertices: rest_f32.len(),
-        });
-    }
 
     let mut document = GlbBuilder::default();
     // Positions and normals of the rest mesh and of every key, the indices, the times and the
@@ -71,16 +81,16 @@ pub(in crate::io) fn write(
     let mut targets = Vec::with_capacity(keys.len());
     for (index, key) in keys.iter().enumerate() {
         let shape = &key.shape;
-        let wrong_count = [shape.positions.len(), shape.normals.len()]
-            .into_iter()
-            .find(|&count| count != rest_f32.len());
-        if let Some(positions) = wrong_count {
+        if shape.positions.len() != vertices {
             return Err(MeshIoError::KeyVertexCount {
                 file: file.to_owned(),
                 key: index,
-                positions,
-                vertices: rest_f32.len(),
+                positions: shape.positions.len(),
+                vertices,
             });
+        }
+        if shape.normals.len() != vertices {
+            return Err(count_error(Some(index), "normals", shape.normals.len()));
         }
         check_f32(&shape.positions, file, index, key)?;
         let displacements: Vec<Vec3> = shape
